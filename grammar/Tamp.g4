@@ -1,0 +1,128 @@
+// The grammar of every tampc file kind: stdlib and outlines, teaching programs, domains and
+// scenes. It only describes shape; src/frontend/ast_builder.cpp turns the parse tree into the
+// AST, and the checker gives names and sorts their meaning. Operator precedence lives here once,
+// in the order of the `expr` alternatives (tightest first).
+grammar Tamp;
+
+file : decl* EOF ;
+
+// Entry points for text given on the command line (`tampc wp --stmt ... --post ... --decl ...`).
+stmtsOnly   : stmtList EOF ;
+exprOnly    : expr EOF ;
+bindersOnly : binders? EOF ;
+
+decl
+  : 'import' STRING ';'                                              # importDecl
+  | 'state' name ':' stateSort ';'                                     # stateDecl
+  | 'predicate' name '(' params? ')' '=' expr ';'                      # predicateDecl
+  | 'function' name '(' params? ')' ':' sort ('=' expr)? ';'           # functionDecl
+  | 'axiom' (name ':')? expr ';'                                       # axiomDecl
+  | 'action' name '(' params? ')' requiresClause* block                # actionDecl
+  | 'outline' name '(' params? ')' block                               # outlineDecl
+  | 'program' name '(' params? ')' requiresClause* ensuresClause* block # programDecl
+  | 'domain' name '{' domainItem* '}'                                  # domainDecl
+  | 'scene' name 'of' name '{' sceneItem* '}'                            # sceneDecl
+  ;
+
+stateSort : (sort (',' sort)* '->')? sort ;
+sort      : name QUESTION? ;
+params    : param (',' param)* ;
+param     : OUT? (name | HOLE) ':' sort ;
+
+requiresClause : 'requires' expr ;
+ensuresClause  : 'ensures' expr ;
+
+// A block is a list of statements. Simple statements are separated by `;` (a trailing `;` is
+// optional); statements that end with a keyword or `}` need no separator.
+block    : '{' stmtList '}' ;
+stmtList : stmtItem* simpleStmt? ;
+stmtItem : compoundStmt | simpleStmt ';' | ';' ;
+
+compoundStmt
+  : 'foreach' name 'in' sort ('where' expr)? block                     # foreachStmt
+  | 'while' 'exists' binders '.' expr block                          # whileStmt
+  | when=('before' | 'after') name '(' patterns? ')' block                  # handlerStmt
+  | 'if' guardedCommand ('[]' guardedCommand)* 'fi'                  # ifStmt
+  | 'do' expr loopAnnotation* '->' stmtList ('[]' guardedCommand)* 'od' # doStmt
+  ;
+
+simpleStmt
+  : 'skip'                                                           # skipStmt
+  | 'abort'                                                          # abortStmt
+  | 'require' name expr                                                # requireStmt
+  | 'forall' binders '.' expr ':=' expr                              # forallUpdateStmt
+  | expr (',' expr)* ':=' expr (',' expr)*                           # assignStmt
+  | expr ('where' expr)?                                             # callStmt
+  ;
+
+guardedCommand : expr '->' stmtList ;
+loopAnnotation
+  : 'invariant' expr                                                 # invariantAnnotation
+  | 'decreases' expr                                                 # boundAnnotation
+  ;
+patterns       : pattern (',' pattern)* ;
+pattern        : name | HOLE ;
+
+binders : binder (',' binder)* ;
+binder  : (name | HOLE) ':' sort ;
+
+expr
+  : INT                                                              # intExpr
+  | ('true' | 'false')                                               # boolExpr
+  | 'none'                                                           # noneExpr
+  | HOLE                                                             # holeExpr
+  | name '(' (expr (',' expr)*)? ')'                                   # applyExpr
+  | name                                                               # nameExpr
+  | '(' expr ')'                                                     # parenExpr
+  | op=('!' | '-') expr                                              # unaryExpr
+  | expr '*' expr                                                    # mulExpr
+  | expr op=('+' | '-') expr                                         # addExpr
+  | expr op=('==' | '!=' | '<' | '<=' | '>' | '>=') expr             # compareExpr
+  | expr '&&' expr                                                   # andExpr
+  | expr '||' expr                                                   # orExpr
+  | <assoc=right> expr '==>' expr                                    # impliesExpr
+  | expr '<==>' expr                                                 # iffExpr
+  | quant=('forall' | 'exists') binders '.' expr                     # quantExpr
+  ;
+
+// Domains and scenes (DESIGN.md §6).
+domainItem
+  : 'region' name ('at' point)? ';'                                    # regionItem
+  | 'area' name ';'                                                    # areaItem
+  | 'base' name 'in' name ('at' point)? ';'                              # baseItem
+  | 'slot' name 'at' name point? ';'                                     # slotItem
+  | 'path' name '--' name 'length' signedInt ('crosses' name (',' name)*)? ';' # pathItem
+  | 'blocks' name '->' name ';'                                          # blocksItem
+  ;
+point : '(' signedInt ',' signedInt ')' ;
+signedInt : '-'? INT ;
+
+sceneItem
+  : 'robot' 'at' name ';'                                              # robotItem
+  | 'object' name ('at' name | held='held') objectAttr* ';'              # objectItem
+  ;
+objectAttr : 'waiting' | name signedInt ;
+
+// Words that are keywords only inside domain and scene blocks stay ordinary names elsewhere:
+// `in`, `base`, `region`, `length`, `blocks` and `crosses` are stdlib functions, `robot` is state.
+name
+  : ID | 'in' | 'at' | 'of' | 'region' | 'area' | 'base' | 'slot' | 'path' | 'length'
+  | 'crosses' | 'blocks' | 'robot' | 'object' | 'held' | 'waiting'
+  ;
+
+OUT      : 'out' ;
+HOLE     : '?' [a-zA-Z_] [a-zA-Z_0-9]* ;
+QUESTION : '?' ;
+ID       : [a-zA-Z_] [a-zA-Z_0-9]* ;
+INT      : [0-9]+ ;
+STRING   : '"' (~["\\\r\n] | '\\' ~[\r\n])* '"' ;
+
+LINE_COMMENT  : '//' ~[\r\n]* -> skip ;
+BLOCK_COMMENT : '/*' .*? '*/' -> skip ;
+WS            : [ \t\r\n\f]+ -> skip ;
+
+// Never matched by a correct file: they turn lexical mistakes into tokens that the builder
+// reports with a precise message instead of ANTLR's generic "token recognition error".
+UNTERMINATED_COMMENT : '/*' (~'*' | '*'+ ~[*/])* '*'* EOF ;
+UNTERMINATED_STRING  : '"' (~["\\\r\n] | '\\' ~[\r\n])* ;
+BAD_CHAR             : . ;

@@ -1,0 +1,33 @@
+#pragma once
+// Command-line arguments after the subcommand has been split off. main.cpp owns the table of
+// which options each subcommand accepts; commands only read the parsed values.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tampc::cli {
+
+struct OptionSpec {
+  std::string name;        // without dashes: "domain" for --domain
+  bool takesValue = true;  // --domain D vs --check
+  bool repeatable = false; // --bind a=b --bind c=d
+  std::string help;
+  std::string shortName;   // "o" for -o, "I" for -I
+};
+
+struct Args {
+  std::string command;                 // "parse", "world", ...; "plan" for `tampc OUTLINE.tp`
+  std::vector<std::string> positional;
+  std::map<std::string, std::vector<std::string>> options;  // flags map to {""}
+
+  bool has(const std::string& name) const { return options.count(name) > 0; }
+  std::optional<std::string> value(const std::string& name) const;  // the last one given
+  std::vector<std::string> values(const std::string& name) const;
+};
+
+// Parses argv[first..]; on a malformed command line returns nothing and sets `error`.
+std::optional<Args> parseArgs(const std::vector<std::string>& argv, std::size_t first,
+                              const std::vector<OptionSpec>& specs, std::string& error);
+
+}  // namespace tampc::cli

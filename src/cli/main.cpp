@@ -1,0 +1,140 @@
+// tampc: argument handling only. Each subcommand's work lives in cmd_<name>.cpp.
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+
+namespace tampc::cli {
+namespace {
+
+struct Command {
+  std::string name;
+  std::string synopsis;
+  std::vector<OptionSpec> options;
+  int (*run)(const Args&);
+};
+
+const OptionSpec kInclude{"include", true, true, "search DIR for imports", "I"};
+const OptionSpec kDomain{"domain", true, false, "domain file (thesis .txt or our syntax)", ""};
+const OptionSpec kScene{"scene", true, false, "scene file (thesis .txt or our syntax)", ""};
+const OptionSpec kOutput{"output", true, false, "write the result to FILE", "o"};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"plan", "tampc OUTLINE.tp --domain D --scene S [options]",
+       {kInclude, kDomain, kScene, kOutput,
+        {"bind", true, true, "bind an outline parameter: NAME=ENTITY or NAME=INT", ""},
+        {"max-length", true, false, "bind the outline parameter `max_length`", ""},
+        {"strategy", true, false, "incremental (default) or global", ""},
+        {"optimize", true, false, "length: minimise the total travel (global strategy)", ""},
+        {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", ""},
+        {"emit", true, false, "text (default), json, html or smt2", ""},
+        {"timeout", true, false, "solver timeout in seconds", ""}},
+       runPlan},
+      {"parse", "tampc parse FILE... [--dump-ast]",
+       {kInclude, {"dump-ast", false, false, "print the AST with source spans", ""}},
+       runParse},
+      {"world", "tampc world --domain D [--scene S] [--emit text|json|tp]",
+       {kDomain, kScene, kOutput, {"emit", true, false, "text (default), json or tp", ""}},
+       runWorld},
+      {"wp", "tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]\n"
+             "       tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']",
+       {kInclude, kOutput,
+        {"check", false, false, "have Z3 decide every obligation", ""},
+        {"steps", false, false, "show the derivation rule by rule", ""},
+        {"format", true, false, "text (default), unicode, latex or smt2", ""},
+        {"stmt", true, false, "statements to transform instead of a file", ""},
+        {"post", true, false, "the postcondition for --stmt", ""},
+        {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", ""},
+        {"timeout", true, false, "solver timeout in seconds", ""}},
+       runWp},
+      {"check", "tampc check PLAN.json --domain D --scene S [--max-length N]",
+       {kDomain, kScene, {"max-length", true, false, "the bound the plan's travel must stay under", ""}},
+       runCheck},
+  };
+  return table;
+}
+
+void printHelp(std::ostream& out) {
+  out << "tampc " << TAMPC_VERSION << " - plan outlines with holes, filled by Z3\n\nusage:\n";
+  for (const auto& command : commands()) {
+    out << "  " << command.synopsis << "\n";
+    for (const auto& option : command.options) {
+      std::string flag = "--" + option.name + (option.takesValue ? " VALUE" : "");
+      if (!option.shortName.empty()) flag = "-" + option.shortName + ", " + flag;
+      out << "      " << flag << std::string(flag.size() < 28 ? 28 - flag.size() : 1, ' ')
+          << option.help << "\n";
+    }
+  }
+  out << "\nexit codes: 0 ok, 1 no plan or an obligation fails, 2 bad usage or input,\n"
+         "            3 solver unknown or timeout, 4 internal error\n";
+}
+
+int run(const std::vector<std::string>& argv) {
+  if (argv.size() < 2) {
+    printHelp(std::cerr);
+    return kExitBadInput;
+  }
+  const std::string& first = argv[1];
+  if (first == "--help" || first == "-h" || first == "help") {
+    printHelp(std::cout);
+    return kExitOk;
+  }
+  if (first == "--version") {
+    std::cout << "tampc " << TAMPC_VERSION << "\n";
+    return kExitOk;
+  }
+  const Command* command = nullptr;
+  for (const auto& candidate : commands())
+    if (candidate.name == first && candidate.name != "plan") command = &candidate;
+  // `tampc OUTLINE.tp ...` plans; an explicit `tampc plan OUTLINE.tp` works too.
+  std::size_t firstArg = 2;
+  if (command == nullptr) {
+    command = &commands().front();
+    firstArg = first == "plan" ? 2 : 1;
+    if (first.size() > 1 && first[0] == '-') {
+      std::cerr << "tampc: error: unknown option `" << first << "`; see `tampc --help` [E0601]\n";
+      return kExitBadInput;
+    }
+  }
+  for (std::size_t i = firstArg; i < argv.size(); ++i) {
+    if (argv[i] == "--help" || argv[i] == "-h") {
+      std::cout << "usage: " << command->synopsis << "\n";
+      return kExitOk;
+    }
+  }
+  std::string error;
+  auto args = parseArgs(argv, firstArg, command->options, error);
+  if (!args) {
+    std::cerr << "tampc: error: " << error << "; usage: " << command->synopsis << " [E0601]\n";
+    return kExitBadInput;
+  }
+  args->command = command->name;
+  return command->run(*args);
+}
+
+}  // namespace
+
+std::string bundledRoot() {
+  if (const char* home = std::getenv("TAMPC_HOME"); home != nullptr && *home != '\0') return home;
+  return TAMPC_SOURCE_ROOT;
+}
+
+}  // namespace tampc::cli
+
+int main(int argc, char** argv) {
+  // Any exception escaping a phase is a bug in tampc, not in the input: say so and exit 4
+  // rather than letting the runtime abort.
+  try {
+    return tampc::cli::run(std::vector<std::string>(argv, argv + argc));
+  } catch (const std::bad_alloc&) {
+    std::cerr << "tampc: internal error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << "tampc: internal error: " << e.what() << "\n";
+  }
+  return tampc::cli::kExitInternal;
+}

@@ -1,0 +1,378 @@
+// Text -> AST for one file or one command-line fragment:
+//   1. lex everything (the grammar turns every lexical mistake into a token of its own);
+//   2. report lexical mistakes and stop, so the parser never sees them and cannot cascade;
+//   3. bound the nesting depth by scanning the tokens, so neither ANTLR's recursive descent nor
+//      our recursive passes can exhaust the C++ stack on hostile input;
+//   4. parse, rewording ANTLR's messages in the language's terms;
+//   5. build the AST only from an error-free parse tree.
+#include <set>
+
+#include "frontend/frontend.h"
+#include "frontend/parse_tree.h"
+
+namespace tampc::frontend {
+
+using tampc_generated::TampLexer;
+using tampc_generated::TampParser;
+
+namespace {
+
+// Every open bracket and every operator of one expression counts one level: both make the parse
+// tree (and our AST) one deeper. 256 levels is far beyond any hand-written outline.
+constexpr std::size_t kMaxNesting = 256;
+
+class TokenKinds {
+ public:
+  explicit TokenKinds(const antlr4::dfa::Vocabulary& vocabulary) {
+    for (std::size_t type = 1; type <= vocabulary.getMaxTokenType(); ++type) {
+      std::string literal = vocabulary.getLiteralName(type);
+      if (literal.size() >= 2) byText_[literal.substr(1, literal.size() - 2)] = type;
+    }
+  }
+  std::size_t type(const std::string& text) const { return byText_.at(text); }
+
+ private:
+  std::map<std::string, std::size_t> byText_;
+};
+
+const TokenKinds& tokenKinds(const antlr4::dfa::Vocabulary& vocabulary) {
+  static const TokenKinds kinds(vocabulary);
+  return kinds;
+}
+
+// Step 3: an upper bound of the parse-tree depth from the token stream alone.
+class NestingScanner {
+ public:
+  explicit NestingScanner(const TokenKinds& kinds) {
+    for (const char* t : {"(", "{", "if", "do"}) opens_.insert(kinds.type(t));
+    for (const char* t : {")", "}", "fi", "od"}) closes_.insert(kinds.type(t));
+    for (const char* t : {";", ",", "->", "[]", ":=", "where", "requires", "ensures", "invariant",
+                          "decreases"})
+      separators_.insert(kinds.type(t));
+    for (const char* t : {"!", "-", "*", "+", "==", "!=", "<", "<=", ">", ">=", "&&", "||", "==>",
+                          "<==>", "forall", "exists"})
+      operators_.insert(kinds.type(t));
+  }
+
+  // Returns the first token that nests too deeply, or null.
+  antlr4::Token* firstTooDeep(const std::vector<antlr4::Token*>& tokens) const {
+    std::vector<std::size_t> operatorsAtLevel{0};
+    std::size_t depth = 0;  // open brackets + operators at every open level
+    for (antlr4::Token* token : tokens) {
+      std::size_t type = token->getType();
+      if (opens_.count(type)) {
+        operatorsAtLevel.push_back(0);
+        ++depth;
+      } else if (closes_.count(type)) {
+        if (operatorsAtLevel.size() > 1) {
+          depth -= operatorsAtLevel.back() + 1;
+          operatorsAtLevel.pop_back();
+        }
+      } else if (separators_.count(type)) {
+        depth -= operatorsAtLevel.back();
+        operatorsAtLevel.back() = 0;
+      } else if (operators_.count(type)) {
+        ++operatorsAtLevel.back();
+        ++depth;
+      }
+      if (depth > kMaxNesting) return token;
+    }
+    return nullptr;
+  }
+
+ private:
+  std::set<std::size_t> opens_, closes_, separators_, operators_;
+};
+
+// Step 4: ANTLR reports "mismatched input 'x' expecting {';', '}'}"; we say
+// "unexpected `x`; expected `;` or `}`", and name whole categories ("an expression").
+class SyntaxErrorListener : public antlr4::BaseErrorListener {
+ public:
+  SyntaxErrorListener(FileId file, const OffsetMap& offsets, Diagnostics& diags)
+      : file_(file), offsets_(offsets), diags_(diags) {}
+
+  void syntaxError(antlr4::Recognizer* recognizer, antlr4::Token* offending, std::size_t, std::size_t,
+                   const std::string&, std::exception_ptr) override {
+    ++errors_;
+    auto* parser = dynamic_cast<antlr4::Parser*>(recognizer);
+    if (parser == nullptr || offending == nullptr) return;
+    // ANTLR's recovery may report the same spot twice; one message per token is enough.
+    if (static_cast<long>(offending->getTokenIndex()) == lastIndex_) return;
+    lastIndex_ = static_cast<long>(offending->getTokenIndex());
+
+    antlr4::misc::IntervalSet expectedSet = parser->getExpectedTokens();
+    addMissingSeparator(expectedSet, *parser, offending);
+    std::string expected = describeExpected(expectedSet, parser->getVocabulary());
+    std::string found = describeToken(offending);
+    std::string message = expected.empty() ? fmt::format("unexpected {}", found)
+                                           : fmt::format("expected {} before {}", expected, found);
+    std::uint32_t begin = offsets_.byteOffset(offending->getStartIndex());
+    std::uint32_t end = offending->getType() == antlr4::Token::EOF
+                            ? begin
+                            : offsets_.byteOffset(offending->getStopIndex() + 1);
+    diags_.report(DiagKind::SyntaxError, Span{file_, begin, end}, std::move(message));
+  }
+
+  std::size_t errors() const { return errors_; }
+
+ private:
+  // After the last statement of a block, ANTLR expects only the block's closer, because the final
+  // `;` is optional; but the usual mistake there is a forgotten `;` between two statements.
+  static void addMissingSeparator(antlr4::misc::IntervalSet& expected, antlr4::Parser& parser,
+                                  antlr4::Token* offending) {
+    const TokenKinds& kinds = tokenKinds(parser.getVocabulary());
+    bool closesBlock = false;
+    for (const char* closer : {"}", "fi", "od", "[]"})
+      closesBlock = closesBlock || expected.contains(kinds.type(closer));
+    if (!closesBlock || offending->getTokenIndex() == 0) return;
+    antlr4::Token* previous = parser.getTokenStream()->get(offending->getTokenIndex() - 1);
+    for (const char* opener : {";", "{", "}", "->"})
+      if (previous->getType() == kinds.type(opener)) return;
+    expected.add(kinds.type(";"));
+  }
+
+  static std::string describeToken(antlr4::Token* token) {
+    if (token->getType() == antlr4::Token::EOF) return "the end of the file";
+    std::string text = token->getText();
+    if (text.size() > 40) text = text.substr(0, 40) + "...";
+    return fmt::format("`{}`", text);
+  }
+
+  static std::string describeExpected(const antlr4::misc::IntervalSet& set,
+                                      const antlr4::dfa::Vocabulary& vocabulary) {
+    std::set<std::string> literals;
+    bool name = false, integer = false, hole = false, string = false, eof = false;
+    for (std::size_t type : set.toList()) {
+      if (type == antlr4::Token::EOF) { eof = true; continue; }
+      if (type == TampLexer::ID) { name = true; continue; }
+      if (type == TampLexer::INT) { integer = true; continue; }
+      if (type == TampLexer::HOLE) { hole = true; continue; }
+      if (type == TampLexer::STRING) { string = true; continue; }
+      std::string literal = vocabulary.getLiteralName(type);
+      if (literal.size() >= 2) literals.insert(literal.substr(1, literal.size() - 2));
+    }
+    std::vector<std::string> items;
+    auto take = [&](std::initializer_list<const char*> group) {
+      for (const char* word : group) literals.erase(word);
+    };
+    if (literals.count("state") && literals.count("action")) {
+      items.push_back("a declaration");
+      take({"import", "state", "predicate", "function", "axiom", "action", "outline", "program",
+            "domain", "scene"});
+    }
+    if (literals.count("skip") && literals.count("foreach")) {
+      items.push_back("a statement");
+      take({"skip", "abort", "require", "forall", "foreach", "while", "before", "after", "if", "do"});
+    }
+    if (integer && hole) {
+      items.push_back("an expression");
+      integer = hole = name = false;
+      take({"(", "!", "-", "true", "false", "none", "forall", "exists"});
+    }
+    if (name) {
+      items.push_back("a name");
+      take({"in", "at", "of", "region", "area", "base", "slot", "path", "length", "crosses",
+            "blocks", "robot", "object", "held", "waiting"});
+    }
+    if (integer) items.push_back("an integer");
+    if (hole) items.push_back("a `?hole`");
+    if (string) items.push_back("a string in double quotes");
+    for (const auto& literal : literals) items.push_back(fmt::format("`{}`", literal));
+    if (eof && items.empty()) items.push_back("the end of the file");
+    if (items.empty() || items.size() > 6) return {};
+    std::string result = items[0];
+    for (std::size_t i = 1; i < items.size(); ++i)
+      result += (i + 1 == items.size() ? " or " : ", ") + items[i];
+    return result;
+  }
+
+  FileId file_;
+  const OffsetMap& offsets_;
+  Diagnostics& diags_;
+  std::size_t errors_ = 0;
+  long lastIndex_ = -1;
+};
+
+// Lexer errors cannot happen (BAD_CHAR matches any character), but ANTLR's default listener
+// would print to the console if one did; this one stays silent.
+class SilentListener : public antlr4::BaseErrorListener {
+  void syntaxError(antlr4::Recognizer*, antlr4::Token*, std::size_t, std::size_t, const std::string&,
+                   std::exception_ptr) override {}
+};
+
+// Owns everything one parse needs, so that the parse tree (owned by the parser) lives as long
+// as the builder uses it.
+class ParseSession {
+ public:
+  ParseSession(FileId file, const SourceManager& sources, Diagnostics& diags)
+      : file_(file),
+        text_(sources.file(file).text()),
+        offsets_(text_),
+        diags_(diags),
+        input_(text_),
+        lexer_(&input_),
+        tokens_(&lexer_),
+        parser_(&tokens_),
+        listener_(file, offsets_, diags) {
+    lexer_.removeErrorListeners();
+    lexer_.addErrorListener(&silent_);
+    parser_.removeErrorListeners();
+    parser_.addErrorListener(&listener_);
+  }
+
+  // Steps 1-3; false when the text must not be parsed.
+  bool prepare() {
+    tokens_.fill();
+    bool clean = true;
+    for (antlr4::Token* token : tokens_.getTokens()) {
+      Span where{file_, offsets_.byteOffset(token->getStartIndex()),
+                 offsets_.byteOffset(token->getStopIndex() + 1)};
+      switch (token->getType()) {
+        case TampLexer::BAD_CHAR:
+          diags_.error(DiagKind::UnexpectedCharacter, where, "unexpected character `{}`", printable(token->getText()));
+          clean = false;
+          break;
+        case TampLexer::UNTERMINATED_COMMENT:
+          where.end = where.begin + 2;
+          diags_.error(DiagKind::UnterminatedComment, where, "`/*` comment is never closed with `*/`");
+          clean = false;
+          break;
+        case TampLexer::UNTERMINATED_STRING:
+          diags_.error(DiagKind::UnterminatedString, where, "string is not closed before the end of the line");
+          clean = false;
+          break;
+        default:
+          break;
+      }
+    }
+    if (!clean) return false;
+    NestingScanner scanner(tokenKinds(parser_.getVocabulary()));
+    if (antlr4::Token* deep = scanner.firstTooDeep(tokens_.getTokens())) {
+      Span where{file_, offsets_.byteOffset(deep->getStartIndex()), offsets_.byteOffset(deep->getStopIndex() + 1)};
+      diags_.error(DiagKind::NestingTooDeep, where,
+                   "brackets and operators nest more than {} levels deep here; split the expression",
+                   kMaxNesting);
+      return false;
+    }
+    return true;
+  }
+
+  TampParser& parser() { return parser_; }
+  bool parsedCleanly() const { return listener_.errors() == 0; }
+  AstBuilder builder() { return AstBuilder(file_, offsets_, diags_); }
+
+ private:
+  static std::string printable(const std::string& text) {
+    std::string result;
+    for (unsigned char c : text) {
+      if (c < 0x20 || c == 0x7f) result += fmt::format("\\x{:02x}", c);
+      else result.push_back(static_cast<char>(c));
+    }
+    return result;
+  }
+
+  FileId file_;
+  const std::string& text_;
+  OffsetMap offsets_;
+  Diagnostics& diags_;
+  antlr4::ANTLRInputStream input_;
+  TampLexer lexer_;
+  antlr4::CommonTokenStream tokens_;
+  TampParser parser_;
+  SilentListener silent_;
+  SyntaxErrorListener listener_;
+};
+
+// Text given on the command line has no file; register it under a descriptive name so that its
+// diagnostics still point at a line and column.
+FileId registerFragment(const std::string& origin, const std::string& text, SourceManager& sources,
+                        Diagnostics& diags) {
+  FileId file = sources.add(origin, text);
+  return checkText(file, sources, diags) ? file : kNoFile;
+}
+
+}  // namespace
+
+bool checkText(FileId file, const SourceManager& sources, Diagnostics& diags) {
+  const std::string& text = sources.file(file).text();
+  auto at = [&](std::size_t i) {
+    return Span{file, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)};
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    auto byte = static_cast<unsigned char>(text[i]);
+    if (byte == 0) {
+      diags.error(DiagKind::NulByte, at(i), "the file contains a NUL byte; tampc reads text files only");
+      return false;
+    }
+    std::size_t length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k)
+      valid = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+    // Overlong forms and surrogates are invalid too; the runtime's converter would reject them.
+    if (valid && length == 2) valid = byte >= 0xC2;
+    if (valid && length == 3) {
+      auto next = static_cast<unsigned char>(text[i + 1]);
+      valid = !(byte == 0xE0 && next < 0xA0) && !(byte == 0xED && next >= 0xA0);
+    }
+    if (valid && length == 4) {
+      auto next = static_cast<unsigned char>(text[i + 1]);
+      valid = byte <= 0xF4 && !(byte == 0xF0 && next < 0x90) && !(byte == 0xF4 && next >= 0x90);
+    }
+    if (!valid) {
+      diags.error(DiagKind::InvalidUtf8, at(i), "byte 0x{:02x} is not valid UTF-8; save the file as UTF-8", byte);
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+ast::Module parseModule(FileId file, const SourceManager& sources, Diagnostics& diags) {
+  ast::Module module;
+  module.file = file;
+  if (!checkText(file, sources, diags)) return module;
+  ParseSession session(file, sources, diags);
+  if (!session.prepare()) return module;
+  auto* tree = session.parser().file();
+  if (!session.parsedCleanly()) return module;
+  return session.builder().buildFile(*tree);
+}
+
+std::optional<ast::Block> parseStatements(const std::string& origin, const std::string& text,
+                                          SourceManager& sources, Diagnostics& diags) {
+  FileId file = registerFragment(origin, text, sources, diags);
+  if (file == kNoFile) return std::nullopt;
+  ParseSession session(file, sources, diags);
+  if (!session.prepare()) return std::nullopt;
+  auto* tree = session.parser().stmtsOnly();
+  if (!session.parsedCleanly()) return std::nullopt;
+  std::size_t before = diags.errorCount();
+  ast::Block block = session.builder().buildStmtList(*tree->stmtList());
+  if (diags.errorCount() != before) return std::nullopt;
+  return block;
+}
+
+ast::ExprPtr parseExpression(const std::string& origin, const std::string& text, SourceManager& sources,
+                             Diagnostics& diags) {
+  FileId file = registerFragment(origin, text, sources, diags);
+  if (file == kNoFile) return nullptr;
+  ParseSession session(file, sources, diags);
+  if (!session.prepare()) return nullptr;
+  auto* tree = session.parser().exprOnly();
+  if (!session.parsedCleanly()) return nullptr;
+  return session.builder().buildExpr(*tree->expr());
+}
+
+std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, const std::string& text,
+                                                     SourceManager& sources, Diagnostics& diags) {
+  FileId file = registerFragment(origin, text, sources, diags);
+  if (file == kNoFile) return std::nullopt;
+  ParseSession session(file, sources, diags);
+  if (!session.prepare()) return std::nullopt;
+  auto* tree = session.parser().bindersOnly();
+  if (!session.parsedCleanly()) return std::nullopt;
+  if (tree->binders() == nullptr) return std::vector<ast::Binder>{};
+  return session.builder().buildBinders(*tree->binders());
+}
+
+}  // namespace tampc::frontend

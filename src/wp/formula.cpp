@@ -1,0 +1,262 @@
+#include "wp/formula.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <tuple>
+#include <unordered_set>
+
+namespace tampc::wp {
+
+struct TermNode {
+  Kind kind;
+  Sort sort;
+  SymbolKind symbol = SymbolKind::State;
+  int builtin = -1;
+  std::int64_t value = 0;  // IntConst value, BoolConst 0/1
+  std::string name;
+  std::vector<Binder> binders;
+  std::vector<Term> args;
+  std::size_t hash = 0;
+};
+
+namespace {
+
+std::size_t mix(std::size_t seed, std::size_t value) {
+  return seed ^ (value + 0x9e3779b97f4a7c15ULL + (seed << 6) + (seed >> 2));
+}
+
+std::size_t sortHash(Sort s) { return static_cast<std::size_t>(s.base) * 2 + (s.optional ? 1 : 0); }
+
+const std::vector<Term> kNoArgs;
+const std::vector<Binder> kNoBinders;
+const std::string kNoName;
+
+// Builders only fail on programming errors (a wrong arity from our own code), never on user data.
+void require(bool condition, const char* what) {
+  if (!condition) throw std::logic_error(what);
+}
+
+}  // namespace
+
+Term makeTerm(TermNode node) {
+  std::size_t h = mix(static_cast<std::size_t>(node.kind), sortHash(node.sort));
+  h = mix(h, static_cast<std::size_t>(node.symbol));
+  h = mix(h, static_cast<std::size_t>(node.builtin + 1));
+  h = mix(h, std::hash<std::int64_t>{}(node.value));
+  h = mix(h, std::hash<std::string>{}(node.name));
+  for (const auto& b : node.binders) h = mix(mix(h, std::hash<std::string>{}(b.name)), sortHash(b.sort));
+  for (const auto& a : node.args) h = mix(h, a.hash());
+  node.hash = h;
+  return Term(std::make_shared<const TermNode>(std::move(node)));
+}
+
+Kind Term::kind() const { return node_->kind; }
+Sort Term::sort() const { return node_->sort; }
+bool Term::isTrue() const {
+  return (node_->kind == Kind::BoolConst && node_->value != 0) || (node_->kind == Kind::And && node_->args.empty());
+}
+bool Term::isFalse() const {
+  return (node_->kind == Kind::BoolConst && node_->value == 0) || (node_->kind == Kind::Or && node_->args.empty());
+}
+const std::vector<Term>& Term::args() const { return node_ ? node_->args : kNoArgs; }
+std::int64_t Term::intValue() const { return node_->value; }
+bool Term::boolValue() const { return node_->value != 0; }
+const std::string& Term::name() const { return node_ ? node_->name : kNoName; }
+SymbolKind Term::symbol() const { return node_->symbol; }
+int Term::builtin() const { return node_->builtin; }
+const std::vector<Binder>& Term::binders() const { return node_ ? node_->binders : kNoBinders; }
+std::size_t Term::hash() const { return node_ ? node_->hash : 0; }
+
+bool Term::operator==(const Term& other) const {
+  if (node_ == other.node_) return true;
+  if (!node_ || !other.node_) return false;
+  const TermNode& a = *node_;
+  const TermNode& b = *other.node_;
+  return a.hash == b.hash && a.kind == b.kind && a.sort == b.sort && a.symbol == b.symbol &&
+         a.builtin == b.builtin && a.value == b.value && a.name == b.name && a.binders == b.binders &&
+         a.args == b.args;
+}
+
+bool Term::operator<(const Term& other) const {
+  if (node_ == other.node_) return false;
+  if (!node_ || !other.node_) return !node_;
+  const TermNode& a = *node_;
+  const TermNode& b = *other.node_;
+  auto key = [](const TermNode& n) {
+    return std::make_tuple(n.kind, n.sort.base, n.sort.optional, n.symbol, n.builtin, n.value, std::cref(n.name),
+                           n.args.size(), n.binders.size());
+  };
+  if (key(a) != key(b)) return key(a) < key(b);
+  for (std::size_t i = 0; i < a.binders.size(); ++i) {
+    if (a.binders[i].name != b.binders[i].name) return a.binders[i].name < b.binders[i].name;
+    if (!(a.binders[i].sort == b.binders[i].sort))
+      return std::make_pair(a.binders[i].sort.base, a.binders[i].sort.optional) <
+             std::make_pair(b.binders[i].sort.base, b.binders[i].sort.optional);
+  }
+  for (std::size_t i = 0; i < a.args.size(); ++i)
+    if (a.args[i] != b.args[i]) return a.args[i] < b.args[i];
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+Term intConst(std::int64_t value) { return makeTerm({.kind = Kind::IntConst, .sort = intSort(), .value = value}); }
+Term boolConst(bool value) { return makeTerm({.kind = Kind::BoolConst, .sort = boolSort(), .value = value ? 1 : 0}); }
+Term trueTerm() { return boolConst(true); }
+Term falseTerm() { return boolConst(false); }
+Term noneConst(Sort optionalSort) { return makeTerm({.kind = Kind::NoneConst, .sort = optionalSort}); }
+Term var(std::string name, Sort sort) { return makeTerm({.kind = Kind::Var, .sort = sort, .name = std::move(name)}); }
+Term hole(std::string name, Sort sort) { return makeTerm({.kind = Kind::Hole, .sort = sort, .name = std::move(name)}); }
+
+Term app(SymbolKind symbol, std::string name, std::vector<Term> args, Sort result, int builtin) {
+  return makeTerm({.kind = Kind::App, .sort = result, .symbol = symbol, .builtin = builtin,
+                   .name = std::move(name), .args = std::move(args)});
+}
+
+Term stateVar(std::string name, Sort sort) { return app(SymbolKind::State, std::move(name), {}, sort); }
+
+Term ite(Term condition, Term then, Term otherwise) {
+  Sort sort = then.sort();
+  // `ite(c, none, s)`: the literal's sort may be the bare None; the other branch knows better.
+  if (sort.base == BaseSort::None) sort = otherwise.sort();
+  return makeTerm({.kind = Kind::Ite, .sort = sort, .args = {std::move(condition), std::move(then), std::move(otherwise)}});
+}
+
+Term mkNot(Term a) { return makeTerm({.kind = Kind::Not, .sort = boolSort(), .args = {std::move(a)}}); }
+
+Term mkAnd(std::vector<Term> args) {
+  if (args.empty()) return trueTerm();
+  if (args.size() == 1) return std::move(args.front());
+  return makeTerm({.kind = Kind::And, .sort = boolSort(), .args = std::move(args)});
+}
+
+Term mkOr(std::vector<Term> args) {
+  if (args.empty()) return falseTerm();
+  if (args.size() == 1) return std::move(args.front());
+  return makeTerm({.kind = Kind::Or, .sort = boolSort(), .args = std::move(args)});
+}
+
+Term mkAnd(Term a, Term b) { return mkAnd(std::vector<Term>{std::move(a), std::move(b)}); }
+Term mkOr(Term a, Term b) { return mkOr(std::vector<Term>{std::move(a), std::move(b)}); }
+Term implies(Term a, Term b) {
+  return makeTerm({.kind = Kind::Implies, .sort = boolSort(), .args = {std::move(a), std::move(b)}});
+}
+Term iff(Term a, Term b) { return makeTerm({.kind = Kind::Iff, .sort = boolSort(), .args = {std::move(a), std::move(b)}}); }
+
+Term compare(Kind op, Term a, Term b) {
+  require(op >= Kind::Eq && op <= Kind::Ge, "compare: not a comparison");
+  return makeTerm({.kind = op, .sort = boolSort(), .args = {std::move(a), std::move(b)}});
+}
+Term eq(Term a, Term b) { return compare(Kind::Eq, std::move(a), std::move(b)); }
+
+Term add(std::vector<Term> args) {
+  if (args.empty()) return intConst(0);
+  if (args.size() == 1) return std::move(args.front());
+  return makeTerm({.kind = Kind::Add, .sort = intSort(), .args = std::move(args)});
+}
+Term add(Term a, Term b) { return add(std::vector<Term>{std::move(a), std::move(b)}); }
+Term sub(Term a, Term b) { return makeTerm({.kind = Kind::Sub, .sort = intSort(), .args = {std::move(a), std::move(b)}}); }
+Term mul(std::vector<Term> args) {
+  if (args.empty()) return intConst(1);
+  if (args.size() == 1) return std::move(args.front());
+  return makeTerm({.kind = Kind::Mul, .sort = intSort(), .args = std::move(args)});
+}
+Term mul(Term a, Term b) { return mul(std::vector<Term>{std::move(a), std::move(b)}); }
+Term neg(Term a) { return makeTerm({.kind = Kind::Neg, .sort = intSort(), .args = {std::move(a)}}); }
+
+Term quantified(Kind q, std::vector<Binder> binders, Term body) {
+  require(q == Kind::Forall || q == Kind::Exists, "quantified: not a quantifier");
+  if (binders.empty()) return body;
+  return makeTerm({.kind = q, .sort = boolSort(), .binders = std::move(binders), .args = {std::move(body)}});
+}
+Term forall(std::vector<Binder> binders, Term body) { return quantified(Kind::Forall, std::move(binders), std::move(body)); }
+Term exists(std::vector<Binder> binders, Term body) { return quantified(Kind::Exists, std::move(binders), std::move(body)); }
+
+Term withArgs(const Term& t, std::vector<Term> args) {
+  const TermNode& n = *t.node();
+  require(args.size() == n.args.size() || n.kind == Kind::And || n.kind == Kind::Or || n.kind == Kind::Add ||
+              n.kind == Kind::Mul,
+          "withArgs: wrong arity");
+  if (args == n.args) return t;
+  TermNode copy{.kind = n.kind, .sort = n.sort, .symbol = n.symbol, .builtin = n.builtin, .value = n.value,
+                .name = n.name, .binders = n.binders, .args = std::move(args)};
+  if (copy.kind == Kind::Ite && copy.sort.base == BaseSort::None) copy.sort = copy.args[2].sort();
+  return makeTerm(std::move(copy));
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void walk(const Term& t, const std::function<bool(const Term&)>& visit) {
+  if (!visit(t)) return;
+  for (const auto& a : t.args()) walk(a, visit);
+}
+
+std::size_t termSize(const Term& t) {
+  std::size_t n = 0;
+  walk(t, [&](const Term&) { ++n; return true; });
+  return n;
+}
+
+namespace {
+
+void collectFree(const Term& t, Kind wanted, std::vector<std::string>& bound, std::vector<NameSort>& out) {
+  switch (t.kind()) {
+    case Kind::Var:
+    case Kind::Hole:
+      if (t.kind() == wanted && std::find(bound.rbegin(), bound.rend(), t.name()) == bound.rend()) {
+        NameSort ns{t.name(), t.sort()};
+        if (std::find(out.begin(), out.end(), ns) == out.end()) out.push_back(ns);
+      }
+      return;
+    case Kind::Forall:
+    case Kind::Exists: {
+      // Holes are never bound by quantifiers; only variables are.
+      std::size_t mark = bound.size();
+      if (wanted == Kind::Var)
+        for (const auto& b : t.binders()) bound.push_back(b.name);
+      collectFree(t.body(), wanted, bound, out);
+      bound.resize(mark);
+      return;
+    }
+    default:
+      for (const auto& a : t.args()) collectFree(a, wanted, bound, out);
+  }
+}
+
+}  // namespace
+
+std::vector<NameSort> freeVars(const Term& t) {
+  std::vector<std::string> bound;
+  std::vector<NameSort> out;
+  collectFree(t, Kind::Var, bound, out);
+  return out;
+}
+
+std::vector<NameSort> holes(const Term& t) {
+  std::vector<std::string> bound;
+  std::vector<NameSort> out;
+  collectFree(t, Kind::Hole, bound, out);
+  return out;
+}
+
+bool occursFree(const std::string& varName, const Term& t) {
+  for (const auto& v : freeVars(t))
+    if (v.name == varName) return true;
+  return false;
+}
+
+std::vector<SymbolUse> symbols(const Term& t) {
+  std::vector<SymbolUse> out;
+  std::unordered_set<std::string> seen;
+  walk(t, [&](const Term& s) {
+    if (s.kind() == Kind::App && seen.insert(s.name()).second) {
+      SymbolUse use{s.symbol(), s.name(), {}, s.sort(), s.builtin()};
+      for (const auto& a : s.args()) use.argSorts.push_back(a.sort());
+      out.push_back(std::move(use));
+    }
+    return true;
+  });
+  return out;
+}
+
+}  // namespace tampc::wp

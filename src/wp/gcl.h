@@ -1,0 +1,94 @@
+#pragma once
+// The guarded-command IR (Dijkstra's language plus what plan outlines need), produced by
+// lower.h from the checked AST and consumed by wp.h and by the runtime. All expressions are
+// already wp Terms: predicates are inlined, action calls are expanded into their `requires` and
+// effects with parameters and `out` holes replaced by the call's arguments.
+//
+// A Block is a sequence (`S1; S2`); the IR has no separate Seq node.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "frontend/source.h"
+#include "wp/formula.h"
+
+namespace tampc::wp::gcl {
+
+using frontend::Span;
+
+struct Command;
+using Block = std::vector<Command>;
+
+struct Skip {};
+struct Abort {};
+
+// Dijkstra's concurrent assignment `t1, ..., tn := e1, ..., en`. A target is a Var (program
+// variable), a state variable (App of arity 0) or a state function at arguments (`loc(o)`).
+// All right sides and target arguments are evaluated in the state before the assignment.
+struct Assign {
+  std::vector<Term> targets;
+  std::vector<Term> values;
+};
+
+// `forall binders. guard ==> f(binders) := value`: the parallel update of f wherever guard holds.
+struct ForallUpdate {
+  std::vector<Binder> binders;
+  Term guard;
+  Term target;  // f(x1, ..., xn) with the binders' variables as arguments, in any order
+  Term value;
+};
+
+// A condition that must hold at this point: an action's `requires`, a `where` clause restricting
+// the holes of a call, a `require always` after a step. Holes are chosen by the planner (they are
+// existential), so all of these constrain the choice: wp(assert C, R) = C ∧ R. (An `assume`
+// C ⇒ R would let the planner satisfy R by picking holes that violate C.)
+enum class AssertKind { Requires, Where, Always };
+struct Assert {
+  AssertKind kind;
+  Term condition;
+  std::string origin;  // e.g. "requires of `pickup`", for messages and --steps
+};
+
+// New unknowns come into scope (an action's `out` holes at a call); wp leaves them free.
+struct HoleIntro {
+  std::vector<NameSort> holes;
+};
+
+// An inlined action call: `requires` asserts, then the effects.
+struct Call {
+  std::string action;
+  std::vector<Term> args;
+  Block body;
+};
+
+struct Guarded {
+  Term guard;
+  Block body;
+  Span span;
+};
+
+struct If {
+  std::vector<Guarded> branches;
+};
+
+// `do B1 -> S1 [] ... od` with its invariant and optional bound (`decreases`). The program
+// lowering requires the invariant; wp(DO, R) is the invariant and the loop's obligations go to
+// the caller (obligations.h).
+struct Do {
+  std::vector<Guarded> branches;
+  Term invariant;
+  Term bound;  // may be null: partial correctness only
+  Span invariantSpan;
+  Span boundSpan;
+  int index = 0;  // 1-based, in source order within its program: names the obligations
+};
+
+struct Command {
+  Span span;
+  std::variant<Skip, Abort, Assign, ForallUpdate, Assert, HoleIntro, Call, If, Do> node;
+};
+
+// The disjunction of the guards (Dijkstra's BB).
+Term guardsDisjunction(const std::vector<Guarded>& branches);
+
+}  // namespace tampc::wp::gcl

@@ -1,0 +1,139 @@
+#include "wp/obligations.h"
+
+#include <algorithm>
+
+#include "wp/simplify.h"
+#include "wp/subst.h"
+
+namespace tampc::wp {
+
+namespace {
+
+// Builds one obligation `hypothesis ⇒ wp(block, post)`, recording its derivation when asked.
+// Loops met inside `block` put their own obligations into `nested`.
+class Builder {
+ public:
+  Builder(const WpContext& parent, std::vector<Obligation>& nested) : parent_(parent), nested_(nested) {}
+
+  Obligation make(std::string name, std::string equation, std::string description, const Term& hypothesis,
+                  const gcl::Block& block, const Term& post, Span span) {
+    Obligation o{std::move(name), std::move(equation), std::move(description), Term{}, span, {}, 0};
+    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify};
+    Term goal = wp(block, post, ctx);
+    o.formula = close(hypothesis, goal);
+    return o;
+  }
+
+  Obligation claim(std::string name, std::string equation, std::string description, const Term& hypothesis,
+                   const Term& goal, Span span) {
+    return Obligation{std::move(name), std::move(equation), std::move(description), close(hypothesis, goal), span, {}, 0};
+  }
+
+ private:
+  Term close(const Term& hypothesis, const Term& goal) const {
+    Term f = implies(hypothesis, goal);
+    return parent_.simplify ? simplify(f) : f;
+  }
+
+  const WpContext& parent_;
+  std::vector<Obligation>& nested_;
+};
+
+const gcl::If* soleIf(const gcl::Block& block) {
+  if (block.size() != 1) return nullptr;
+  return std::get_if<gcl::If>(&block.front().node);
+}
+
+// P ∧ B ⇒ wp(S, P), split at an `if` the way the thesis splits (2.60) into (2.61)-(2.63).
+void preserve(Builder& builder, const std::string& name, const Term& hypothesis, const gcl::Block& body,
+              const Term& invariant, Span span, const char* equation, std::vector<Obligation>& out) {
+  if (const gcl::If* inner = soleIf(body)) {
+    out.push_back(builder.claim(name + ".guards", "2.61", "some guard of the `if` holds (it does not abort)",
+                                hypothesis, gcl::guardsDisjunction(inner->branches), body.front().span));
+    for (std::size_t k = 0; k < inner->branches.size(); ++k) {
+      const gcl::Guarded& branch = inner->branches[k];
+      preserve(builder, name + "." + std::to_string(k + 1), mkAnd(hypothesis, branch.guard), branch.body, invariant,
+               branch.span, "2.62", out);
+    }
+    return;
+  }
+  out.push_back(builder.make(name, equation, "the body keeps the invariant", hypothesis, body, invariant, span));
+}
+
+// Obligations of this loop get its index; those of loops nested in it keep theirs.
+void markLoop(std::vector<Obligation>& out, std::size_t first, int index) {
+  for (std::size_t i = first; i < out.size(); ++i)
+    if (out[i].loop == 0) out[i].loop = index;
+}
+
+}  // namespace
+
+void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context) {
+  std::vector<Obligation>& out = *context.obligations;
+  std::size_t first = out.size();
+  const std::string prefix = "loop" + std::to_string(loop.index);
+  const Term& p = loop.invariant;
+  Term bb = gcl::guardsDisjunction(loop.branches);
+  Term pAndBB = mkAnd(p, bb);
+  Builder builder(context, out);
+  Span invariantSpan = loop.invariantSpan.valid() ? loop.invariantSpan : loopSpan;
+
+  out.push_back(builder.make(prefix + ".exit", "2.57", "on exit the invariant and the negated guard give what follows",
+                             mkAnd(p, mkNot(bb)), {}, post, loopSpan));
+
+  if (loop.branches.size() == 1) {
+    preserve(builder, prefix + ".preserve", pAndBB, loop.branches.front().body, p, invariantSpan, "2.60", out);
+  } else {
+    for (std::size_t j = 0; j < loop.branches.size(); ++j)
+      preserve(builder, prefix + ".preserve." + std::to_string(j + 1), mkAnd(p, loop.branches[j].guard),
+               loop.branches[j].body, p, loop.branches[j].span, "2.60", out);
+  }
+
+  if (loop.bound.isNull()) {
+    markLoop(out, first, loop.index);
+    return;
+  }
+  Span boundSpan = loop.boundSpan.valid() ? loop.boundSpan : loopSpan;
+  const Term& t = loop.bound;
+  out.push_back(builder.claim(prefix + ".bound", "2.64", "the bound is non-negative while the loop runs", pAndBB,
+                              compare(Kind::Ge, t, intConst(0)), boundSpan));
+
+  // wp("t0 := t; IF", t < t0) with t0 a name the loop does not use.
+  std::vector<std::string> taken = namesIn({gcl::Command{loopSpan, loop}});
+  for (const auto& v : freeVars(post)) taken.push_back(v.name);
+  Term t0 = var(freshName("t0", taken), intSort());
+  gcl::Block decrease{gcl::Command{boundSpan, gcl::Assign{{t0}, {t}}}, gcl::Command{loopSpan, gcl::If{loop.branches}}};
+  // Loops nested in the body are met again here, now with the postcondition t < t0: their
+  // obligations for this purpose get this obligation's name in front, to stay distinct.
+  std::vector<Obligation> nested;
+  Builder decreaseBuilder(context, nested);
+  out.push_back(decreaseBuilder.make(prefix + ".decrease", "2.65", "every iteration decreases the bound", pAndBB,
+                                     decrease, compare(Kind::Lt, t, t0), boundSpan));
+  for (auto& o : nested) {
+    o.name = prefix + ".decrease/" + o.name;
+    o.loop = 0;
+    out.push_back(std::move(o));
+  }
+  markLoop(out, first, loop.index);
+}
+
+std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps) {
+  std::vector<Obligation> loops;
+  std::vector<Step> steps;
+  WpContext ctx{recordSteps ? &steps : nullptr, &loops, true};
+  Term entry = wp(program.body, program.post, ctx);
+  bool hasLoop = !loops.empty();
+  Obligation first{hasLoop ? "init" : "post", hasLoop ? "2.52" : "2.5",
+                   hasLoop ? "the precondition establishes the first loop's invariant"
+                           : "the precondition guarantees the postcondition",
+                   simplify(implies(program.pre, entry)), program.preSpan.valid() ? program.preSpan : program.span,
+                   std::move(steps), 0};
+  std::vector<Obligation> out{std::move(first)};
+  // Loops are met last-first by the backward computation; list them in source order, keeping
+  // each loop's own order (exit, preserve, bound, decrease).
+  std::stable_sort(loops.begin(), loops.end(), [](const Obligation& a, const Obligation& b) { return a.loop < b.loop; });
+  for (auto& o : loops) out.push_back(std::move(o));
+  return out;
+}
+
+}  // namespace tampc::wp

@@ -1,0 +1,39 @@
+#pragma once
+// Proof obligations of teaching programs (thesis §2.1.2.6 and example 2.1.4). For
+// `program P requires Q ensures R { S }` the entry obligation is
+//   init      Q ⇒ wp(S, R)                         (2.52; a loop counts as its invariant)
+// or `post` when S has no loop. Each loop `do B1 -> S1 [] ... od` with invariant P and bound t,
+// reached with postcondition R' (the wp of what follows it), adds, named loopK.*:
+//   exit           P ∧ ¬BB ⇒ R'                    (2.57)
+//   preserve[.j]   P ∧ Bj ⇒ wp(Sj, P)              (2.60); when Sj is one `if C1 -> T1 [] ... fi`
+//                  it splits as the thesis does:
+//   preserve.guards       P ∧ Bj ⇒ C1 ∨ ... ∨ Cm   (2.61)
+//   preserve.k            P ∧ Bj ∧ Ck ⇒ wp(Tk, P)  (2.62, 2.63), recursively for nested ifs
+//   bound          P ∧ BB ⇒ t ≥ 0                  (2.64)
+//   decrease       P ∧ BB ⇒ wp(t0 := t; IF, t < t0) (2.65)
+// We take t ≥ 0 (2.64), not t > 0 (2.37): over the integers a bound that is non-negative while
+// the loop runs and drops on every iteration also forces termination, and ≥ accepts the natural
+// bound `n - i` of `do i <= n`, where > would need `n - i + 1`. See docs/wp.md.
+#include <vector>
+
+#include "wp/wp.h"
+
+namespace tampc::wp {
+
+// Appends the obligations of one loop whose postcondition is `post`.
+void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context);
+
+struct ProgramSpec {
+  Term pre;   // Q (conjoined `requires`)
+  Term post;  // R (conjoined `ensures`)
+  gcl::Block body;
+  Span span;      // the program
+  Span preSpan;   // its first `requires`, or the program
+  Span postSpan;  // its first `ensures`, or the program
+};
+
+// All obligations of a program, in the thesis's order: init (or post), then per loop in source
+// order exit, preserve..., bound, decrease.
+std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps);
+
+}  // namespace tampc::wp

@@ -1,0 +1,235 @@
+#include "wp/print.h"
+
+#include <fmt/format.h>
+
+#include "frontend/ast.h"
+
+namespace tampc::wp {
+
+namespace {
+
+// Binding strength, loosest first (the grammar's order).
+enum Prec : int { kQuant = 0, kIff, kImplies, kOr, kAnd, kCmp, kAdd, kMul, kUnary, kAtom };
+
+struct Spelling {
+  const char* notOp;
+  const char* andOp;
+  const char* orOp;
+  const char* impliesOp;
+  const char* iffOp;
+  const char* cmp[6];  // Eq Ne Lt Le Gt Ge
+  const char* mulOp;
+  const char* forallOp;
+  const char* existsOp;
+};
+
+const Spelling kText{"!", " && ", " || ", " ==> ", " <==> ", {" == ", " != ", " < ", " <= ", " > ", " >= "},
+                     "*", "forall ", "exists "};
+const Spelling kUnicode{"¬", " ∧ ", " ∨ ", " ⇒ ", " ⇔ ", {" = ", " ≠ ", " < ", " ≤ ", " > ", " ≥ "},
+                        "·", "∀", "∃"};
+const Spelling kLatex{"\\lnot ", " \\land ", " \\lor ", " \\Rightarrow ", " \\Leftrightarrow ",
+                      {" = ", " \\neq ", " < ", " \\leq ", " > ", " \\geq "},
+                      " \\cdot ", "\\forall ", "\\exists "};
+
+const Spelling& spelling(Format f) {
+  switch (f) {
+    case Format::Text: return kText;
+    case Format::Unicode: return kUnicode;
+    default: return kLatex;
+  }
+}
+
+std::string latexName(const std::string& name) {
+  std::string escaped;
+  for (char c : name) {
+    if (c == '_') escaped += "\\_";
+    else escaped += c;
+  }
+  return name.size() == 1 ? escaped : "\\mathit{" + escaped + "}";
+}
+
+class Printer {
+ public:
+  explicit Printer(Format format) : format_(format), sp_(spelling(format)) {}
+
+  std::string name(const std::string& n) const { return format_ == Format::Latex ? latexName(n) : n; }
+
+  std::string sortText(Sort s) const {
+    std::string text = frontend::ast::sortName(s);
+    return format_ == Format::Latex ? "\\mathrm{" + text + "}" : text;
+  }
+
+  std::string binders(const std::vector<Binder>& bs) const {
+    std::string out;
+    for (std::size_t i = 0; i < bs.size(); ++i) {
+      if (i > 0) out += ", ";
+      out += name(bs[i].name) + (format_ == Format::Latex ? "{:}\\," : ": ") + sortText(bs[i].sort);
+    }
+    return out;
+  }
+
+  std::string term(const Term& t, int minPrec = kQuant) const {
+    int prec = kAtom;
+    std::string s = render(t, prec);
+    if (prec < minPrec) return format_ == Format::Latex ? "\\left(" + s + "\\right)" : "(" + s + ")";
+    return s;
+  }
+
+ private:
+  std::string join(const std::vector<Term>& args, const char* op, int firstPrec, int restPrec) const {
+    std::string out;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (i > 0) out += op;
+      out += term(args[i], i == 0 ? firstPrec : restPrec);
+    }
+    return out;
+  }
+
+  std::string call(const std::string& callee, const std::vector<Term>& args) const {
+    std::string out = callee + (format_ == Format::Latex ? "\\left(" : "(");
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (i > 0) out += ", ";
+      out += term(args[i]);
+    }
+    return out + (format_ == Format::Latex ? "\\right)" : ")");
+  }
+
+  std::string constant(bool value) const {
+    if (format_ == Format::Latex) return value ? "\\mathrm{true}" : "\\mathrm{false}";
+    return value ? "true" : "false";
+  }
+
+  std::string render(const Term& t, int& prec) const {
+    prec = kAtom;
+    switch (t.kind()) {
+      case Kind::IntConst:
+        if (t.intValue() < 0) prec = kUnary;
+        return std::to_string(t.intValue());
+      case Kind::BoolConst: return constant(t.boolValue());
+      case Kind::NoneConst: return format_ == Format::Latex ? "\\mathsf{none}" : "none";
+      case Kind::Var: return name(t.name());
+      case Kind::Hole: return "?" + name(t.name());
+      case Kind::App: return t.arity() == 0 ? name(t.name()) : call(name(t.name()), t.args());
+      case Kind::Ite: return call(format_ == Format::Latex ? "\\mathrm{ite}" : "ite", t.args());
+      case Kind::Not:
+        prec = kUnary;
+        return sp_.notOp + term(t.arg(0), kUnary);
+      case Kind::And:
+        if (t.arity() == 0) return constant(true);
+        prec = kAnd;
+        return join(t.args(), sp_.andOp, kAnd + 1, kAnd + 1);
+      case Kind::Or:
+        if (t.arity() == 0) return constant(false);
+        prec = kOr;
+        return join(t.args(), sp_.orOp, kOr + 1, kOr + 1);
+      case Kind::Implies:
+        prec = kImplies;
+        return term(t.arg(0), kImplies + 1) + sp_.impliesOp + term(t.arg(1), kImplies);
+      case Kind::Iff:
+        prec = kIff;
+        return term(t.arg(0), kIff) + sp_.iffOp + term(t.arg(1), kIff + 1);
+      case Kind::Eq:
+      case Kind::Ne:
+      case Kind::Lt:
+      case Kind::Le:
+      case Kind::Gt:
+      case Kind::Ge:
+        prec = kCmp;
+        return term(t.arg(0), kCmp + 1) + sp_.cmp[static_cast<int>(t.kind()) - static_cast<int>(Kind::Eq)] +
+               term(t.arg(1), kCmp + 1);
+      case Kind::Add:
+        prec = kAdd;
+        return join(t.args(), " + ", kAdd, kAdd + 1);
+      case Kind::Sub:
+        prec = kAdd;
+        return term(t.arg(0), kAdd) + " - " + term(t.arg(1), kAdd + 1);
+      case Kind::Mul:
+        prec = kMul;
+        return join(t.args(), sp_.mulOp, kMul, kMul + 1);
+      case Kind::Neg:
+        prec = kUnary;
+        // `-(-x)`, never `--x`, which the lexer reads as one token.
+        return "-" + term(t.arg(0), kAtom);
+      case Kind::Forall:
+      case Kind::Exists: {
+        prec = kQuant;
+        const char* q = t.kind() == Kind::Forall ? sp_.forallOp : sp_.existsOp;
+        return q + binders(t.binders()) + (format_ == Format::Latex ? ".\\; " : ". ") + term(t.body(), kQuant);
+      }
+    }
+    return "";
+  }
+
+  Format format_;
+  const Spelling& sp_;
+};
+
+std::string keyword(Format f, const char* word) {
+  return f == Format::Latex ? std::string("\\mathbf{") + word + "}" : word;
+}
+
+std::string printTerms(const Printer& p, const std::vector<Term>& terms) {
+  std::string out;
+  for (std::size_t i = 0; i < terms.size(); ++i) out += (i > 0 ? ", " : "") + p.term(terms[i]);
+  return out;
+}
+
+std::string printGuarded(const std::vector<gcl::Guarded>& branches, Format f) {
+  Printer p(f);
+  std::string arrow = f == Format::Unicode ? " → " : f == Format::Latex ? " \\rightarrow " : " -> ";
+  std::string out;
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    if (i > 0) out += f == Format::Latex ? " \\mathbin{[\\,]} " : " [] ";
+    out += p.term(branches[i].guard) + arrow + print(branches[i].body, f);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string print(const Term& t, Format format) { return Printer(format).term(t); }
+
+std::string printSort(Sort sort) { return frontend::ast::sortName(sort); }
+
+std::string print(const gcl::Command& command, Format f) {
+  Printer p(f);
+  std::string assign = f == Format::Latex ? " \\mathrel{:=} " : " := ";
+  return std::visit(
+      [&](const auto& c) -> std::string {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, gcl::Skip>) {
+          return keyword(f, "skip");
+        } else if constexpr (std::is_same_v<T, gcl::Abort>) {
+          return keyword(f, "abort");
+        } else if constexpr (std::is_same_v<T, gcl::Assign>) {
+          return printTerms(p, c.targets) + assign + printTerms(p, c.values);
+        } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+          return keyword(f, f == Format::Unicode ? "∀" : "forall") + " " + p.binders(c.binders) + ". " +
+                 p.term(c.guard, kImplies + 1) + (f == Format::Text ? " ==> " : f == Format::Unicode ? " ⇒ " : " \\Rightarrow ") +
+                 p.term(c.target) + assign + p.term(c.value);
+        } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+          return keyword(f, "assert") + " " + p.term(c.condition);
+        } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
+          std::string out = keyword(f, "hole");
+          for (std::size_t i = 0; i < c.holes.size(); ++i)
+            out += (i > 0 ? ", ?" : " ?") + p.name(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
+          return out;
+        } else if constexpr (std::is_same_v<T, gcl::Call>) {
+          return p.name(c.action) + "(" + printTerms(p, c.args) + ")";
+        } else if constexpr (std::is_same_v<T, gcl::If>) {
+          return keyword(f, "if") + " " + printGuarded(c.branches, f) + " " + keyword(f, "fi");
+        } else {
+          return keyword(f, "do") + " " + printGuarded(c.branches, f) + " " + keyword(f, "od");
+        }
+      },
+      command.node);
+}
+
+std::string print(const gcl::Block& block, Format f) {
+  if (block.empty()) return keyword(f, "skip");
+  std::string out;
+  for (std::size_t i = 0; i < block.size(); ++i) out += (i > 0 ? "; " : "") + print(block[i], f);
+  return out;
+}
+
+}  // namespace tampc::wp

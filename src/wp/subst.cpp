@@ -1,0 +1,161 @@
+#include "wp/subst.h"
+
+#include <algorithm>
+
+namespace tampc::wp {
+
+namespace {
+
+std::vector<std::string> freeNames(const Term& t) {
+  std::vector<std::string> out;
+  for (auto& v : freeVars(t)) out.push_back(std::move(v.name));
+  return out;
+}
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool mentionsSymbol(const Term& t, const std::string& symbol) {
+  bool found = false;
+  walk(t, [&](const Term& s) {
+    if (found) return false;
+    if (s.kind() == Kind::App && s.symbol() == SymbolKind::State && s.name() == symbol) found = true;
+    return !found;
+  });
+  return found;
+}
+
+bool mentionsHole(const Term& t, const std::string& name) {
+  bool found = false;
+  walk(t, [&](const Term& s) {
+    if (found) return false;
+    if (s.kind() == Kind::Hole && s.name() == name) found = true;
+    return !found;
+  });
+  return found;
+}
+
+// Free variables of an update, without its own binders (those are local to it).
+std::vector<std::string> updateFreeNames(const StateUpdate& u) {
+  std::vector<std::string> out;
+  auto addFrom = [&](const Term& t) {
+    if (t.isNull()) return;
+    for (auto& n : freeNames(t)) {
+      bool local = std::any_of(u.binders.begin(), u.binders.end(), [&](const Binder& b) { return b.name == n; });
+      if (!local && !contains(out, n)) out.push_back(n);
+    }
+  };
+  for (const auto& a : u.args) addFrom(a);
+  addFrom(u.guard);
+  addFrom(u.value);
+  return out;
+}
+
+}  // namespace
+
+std::string freshName(const std::string& base, const std::vector<std::string>& taken) {
+  if (!contains(taken, base)) return base;
+  for (std::size_t i = 1;; ++i) {
+    std::string candidate = base + std::to_string(i);
+    if (!contains(taken, candidate)) return candidate;
+  }
+}
+
+Term Substitution::apply(const Term& t) const {
+  if (empty()) return t;
+  return apply(t, vars_);
+}
+
+Term Substitution::applyUpdates(const Term& application, std::vector<Term> newArgs) const {
+  Term result = withArgs(application, newArgs);
+  // The first update of a concurrent assignment to the same location wins: build from the last.
+  for (auto it = updates_.rbegin(); it != updates_.rend(); ++it) {
+    const StateUpdate& u = *it;
+    if (u.symbol != application.name() || u.args.size() != newArgs.size()) continue;
+    Term condition;
+    Term value;
+    if (u.binders.empty()) {
+      std::vector<Term> equalities;
+      for (std::size_t i = 0; i < newArgs.size(); ++i) equalities.push_back(eq(newArgs[i], u.args[i]));
+      condition = mkAnd(std::move(equalities));
+      value = u.value;
+    } else {
+      Substitution instance;
+      for (std::size_t i = 0; i < newArgs.size(); ++i) instance.bindVar(u.args[i].name(), newArgs[i]);
+      condition = instance.apply(u.guard.isNull() ? trueTerm() : u.guard);
+      value = instance.apply(u.value);
+    }
+    result = condition.isTrue() ? value : ite(std::move(condition), std::move(value), std::move(result));
+  }
+  return result;
+}
+
+Term Substitution::apply(const Term& t, const std::unordered_map<std::string, Term>& vars) const {
+  switch (t.kind()) {
+    case Kind::Var: {
+      auto it = vars.find(t.name());
+      return it == vars.end() ? t : it->second;
+    }
+    case Kind::Hole: {
+      auto it = holes_.find(t.name());
+      return it == holes_.end() ? t : it->second;
+    }
+    case Kind::App: {
+      std::vector<Term> args;
+      args.reserve(t.arity());
+      for (const auto& a : t.args()) args.push_back(apply(a, vars));
+      if (t.symbol() == SymbolKind::State && !updates_.empty()) return applyUpdates(t, std::move(args));
+      return withArgs(t, std::move(args));
+    }
+    case Kind::Forall:
+    case Kind::Exists: {
+      const Term& body = t.body();
+      std::unordered_map<std::string, Term> inner = vars;
+      for (const auto& b : t.binders()) inner.erase(b.name);
+      // Names free in what this substitution would insert into the body.
+      std::vector<std::string> inserted;
+      auto addAll = [&](const std::vector<std::string>& names) {
+        for (const auto& n : names)
+          if (!contains(inserted, n)) inserted.push_back(n);
+      };
+      std::vector<std::string> bodyFree = freeNames(body);
+      for (const auto& [name, value] : inner)
+        if (contains(bodyFree, name)) addAll(freeNames(value));
+      for (const auto& [name, value] : holes_)
+        if (mentionsHole(body, name)) addAll(freeNames(value));
+      for (const auto& u : updates_)
+        if (mentionsSymbol(body, u.symbol)) addAll(updateFreeNames(u));
+
+      std::vector<Binder> binders = t.binders();
+      std::vector<std::string> taken = bodyFree;
+      for (const auto& n : inserted) taken.push_back(n);
+      for (const auto& b : binders) taken.push_back(b.name);
+      for (auto& b : binders) {
+        if (!contains(inserted, b.name)) continue;
+        std::string renamed = freshName(b.name, taken);
+        taken.push_back(renamed);
+        inner[b.name] = var(renamed, b.sort);
+        b.name = renamed;
+      }
+      Term newBody = apply(body, inner);
+      if (binders == t.binders() && newBody == body) return t;
+      return quantified(t.kind(), std::move(binders), std::move(newBody));
+    }
+    default: {
+      if (t.args().empty()) return t;
+      std::vector<Term> args;
+      args.reserve(t.arity());
+      for (const auto& a : t.args()) args.push_back(apply(a, vars));
+      return withArgs(t, std::move(args));
+    }
+  }
+}
+
+Term substituteVar(const Term& t, const std::string& name, const Term& value) {
+  Substitution s;
+  s.bindVar(name, value);
+  return s.apply(t);
+}
+
+}  // namespace tampc::wp

@@ -1,0 +1,176 @@
+#include "wp/wp.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "wp/obligations.h"
+#include "wp/print.h"
+#include "wp/simplify.h"
+#include "wp/subst.h"
+
+namespace tampc::wp {
+
+Term gcl::guardsDisjunction(const std::vector<Guarded>& branches) {
+  std::vector<Term> guards;
+  for (const auto& b : branches) guards.push_back(b.guard);
+  return mkOr(std::move(guards));
+}
+
+namespace {
+
+// Records one rule application and returns its (optionally simplified) result.
+Term finish(WpContext& ctx, int depth, const char* rule, const char* equation, std::string command,
+            const Term& post, const Term& raw) {
+  Term result = ctx.simplify ? simplify(raw) : raw;
+  if (ctx.steps != nullptr)
+    ctx.steps->push_back(Step{rule, equation, std::move(command), post, raw, result, depth});
+  return result;
+}
+
+// The state update a target `x` / `f(a)` := value describes.
+void addTarget(Substitution& s, const Term& target, const Term& value) {
+  if (target.kind() == Kind::Var) {
+    s.bindVar(target.name(), value);
+  } else if (target.kind() == Kind::App && target.symbol() == SymbolKind::State) {
+    s.update(StateUpdate{target.name(), {}, target.args(), Term{}, value});
+  } else {
+    throw std::logic_error("assignment target is neither a variable nor state");
+  }
+}
+
+class Transformer {
+ public:
+  explicit Transformer(WpContext& ctx) : ctx_(ctx) {}
+
+  Term block(const gcl::Block& b, const Term& post, int depth) {
+    if (b.size() <= 1) return b.empty() ? post : command(b.front(), post, depth);
+    // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence.
+    if (ctx_.steps != nullptr)
+      ctx_.steps->push_back(Step{"sequence", "2.21", print(b), post, Term{}, Term{}, depth});
+    Term r = post;
+    for (auto it = b.rbegin(); it != b.rend(); ++it) r = command(*it, r, depth + 1);
+    return r;
+  }
+
+  Term command(const gcl::Command& c, const Term& post, int depth) {
+    return std::visit([&](const auto& node) { return rule(node, c, post, depth); }, c.node);
+  }
+
+ private:
+  Term rule(const gcl::Skip&, const gcl::Command& c, const Term& post, int depth) {
+    return finish(ctx_, depth, "skip", "2.17", print(c), post, post);
+  }
+
+  Term rule(const gcl::Abort&, const gcl::Command& c, const Term& post, int depth) {
+    return finish(ctx_, depth, "abort", "2.18", print(c), post, falseTerm());
+  }
+
+  Term rule(const gcl::Assign& a, const gcl::Command& c, const Term& post, int depth) {
+    Substitution s;
+    bool function = false;
+    for (std::size_t i = 0; i < a.targets.size(); ++i) {
+      addTarget(s, a.targets[i], a.values[i]);
+      function = function || a.targets[i].arity() > 0;
+    }
+    return finish(ctx_, depth, function ? "function update" : "assignment", function ? "" : "2.20", print(c), post,
+                  s.apply(post));
+  }
+
+  Term rule(const gcl::ForallUpdate& u, const gcl::Command& c, const Term& post, int depth) {
+    Substitution s;
+    s.update(StateUpdate{u.target.name(), u.binders, u.target.args(), u.guard, u.value});
+    return finish(ctx_, depth, "forall update", "", print(c), post, s.apply(post));
+  }
+
+  Term rule(const gcl::Assert& a, const gcl::Command& c, const Term& post, int depth) {
+    return finish(ctx_, depth, "assert", "", print(c), post, mkAnd(a.condition, post));
+  }
+
+  Term rule(const gcl::HoleIntro&, const gcl::Command& c, const Term& post, int depth) {
+    return finish(ctx_, depth, "hole", "", print(c), post, post);
+  }
+
+  Term rule(const gcl::Call& call, const gcl::Command& c, const Term& post, int depth) {
+    Term inner = block(call.body, post, depth + 1);
+    return finish(ctx_, depth, "call", "", print(c), post, inner);
+  }
+
+  Term rule(const gcl::If& i, const gcl::Command& c, const Term& post, int depth) {
+    std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
+    for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
+    return finish(ctx_, depth, "if", "2.26", print(c), post, mkAnd(std::move(parts)));
+  }
+
+  Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
+    if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
+    if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
+    return finish(ctx_, depth, "loop invariant", "2.40", print(c), post, d.invariant);
+  }
+
+  WpContext& ctx_;
+};
+
+void collectNames(const Term& t, std::vector<std::string>& out) {
+  if (t.isNull()) return;
+  walk(t, [&](const Term& s) {
+    if (s.kind() == Kind::Var && std::find(out.begin(), out.end(), s.name()) == out.end()) out.push_back(s.name());
+    for (const auto& b : s.binders())
+      if (std::find(out.begin(), out.end(), b.name) == out.end()) out.push_back(b.name);
+    return true;
+  });
+}
+
+void collectNames(const gcl::Block& block, std::vector<std::string>& out);
+
+void collectGuarded(const std::vector<gcl::Guarded>& branches, std::vector<std::string>& out) {
+  for (const auto& b : branches) {
+    collectNames(b.guard, out);
+    collectNames(b.body, out);
+  }
+}
+
+void collectNames(const gcl::Block& block, std::vector<std::string>& out) {
+  for (const auto& c : block) {
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, gcl::Assign>) {
+            for (const auto& t : n.targets) collectNames(t, out);
+            for (const auto& v : n.values) collectNames(v, out);
+          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+            collectNames(n.guard, out);
+            collectNames(n.target, out);
+            collectNames(n.value, out);
+          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+            collectNames(n.condition, out);
+          } else if constexpr (std::is_same_v<T, gcl::Call>) {
+            collectNames(n.body, out);
+          } else if constexpr (std::is_same_v<T, gcl::If>) {
+            collectGuarded(n.branches, out);
+          } else if constexpr (std::is_same_v<T, gcl::Do>) {
+            collectGuarded(n.branches, out);
+            collectNames(n.invariant, out);
+            collectNames(n.bound, out);
+          }
+        },
+        c.node);
+  }
+}
+
+}  // namespace
+
+Term wp(const gcl::Block& block, const Term& post, WpContext& context) {
+  return Transformer(context).block(block, post, 0);
+}
+
+Term wp(const gcl::Command& command, const Term& post, WpContext& context) {
+  return Transformer(context).command(command, post, 0);
+}
+
+std::vector<std::string> namesIn(const gcl::Block& block) {
+  std::vector<std::string> out;
+  collectNames(block, out);
+  return out;
+}
+
+}  // namespace tampc::wp

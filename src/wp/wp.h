@@ -1,0 +1,58 @@
+#pragma once
+// The weakest-precondition transformer over the guarded-command IR (thesis §2.1.2):
+//   wp(skip, R) = R                                  (2.17)
+//   wp(abort, R) = false                             (2.18)
+//   wp(x := E, R) = R[x := E]                        (2.20), simultaneous for `x, y := E, F`
+//   wp(f(a) := E, R) = R[f(t) := ite(t = a, E, f(t))]
+//   wp(forall x. C ==> f(x) := E, R) = R[f(t) := ite(C[x := t], E[x := t], f(t))]
+//   wp(S1; S2, R) = wp(S1, wp(S2, R))                (2.21)
+//   wp(if B1 -> S1 [] ... fi, R) = BB ∧ ∧j (Bj ⇒ wp(Sj, R))   (2.26)
+//   wp(assert C, R) = C ∧ R      (requires, where, require always)
+//   wp(hole introduction, R) = R (holes stay free; the planner chooses them)
+//   wp(call, R) = wp(requires; effects, R)
+//   wp(do ... od, R) = P, the loop's invariant, and the loop's obligations (obligations.h) are
+//   generated for R.
+// Each result is simplified (simplify.h) before it is used, so formulas stay readable; the
+// simplifier is sound, so this never changes the meaning.
+#include <string>
+#include <vector>
+
+#include "wp/gcl.h"
+
+namespace tampc::wp {
+
+// One rule application, for `--steps`.
+struct Step {
+  std::string rule;      // "assignment"
+  std::string equation;  // the thesis's number, "2.20", or empty
+  std::string command;   // the statement, printed in the language's syntax
+  Term post;             // R
+  Term raw;              // the rule's result as the rule writes it
+  Term result;           // after simplification
+  int depth = 0;         // nesting, for indentation
+};
+
+// A proof obligation: a closed claim that must be valid (true in every state).
+struct Obligation {
+  std::string name;         // `init`, `loop1.exit`, `loop1.preserve.2`, ...
+  std::string equation;     // the thesis's formula it instantiates, "2.57"
+  std::string description;  // one line for people
+  Term formula;
+  Span span;                // the source it is about (a loop, its invariant, its bound, ...)
+  std::vector<Step> steps;  // the derivation of its wp parts, when asked for
+  int loop = 0;             // the loop (gcl::Do::index) it belongs to; 0 for init/post
+};
+
+struct WpContext {
+  std::vector<Step>* steps = nullptr;              // record the derivation when set
+  std::vector<Obligation>* obligations = nullptr;  // where loops put their obligations
+  bool simplify = true;                            // simplify each intermediate result
+};
+
+Term wp(const gcl::Block& block, const Term& post, WpContext& context);
+Term wp(const gcl::Command& command, const Term& post, WpContext& context);
+
+// Every variable name the block mentions or assigns (for choosing fresh names such as t0).
+std::vector<std::string> namesIn(const gcl::Block& block);
+
+}  // namespace tampc::wp

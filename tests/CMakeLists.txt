@@ -1,0 +1,31 @@
+# Unit tests: one doctest executable per phase, built from tests/unit/<phase>/*.cpp.
+function(tampc_unit_tests phase)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${phase}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(unit_${phase} ${CMAKE_CURRENT_SOURCE_DIR}/unit/doctest_main.cpp ${sources})
+  target_compile_options(unit_${phase} PRIVATE ${TAMPC_WARNINGS})
+  target_link_libraries(unit_${phase} PRIVATE ${ARGN} doctest::doctest)
+  target_compile_definitions(unit_${phase} PRIVATE TAMPC_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+  add_test(NAME unit/${phase} COMMAND unit_${phase} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+tampc_unit_tests(frontend tampc_frontend)
+tampc_unit_tests(world tampc_world)
+tampc_unit_tests(wp tampc_wp)
+tampc_unit_tests(smt tampc_smt)
+tampc_unit_tests(runtime tampc_runtime)
+
+# Golden tests: every tests/golden/<suite>/NAME.<ext> is one CTest test (see tests/golden/README.md).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB_RECURSE golden_inputs CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.tp ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.txt
+     ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.case)
+foreach(input ${golden_inputs})
+  file(RELATIVE_PATH name ${CMAKE_CURRENT_SOURCE_DIR}/golden ${input})
+  add_test(NAME golden/${name}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
+                   --tampc $<TARGET_FILE:tampc> ${input}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
