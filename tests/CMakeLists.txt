@@ -29,3 +29,13 @@ foreach(input ${golden_inputs})
                    --tampc $<TARGET_FILE:tampc> ${input}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# Hostile inputs at every entry point: never a crash or a hang (tests/corpus/run_corpus.py).
+add_test(NAME corpus/bad-input
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run_corpus.py $<TARGET_FILE:tampc>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# Every diagnostic code in the registry is produced by some fail_* golden file.
+add_test(NAME golden/diagnostic-coverage
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/coverage.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

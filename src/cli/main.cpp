@@ -52,8 +52,11 @@ const std::vector<Command>& commands() {
         {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", ""},
         {"timeout", true, false, "solver timeout in seconds", ""}},
        runWp},
-      {"check", "tampc check PLAN.json --domain D --scene S [--max-length N]",
-       {kDomain, kScene, {"max-length", true, false, "the bound the plan's travel must stay under", ""}},
+      {"check", "tampc check PLAN.json --domain D --scene S [--max-length N] [--machine R] [--storage R]",
+       {kDomain, kScene,
+        {"max-length", true, false, "the bound the plan's travel must stay under", ""},
+        {"machine", true, false, "the region whose `run` processes objects (default masina_za_obradu)", ""},
+        {"storage", true, false, "the region where processed objects must end (default skladiste)", ""}},
        runCheck},
   };
   return table;

@@ -137,6 +137,41 @@ void collectHoles(const Expr& expr, std::set<std::string>& names) {
       expr.node);
 }
 
+struct Local {
+  std::string name;
+  Sort sort;
+  Span span;
+  bool programVariable = false;
+};
+
+// The locals in scope, innermost last, with a lookup that stays fast for a declaration with
+// very many of them (a generated program may assign a million variables).
+class LocalStack {
+ public:
+  void push_back(Local local) {
+    byName_[local.name].push_back(locals_.size());
+    locals_.push_back(std::move(local));
+  }
+  std::size_t size() const { return locals_.size(); }
+  void resize(std::size_t mark) {
+    while (locals_.size() > mark) {
+      auto it = byName_.find(locals_.back().name);
+      it->second.pop_back();
+      if (it->second.empty()) byName_.erase(it);
+      locals_.pop_back();
+    }
+  }
+  void clear() { resize(0); }
+  const Local* find(const std::string& name) const {
+    auto it = byName_.find(name);
+    return it == byName_.end() ? nullptr : &locals_[it->second.back()];
+  }
+
+ private:
+  std::vector<Local> locals_;
+  std::unordered_map<std::string, std::vector<std::size_t>> byName_;
+};
+
 // What an expression is checked against: a sort, whether it stands as an argument (where `S?`
 // fits `S`), and a description for messages ("argument 1 of `in`").
 struct Expect {
@@ -163,12 +198,6 @@ class Checker {
   struct Global {
     const Decl* decl;
     std::size_t order;
-  };
-  struct Local {
-    std::string name;
-    Sort sort;
-    Span span;
-    bool programVariable = false;
   };
   struct Hole {
     Sort sort;
@@ -207,6 +236,7 @@ class Checker {
     currentDecl_ = &decl;
     locals_.clear();
     holeScopes_.clear();
+    reportedNames_.clear();
     std::visit([&](auto& node) { checkDeclNode(decl, node); }, decl.node);
   }
 
@@ -317,6 +347,7 @@ class Checker {
   }
 
   // Resolves a written sort. `plainOnly`, when given, names a place where `S?` may not stand.
+  // After reporting a misplaced `?` the sort is kept without it, so later uses agree.
   Sort resolveSort(SortRef& ref, const char* plainOnly) {
     if (ref.sort.base == BaseSort::Error) {
       std::string name = ref.written;
@@ -331,12 +362,11 @@ class Checker {
         diags_.error(DiagKind::OptionalNotAllowed, ref.span,
                      "`{}` cannot be optional; only world sorts have the value `none`",
                      sortName(Sort{ref.sort.base, false}));
-        return Sort{ref.sort.base, false};
-      }
-      if (plainOnly) {
+        ref.sort.optional = false;
+      } else if (plainOnly) {
         diags_.error(DiagKind::OptionalNotAllowed, ref.span, "{} cannot be optional: write `{}`",
                      plainOnly, sortName(Sort{ref.sort.base, false}));
-        return Sort{ref.sort.base, false};
+        ref.sort.optional = false;
       }
     }
     return ref.sort;
@@ -398,43 +428,40 @@ class Checker {
                   handler.actionSpan, "handler");
     std::size_t localMark = locals_.size();
     holeScopes_.emplace_back();
-    if (action) {
-      const auto& params = std::get<ActionDecl>(action->node).params;
-      if (handler.patterns.size() != params.size()) {
-        diags_.error(DiagKind::WrongArity, handler.actionSpan,
-                     "action `{}` has {} parameter{}, but the handler names {}", handler.action,
-                     params.size(), params.size() == 1 ? "" : "s", handler.patterns.size());
-      } else {
-        std::map<std::string, Span> seen;
-        for (std::size_t i = 0; i < params.size(); ++i) bindPattern(handler.patterns[i], params[i], seen);
-      }
-    }
+    const std::vector<Param>* params = action ? &std::get<ActionDecl>(action->node).params : nullptr;
+    if (params && handler.patterns.size() != params->size())
+      diags_.error(DiagKind::WrongArity, handler.actionSpan, "action `{}` has {} parameter{}, but the handler names {}",
+                   handler.action, params->size(), params->size() == 1 ? "" : "s", handler.patterns.size());
+    std::map<std::string, Span> seen;
+    for (std::size_t i = 0; i < handler.patterns.size(); ++i)
+      bindPattern(handler.patterns[i], params && i < params->size() ? &(*params)[i] : nullptr, seen);
     openHoles();
     checkBlock(handler.body, BlockKind::Outline);
     holeScopes_.pop_back();
     locals_.resize(localMark);
   }
 
-  void bindPattern(const Pattern& pattern, const Param& param, std::map<std::string, Span>& seen) {
+  // Binds one handler pattern to the action's parameter; without one (after an error already
+  // reported) the pattern is bound with the Error sort so that the body stays quiet.
+  void bindPattern(const Pattern& pattern, const Param* param, std::map<std::string, Span>& seen) {
     if (pattern.wildcard) return;
-    if (pattern.isHole && !param.isOut) {
+    if (param && pattern.isHole && !param->isOut) {
       diags_.error(DiagKind::HoleNotAllowed, pattern.span,
-                   "parameter `{}` is not `out`; bind it with a name or `_`", param.name);
-      return;
-    }
-    if (!pattern.isHole && param.isOut) {
+                   "parameter `{}` is not `out`; bind it with a name or `_`", param->name);
+      param = nullptr;
+    } else if (param && !pattern.isHole && param->isOut) {
       diags_.error(DiagKind::OutArgumentNotHole, pattern.span,
-                   "parameter `?{}` is `out`; bind it with a hole like `?{}` or with `_`", param.name,
+                   "parameter `?{}` is `out`; bind it with a hole like `?{}` or with `_`", param->name,
                    pattern.name);
-      return;
+      param = nullptr;
     }
     if (!noteDuplicate(seen, (pattern.isHole ? "?" : "") + pattern.name, pattern.span, "pattern")) return;
+    Sort sort = param ? param->sort.sort : kErrorSort;
     if (pattern.isHole)
       holeScopes_.back().holes[pattern.name] =
-          Hole{param.sort.sort, pattern.span,
-               fmt::format("`?{}` is the action's `{}` parameter", pattern.name, sortName(param.sort.sort))};
+          Hole{sort, pattern.span, fmt::format("`?{}` is the action's `{}` parameter", pattern.name, sortName(sort))};
     else
-      locals_.push_back(Local{pattern.name, param.sort.sort, pattern.span});
+      locals_.push_back(Local{pattern.name, sort, pattern.span});
   }
 
   // ---------------------------------------------------------------------------------------------
@@ -642,20 +669,17 @@ class Checker {
     }
   }
 
-  const Local* findLocal(const std::string& name) const {
-    for (auto it = locals_.rbegin(); it != locals_.rend(); ++it)
-      if (it->name == name) return &*it;
-    return nullptr;
-  }
+  const Local* findLocal(const std::string& name) const { return locals_.find(name); }
 
   // A declaration visible here, or nothing after reporting why not.
   const Global* lookupGlobal(const std::string& name, Span use) {
     auto it = globals_.find(name);
     if (it == globals_.end()) {
-      diags_.error(DiagKind::UnknownName, use, "unknown name `{}`", name);
+      if (firstReport(name)) diags_.error(DiagKind::UnknownName, use, "unknown name `{}`", name);
       return nullptr;
     }
     if (it->second.order >= current_) {
+      if (!firstReport(name)) return nullptr;
       if (it->second.decl == currentDecl_)
         diags_.error(DiagKind::UseBeforeDeclaration, use,
                      "`{}` is used in its own definition; predicates and functions cannot be recursive", name);
@@ -670,7 +694,12 @@ class Checker {
   const Decl* lookupAction(const std::string& name, Span use, bool forHandler) {
     auto it = globals_.find(name);
     if (forHandler && (it == globals_.end() || findBuiltin(name))) {
-      diags_.error(DiagKind::UnknownAction, use, "a handler for `{}`, which is no action", name);
+      diags_.error(DiagKind::UnknownAction, use, "a handler for `{}`, but there is no action `{}`", name, name);
+      return nullptr;
+    }
+    if (const Local* local = findLocal(name)) {
+      diags_.error(DiagKind::NotCallable, use, "`{}` is a value of sort `{}`, not an action", name,
+                   sortName(local->sort));
       return nullptr;
     }
     if (findBuiltin(name)) {
@@ -739,6 +768,10 @@ class Checker {
     return nullptr;
   }
 
+  // An unknown name or a misplaced hole is reported once per declaration: its other uses are the
+  // same mistake.
+  bool firstReport(const std::string& name) { return reportedNames_.insert(name).second; }
+
   bool isFreshHole(const Expr& expr) {
     const auto* hole = std::get_if<HoleRef>(&expr.node);
     return hole && holeMode_ == HoleMode::Open && !findHole(hole->name);
@@ -747,13 +780,15 @@ class Checker {
   // Holes check their own fit, since a conflict is about the hole, not the expression.
   Sort sortOf(Expr& expr, HoleRef& ref, const Expect& expect) {
     if (holeMode_ == HoleMode::Forbidden) {
-      diags_.error(DiagKind::HoleNotAllowed, expr.span, fmt::runtime(holeContext_), ref.name);
+      if (firstReport("?" + ref.name))
+        diags_.error(DiagKind::HoleNotAllowed, expr.span, fmt::runtime(holeContext_), ref.name);
       return kErrorSort;
     }
     Hole* hole = findHole(ref.name);
     if (!hole) {
       if (holeMode_ == HoleMode::VisibleOnly) {
-        diags_.error(DiagKind::HoleNotAllowed, expr.span, fmt::runtime(holeContext_), ref.name);
+        if (firstReport("?" + ref.name))
+          diags_.error(DiagKind::HoleNotAllowed, expr.span, fmt::runtime(holeContext_), ref.name);
         return kErrorSort;
       }
       // An unknown is a world element or a number, never `none`. An Error expectation (after an
@@ -964,10 +999,11 @@ class Checker {
   std::unordered_map<std::string, Global> globals_;
   std::size_t current_ = 0;  // the order of the declaration being checked
   const Decl* currentDecl_ = nullptr;
-  std::vector<Local> locals_;        // innermost last
+  LocalStack locals_;
   std::vector<HoleScope> holeScopes_;  // innermost last
   HoleMode holeMode_ = HoleMode::Forbidden;
   std::string holeContext_;  // the message for a hole the mode rejects; `{}` is its name
+  std::set<std::string> reportedNames_;  // unknown names and misplaced holes of this declaration
 };
 
 }  // namespace

@@ -295,36 +295,15 @@ FileId registerFragment(const std::string& origin, const std::string& text, Sour
 
 bool checkText(FileId file, const SourceManager& sources, Diagnostics& diags) {
   const std::string& text = sources.file(file).text();
-  auto at = [&](std::size_t i) {
-    return Span{file, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)};
+  auto at = [&](std::size_t offset) {
+    return Span{file, static_cast<std::uint32_t>(offset), static_cast<std::uint32_t>(offset + 1)};
   };
-  for (std::size_t i = 0; i < text.size();) {
-    auto byte = static_cast<unsigned char>(text[i]);
-    if (byte == 0) {
-      diags.error(DiagKind::NulByte, at(i), "the file contains a NUL byte; tampc reads text files only");
-      return false;
-    }
-    std::size_t length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    for (std::size_t k = 1; valid && k < length; ++k)
-      valid = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
-    // Overlong forms and surrogates are invalid too; the runtime's converter would reject them.
-    if (valid && length == 2) valid = byte >= 0xC2;
-    if (valid && length == 3) {
-      auto next = static_cast<unsigned char>(text[i + 1]);
-      valid = !(byte == 0xE0 && next < 0xA0) && !(byte == 0xED && next >= 0xA0);
-    }
-    if (valid && length == 4) {
-      auto next = static_cast<unsigned char>(text[i + 1]);
-      valid = byte <= 0xF4 && !(byte == 0xF0 && next < 0x90) && !(byte == 0xF4 && next >= 0x90);
-    }
-    if (!valid) {
-      diags.error(DiagKind::InvalidUtf8, at(i), "byte 0x{:02x} is not valid UTF-8; save the file as UTF-8", byte);
-      return false;
-    }
-    i += length;
-  }
-  return true;
+  std::size_t nul = text.find('\0');
+  std::size_t invalid = firstInvalidUtf8(text);
+  if (nul != std::string::npos) diags.error(DiagKind::NulByte, at(nul), "a NUL byte in a source file");
+  if (invalid != std::string::npos)
+    diags.error(DiagKind::InvalidUtf8, at(invalid), "a byte that is not valid UTF-8; source files are UTF-8 text");
+  return nul == std::string::npos && invalid == std::string::npos;
 }
 
 ast::Module parseModule(FileId file, const SourceManager& sources, Diagnostics& diags) {

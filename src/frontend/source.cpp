@@ -36,6 +36,34 @@ std::string_view SourceFile::lineText(std::uint32_t line) const {
   return view;
 }
 
+std::size_t firstInvalidUtf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t length;
+    unsigned char low = 0x80, high = 0xBF;  // the allowed range of the second byte
+    if (byte >= 0xC2 && byte <= 0xDF) length = 2;
+    else if (byte == 0xE0) length = 3, low = 0xA0;
+    else if (byte == 0xED) length = 3, high = 0x9F;
+    else if (byte >= 0xE1 && byte <= 0xEF) length = 3;
+    else if (byte == 0xF0) length = 4, low = 0x90;
+    else if (byte == 0xF4) length = 4, high = 0x8F;
+    else if (byte >= 0xF1 && byte <= 0xF3) length = 4;
+    else return i;
+    if (i + length > text.size()) return i;
+    auto second = static_cast<unsigned char>(text[i + 1]);
+    if (second < low || second > high) return i;
+    for (std::size_t k = 2; k < length; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
 FileId SourceManager::add(std::string path, std::string text) {
   files_.push_back(std::make_unique<SourceFile>(std::move(path), std::move(text)));
   return static_cast<FileId>(files_.size());

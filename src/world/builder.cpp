@@ -116,7 +116,7 @@ std::optional<Domain> DomainBuilder::finish() {
 SceneBuilder::SceneBuilder(const Domain& domain, std::string name, Span span, frontend::Diagnostics& diags)
     : domain_(domain), scene_(std::move(name), domain.name(), span), diags_(diags) {}
 
-void SceneBuilder::setRobot(BaseId base, Span span) {
+void SceneBuilder::setRobot(std::optional<BaseId> base, Span span) {
   if (hasRobot_) {
     diags_.error(DiagKind::WorldDuplicateEntity, span, "the robot's position is given twice");
     diags_.note(scene_.robotSpan(), "first given here");
@@ -124,7 +124,8 @@ void SceneBuilder::setRobot(BaseId base, Span span) {
     return;
   }
   hasRobot_ = true;
-  scene_.setRobot(base, span);
+  if (base) scene_.setRobot(*base, span);
+  else failed_ = true;
 }
 
 void SceneBuilder::addObject(Object object, Span nameSpan, Span slotSpan) {

@@ -44,7 +44,9 @@ class SceneBuilder {
  public:
   SceneBuilder(const Domain& domain, std::string name, Span span, frontend::Diagnostics& diags);
 
-  void setRobot(BaseId base, Span span);
+  // `base` is empty for a robot position whose base was rejected (and reported) by the caller:
+  // the position was given, so `finish` must not also call it missing.
+  void setRobot(std::optional<BaseId> base, Span span);
   // `object.name` must be usable and unused in the domain and the scene; its slot must be free;
   // at most one object may be held.
   void addObject(Object object, Span nameSpan, Span slotSpan);

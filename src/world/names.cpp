@@ -37,7 +37,7 @@ std::string nameFromPath(std::string_view path) {
     stem = stem.substr(0, dot);
   std::string name;
   for (char c : stem) name.push_back(isIdentChar(c) ? c : '_');
-  if (name.empty() || !isIdentStart(name[0]) || isReservedWord(name)) name.insert(0, "_");
+  if (name.empty() || !isIdentStart(name[0]) || isReservedWord(name)) name = "_" + name;
   return name;
 }
 

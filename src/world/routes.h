@@ -51,7 +51,7 @@ class Routes {
   // The number of paths on the route, if there is one.
   std::optional<std::uint32_t> hops(BaseId from, BaseId to) const;
   std::optional<Route> route(BaseId from, BaseId to) const;
-  // The first step of the route: the next base and the path to it (from != to, reachable).
+  // The base after `from` on the route (nothing when from == to or there is no route).
   std::optional<BaseId> nextBase(BaseId from, BaseId to) const;
 
  private:

@@ -36,6 +36,14 @@ void require(bool condition, const char* what) {
   if (!condition) throw std::logic_error(what);
 }
 
+TermNode node(Kind kind, Sort sort, std::vector<Term> args = {}) {
+  TermNode n;
+  n.kind = kind;
+  n.sort = sort;
+  n.args = std::move(args);
+  return n;
+}
+
 }  // namespace
 
 Term makeTerm(TermNode node) {
@@ -100,17 +108,40 @@ bool Term::operator<(const Term& other) const {
 
 // ---------------------------------------------------------------------------------------------
 
-Term intConst(std::int64_t value) { return makeTerm({.kind = Kind::IntConst, .sort = intSort(), .value = value}); }
-Term boolConst(bool value) { return makeTerm({.kind = Kind::BoolConst, .sort = boolSort(), .value = value ? 1 : 0}); }
+Term intConst(std::int64_t value) {
+  TermNode n = node(Kind::IntConst, intSort());
+  n.value = value;
+  return makeTerm(std::move(n));
+}
+
+Term boolConst(bool value) {
+  TermNode n = node(Kind::BoolConst, boolSort());
+  n.value = value ? 1 : 0;
+  return makeTerm(std::move(n));
+}
+
 Term trueTerm() { return boolConst(true); }
 Term falseTerm() { return boolConst(false); }
-Term noneConst(Sort optionalSort) { return makeTerm({.kind = Kind::NoneConst, .sort = optionalSort}); }
-Term var(std::string name, Sort sort) { return makeTerm({.kind = Kind::Var, .sort = sort, .name = std::move(name)}); }
-Term hole(std::string name, Sort sort) { return makeTerm({.kind = Kind::Hole, .sort = sort, .name = std::move(name)}); }
+Term noneConst(Sort optionalSort) { return makeTerm(node(Kind::NoneConst, optionalSort)); }
+
+Term var(std::string name, Sort sort) {
+  TermNode n = node(Kind::Var, sort);
+  n.name = std::move(name);
+  return makeTerm(std::move(n));
+}
+
+Term hole(std::string name, Sort sort) {
+  TermNode n = node(Kind::Hole, sort);
+  n.name = std::move(name);
+  return makeTerm(std::move(n));
+}
 
 Term app(SymbolKind symbol, std::string name, std::vector<Term> args, Sort result, int builtin) {
-  return makeTerm({.kind = Kind::App, .sort = result, .symbol = symbol, .builtin = builtin,
-                   .name = std::move(name), .args = std::move(args)});
+  TermNode n = node(Kind::App, result, std::move(args));
+  n.symbol = symbol;
+  n.builtin = builtin;
+  n.name = std::move(name);
+  return makeTerm(std::move(n));
 }
 
 Term stateVar(std::string name, Sort sort) { return app(SymbolKind::State, std::move(name), {}, sort); }
@@ -119,55 +150,57 @@ Term ite(Term condition, Term then, Term otherwise) {
   Sort sort = then.sort();
   // `ite(c, none, s)`: the literal's sort may be the bare None; the other branch knows better.
   if (sort.base == BaseSort::None) sort = otherwise.sort();
-  return makeTerm({.kind = Kind::Ite, .sort = sort, .args = {std::move(condition), std::move(then), std::move(otherwise)}});
+  return makeTerm(node(Kind::Ite, sort, std::vector<Term>{std::move(condition), std::move(then), std::move(otherwise)}));
 }
 
-Term mkNot(Term a) { return makeTerm({.kind = Kind::Not, .sort = boolSort(), .args = {std::move(a)}}); }
+Term mkNot(Term a) { return makeTerm(node(Kind::Not, boolSort(), std::vector<Term>{std::move(a)})); }
 
 Term mkAnd(std::vector<Term> args) {
   if (args.empty()) return trueTerm();
   if (args.size() == 1) return std::move(args.front());
-  return makeTerm({.kind = Kind::And, .sort = boolSort(), .args = std::move(args)});
+  return makeTerm(node(Kind::And, boolSort(), std::move(args)));
 }
 
 Term mkOr(std::vector<Term> args) {
   if (args.empty()) return falseTerm();
   if (args.size() == 1) return std::move(args.front());
-  return makeTerm({.kind = Kind::Or, .sort = boolSort(), .args = std::move(args)});
+  return makeTerm(node(Kind::Or, boolSort(), std::move(args)));
 }
 
 Term mkAnd(Term a, Term b) { return mkAnd(std::vector<Term>{std::move(a), std::move(b)}); }
 Term mkOr(Term a, Term b) { return mkOr(std::vector<Term>{std::move(a), std::move(b)}); }
 Term implies(Term a, Term b) {
-  return makeTerm({.kind = Kind::Implies, .sort = boolSort(), .args = {std::move(a), std::move(b)}});
+  return makeTerm(node(Kind::Implies, boolSort(), std::vector<Term>{std::move(a), std::move(b)}));
 }
-Term iff(Term a, Term b) { return makeTerm({.kind = Kind::Iff, .sort = boolSort(), .args = {std::move(a), std::move(b)}}); }
+Term iff(Term a, Term b) { return makeTerm(node(Kind::Iff, boolSort(), std::vector<Term>{std::move(a), std::move(b)})); }
 
 Term compare(Kind op, Term a, Term b) {
   require(op >= Kind::Eq && op <= Kind::Ge, "compare: not a comparison");
-  return makeTerm({.kind = op, .sort = boolSort(), .args = {std::move(a), std::move(b)}});
+  return makeTerm(node(op, boolSort(), std::vector<Term>{std::move(a), std::move(b)}));
 }
 Term eq(Term a, Term b) { return compare(Kind::Eq, std::move(a), std::move(b)); }
 
 Term add(std::vector<Term> args) {
   if (args.empty()) return intConst(0);
   if (args.size() == 1) return std::move(args.front());
-  return makeTerm({.kind = Kind::Add, .sort = intSort(), .args = std::move(args)});
+  return makeTerm(node(Kind::Add, intSort(), std::move(args)));
 }
 Term add(Term a, Term b) { return add(std::vector<Term>{std::move(a), std::move(b)}); }
-Term sub(Term a, Term b) { return makeTerm({.kind = Kind::Sub, .sort = intSort(), .args = {std::move(a), std::move(b)}}); }
+Term sub(Term a, Term b) { return makeTerm(node(Kind::Sub, intSort(), std::vector<Term>{std::move(a), std::move(b)})); }
 Term mul(std::vector<Term> args) {
   if (args.empty()) return intConst(1);
   if (args.size() == 1) return std::move(args.front());
-  return makeTerm({.kind = Kind::Mul, .sort = intSort(), .args = std::move(args)});
+  return makeTerm(node(Kind::Mul, intSort(), std::move(args)));
 }
 Term mul(Term a, Term b) { return mul(std::vector<Term>{std::move(a), std::move(b)}); }
-Term neg(Term a) { return makeTerm({.kind = Kind::Neg, .sort = intSort(), .args = {std::move(a)}}); }
+Term neg(Term a) { return makeTerm(node(Kind::Neg, intSort(), std::vector<Term>{std::move(a)})); }
 
 Term quantified(Kind q, std::vector<Binder> binders, Term body) {
   require(q == Kind::Forall || q == Kind::Exists, "quantified: not a quantifier");
   if (binders.empty()) return body;
-  return makeTerm({.kind = q, .sort = boolSort(), .binders = std::move(binders), .args = {std::move(body)}});
+  TermNode n = node(q, boolSort(), std::vector<Term>{std::move(body)});
+  n.binders = std::move(binders);
+  return makeTerm(std::move(n));
 }
 Term forall(std::vector<Binder> binders, Term body) { return quantified(Kind::Forall, std::move(binders), std::move(body)); }
 Term exists(std::vector<Binder> binders, Term body) { return quantified(Kind::Exists, std::move(binders), std::move(body)); }
@@ -178,8 +211,8 @@ Term withArgs(const Term& t, std::vector<Term> args) {
               n.kind == Kind::Mul,
           "withArgs: wrong arity");
   if (args == n.args) return t;
-  TermNode copy{.kind = n.kind, .sort = n.sort, .symbol = n.symbol, .builtin = n.builtin, .value = n.value,
-                .name = n.name, .binders = n.binders, .args = std::move(args)};
+  TermNode copy = n;
+  copy.args = std::move(args);
   if (copy.kind == Kind::Ite && copy.sort.base == BaseSort::None) copy.sort = copy.args[2].sort();
   return makeTerm(std::move(copy));
 }

@@ -39,10 +39,11 @@ struct ForallUpdate {
 };
 
 // A condition that must hold at this point: an action's `requires`, a `where` clause restricting
-// the holes of a call, a `require always` after a step. Holes are chosen by the planner (they are
+// the holes of a call, a `require always` after a step, a `require path` on a new Path hole, the
+// condition of a `while exists` iteration. Holes are chosen by the planner (they are
 // existential), so all of these constrain the choice: wp(assert C, R) = C ∧ R. (An `assume`
 // C ⇒ R would let the planner satisfy R by picking holes that violate C.)
-enum class AssertKind { Requires, Where, Always };
+enum class AssertKind { Requires, Where, Always, Path, LoopCondition };
 struct Assert {
   AssertKind kind;
   Term condition;

@@ -9,6 +9,16 @@ namespace tampc::wp {
 
 namespace {
 
+// `hypothesis ⇒ goal` with both sides simplified on their own: the goal is not simplified under
+// the hypothesis, so the claim still shows what has to be proved (Z3 decides it, not us).
+Term claimOf(const Term& hypothesis, const Term& goal) {
+  Term h = simplify(hypothesis);
+  Term g = simplify(goal);
+  if (h.isFalse() || g.isTrue()) return trueTerm();
+  if (h.isTrue()) return g;
+  return implies(h, g);
+}
+
 // Builds one obligation `hypothesis ⇒ wp(block, post)`, recording its derivation when asked.
 // Loops met inside `block` put their own obligations into `nested`.
 class Builder {
@@ -18,7 +28,7 @@ class Builder {
   Obligation make(std::string name, std::string equation, std::string description, const Term& hypothesis,
                   const gcl::Block& block, const Term& post, Span span) {
     Obligation o{std::move(name), std::move(equation), std::move(description), Term{}, span, {}, 0};
-    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify};
+    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify, parent_.format};
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
     return o;
@@ -30,10 +40,7 @@ class Builder {
   }
 
  private:
-  Term close(const Term& hypothesis, const Term& goal) const {
-    Term f = implies(hypothesis, goal);
-    return parent_.simplify ? simplify(f) : f;
-  }
+  Term close(const Term& hypothesis, const Term& goal) const { return parent_.simplify ? claimOf(hypothesis, goal) : implies(hypothesis, goal); }
 
   const WpContext& parent_;
   std::vector<Obligation>& nested_;
@@ -53,7 +60,7 @@ void preserve(Builder& builder, const std::string& name, const Term& hypothesis,
     for (std::size_t k = 0; k < inner->branches.size(); ++k) {
       const gcl::Guarded& branch = inner->branches[k];
       preserve(builder, name + "." + std::to_string(k + 1), mkAnd(hypothesis, branch.guard), branch.body, invariant,
-               branch.span, "2.62", out);
+               branch.span, k == 0 ? "2.62" : "2.63", out);
     }
     return;
   }
@@ -78,7 +85,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   Builder builder(context, out);
   Span invariantSpan = loop.invariantSpan.valid() ? loop.invariantSpan : loopSpan;
 
-  out.push_back(builder.make(prefix + ".exit", "2.57", "on exit the invariant and the negated guard give what follows",
+  out.push_back(builder.make(prefix + ".exit", "2.57", "on exit the invariant and the negated guard give what follows the loop",
                              mkAnd(p, mkNot(bb)), {}, post, loopSpan));
 
   if (loop.branches.size() == 1) {
@@ -117,16 +124,16 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   markLoop(out, first, loop.index);
 }
 
-std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps) {
+std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps, Format format) {
   std::vector<Obligation> loops;
   std::vector<Step> steps;
-  WpContext ctx{recordSteps ? &steps : nullptr, &loops, true};
+  WpContext ctx{recordSteps ? &steps : nullptr, &loops, true, format};
   Term entry = wp(program.body, program.post, ctx);
   bool hasLoop = !loops.empty();
   Obligation first{hasLoop ? "init" : "post", hasLoop ? "2.52" : "2.5",
                    hasLoop ? "the precondition establishes the first loop's invariant"
                            : "the precondition guarantees the postcondition",
-                   simplify(implies(program.pre, entry)), program.preSpan.valid() ? program.preSpan : program.span,
+                   claimOf(program.pre, entry), program.preSpan.valid() ? program.preSpan : program.span,
                    std::move(steps), 0};
   std::vector<Obligation> out{std::move(first)};
   // Loops are met last-first by the backward computation; list them in source order, keeping

@@ -34,6 +34,7 @@ struct ProgramSpec {
 
 // All obligations of a program, in the thesis's order: init (or post), then per loop in source
 // order exit, preserve..., bound, decrease.
-std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps);
+std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps,
+                                           Format format = Format::Text);
 
 }  // namespace tampc::wp

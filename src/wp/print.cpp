@@ -68,6 +68,23 @@ class Printer {
     return out;
   }
 
+  // Breaks a long ∧ or ⇒ over lines: `a && b` as `a` / `&& b`, `h ==> g` as `h` / `==> g`.
+  std::string lines(const Term& t, int minPrec, std::size_t indent, std::size_t width) const {
+    std::string flat = term(t, minPrec);
+    bool breakable = (t.kind() == Kind::And && t.arity() > 1 && minPrec <= kAnd) ||
+                     (t.kind() == Kind::Implies && minPrec <= kImplies);
+    if (indent + flat.size() <= width || !breakable) return flat;
+    std::string pad = "\n" + std::string(indent, ' ');
+    std::string op = t.kind() == Kind::And ? sp_.andOp : sp_.impliesOp;
+    op = op.substr(1);  // without the leading space: it starts a line
+    if (t.kind() == Kind::Implies)
+      return lines(t.arg(0), kImplies + 1, indent, width) + pad + op + lines(t.arg(1), kImplies, indent + op.size(), width);
+    std::string out;
+    for (std::size_t i = 0; i < t.arity(); ++i)
+      out += (i > 0 ? pad + op : "") + term(t.arg(i), kAnd + 1);
+    return out;
+  }
+
   std::string term(const Term& t, int minPrec = kQuant) const {
     int prec = kAtom;
     std::string s = render(t, prec);
@@ -189,10 +206,15 @@ std::string printGuarded(const std::vector<gcl::Guarded>& branches, Format f) {
 
 std::string print(const Term& t, Format format) { return Printer(format).term(t); }
 
+std::string printLines(const Term& t, Format format, std::size_t indent, std::size_t width) {
+  return Printer(format).lines(t, kQuant, indent, width);
+}
+
 std::string printSort(Sort sort) { return frontend::ast::sortName(sort); }
 
 std::string print(const gcl::Command& command, Format f) {
   Printer p(f);
+  const std::string sp = f == Format::Latex ? "\\ " : " ";  // math mode drops plain spaces
   std::string assign = f == Format::Latex ? " \\mathrel{:=} " : " := ";
   return std::visit(
       [&](const auto& c) -> std::string {
@@ -204,22 +226,22 @@ std::string print(const gcl::Command& command, Format f) {
         } else if constexpr (std::is_same_v<T, gcl::Assign>) {
           return printTerms(p, c.targets) + assign + printTerms(p, c.values);
         } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
-          return keyword(f, f == Format::Unicode ? "∀" : "forall") + " " + p.binders(c.binders) + ". " +
+          return keyword(f, f == Format::Unicode ? "∀" : "forall") + sp + p.binders(c.binders) + "." + sp +
                  p.term(c.guard, kImplies + 1) + (f == Format::Text ? " ==> " : f == Format::Unicode ? " ⇒ " : " \\Rightarrow ") +
                  p.term(c.target) + assign + p.term(c.value);
         } else if constexpr (std::is_same_v<T, gcl::Assert>) {
-          return keyword(f, "assert") + " " + p.term(c.condition);
+          return keyword(f, "assert") + sp + p.term(c.condition);
         } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
           std::string out = keyword(f, "hole");
           for (std::size_t i = 0; i < c.holes.size(); ++i)
-            out += (i > 0 ? ", ?" : " ?") + p.name(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
+            out += (i > 0 ? ", ?" : sp + "?") + p.name(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
           return out;
         } else if constexpr (std::is_same_v<T, gcl::Call>) {
           return p.name(c.action) + "(" + printTerms(p, c.args) + ")";
         } else if constexpr (std::is_same_v<T, gcl::If>) {
-          return keyword(f, "if") + " " + printGuarded(c.branches, f) + " " + keyword(f, "fi");
+          return keyword(f, "if") + sp + printGuarded(c.branches, f) + sp + keyword(f, "fi");
         } else {
-          return keyword(f, "do") + " " + printGuarded(c.branches, f) + " " + keyword(f, "od");
+          return keyword(f, "do") + sp + printGuarded(c.branches, f) + sp + keyword(f, "od");
         }
       },
       command.node);

@@ -17,6 +17,9 @@ namespace tampc::wp {
 enum class Format { Text, Unicode, Latex };
 
 std::string print(const Term& t, Format format = Format::Text);
+// The same text, broken before the top-level `&&` and `==>` when it is longer than `width`, with
+// continuation lines indented by `indent` spaces (so it still pastes back as one expression).
+std::string printLines(const Term& t, Format format, std::size_t indent, std::size_t width = 100);
 std::string printSort(Sort sort);
 // One line: `x := x - y`, `if x > y -> x := x - y [] x < y -> y := y - x fi`, `pickup(o, ?p)`.
 std::string print(const gcl::Command& command, Format format = Format::Text);

@@ -7,8 +7,32 @@ namespace tampc::wp {
 
 namespace {
 
+Kind negatedComparison(Kind k);
+
+bool isComparison(const Term& t) { return t.kind() >= Kind::Eq && t.kind() <= Kind::Ge; }
+
+// One spelling per comparison, so that `0 < x` and `x > 0`, `a == b` and `b == a` are seen as
+// the same atom: > and >= become < and <= with the sides swapped, = and ≠ get ordered sides.
+Term canonical(const Term& t) {
+  if (!isComparison(t)) return t;
+  const Term& a = t.arg(0);
+  const Term& b = t.arg(1);
+  switch (t.kind()) {
+    case Kind::Gt: return compare(Kind::Lt, b, a);
+    case Kind::Ge: return compare(Kind::Le, b, a);
+    case Kind::Eq:
+    case Kind::Ne: return b < a ? compare(t.kind(), b, a) : t;
+    default: return t;
+  }
+}
+
+bool sameAtom(const Term& a, const Term& b) {
+  return a == b || (isComparison(a) && isComparison(b) && canonical(a) == canonical(b));
+}
+
 bool isNegationOf(const Term& a, const Term& b) {
-  return (a.kind() == Kind::Not && a.arg(0) == b) || (b.kind() == Kind::Not && b.arg(0) == a);
+  if ((a.kind() == Kind::Not && sameAtom(a.arg(0), b)) || (b.kind() == Kind::Not && sameAtom(b.arg(0), a))) return true;
+  return isComparison(a) && isComparison(b) && sameAtom(compare(negatedComparison(a.kind()), a.arg(0), a.arg(1)), b);
 }
 
 bool literal(const Term& t) {
@@ -39,7 +63,7 @@ Term simplifyJunction(bool isAnd, const std::vector<Term>& input) {
   std::vector<Term> args;
   auto push = [&](const Term& a) -> bool {  // false when the whole junction is decided
     if (a.kind() == Kind::BoolConst) return a.boolValue() == isAnd;  // the neutral element is dropped
-    if (std::find(args.begin(), args.end(), a) != args.end()) return true;
+    if (std::any_of(args.begin(), args.end(), [&](const Term& b) { return sameAtom(a, b); })) return true;
     for (const auto& b : args)
       if (isNegationOf(a, b)) return false;
     args.push_back(a);
@@ -118,10 +142,60 @@ std::optional<bool> compareLiterals(Kind k, const Term& a, const Term& b) {
   return std::nullopt;
 }
 
+Term simplifyNode(const Term& t, std::vector<Term> args);
+
+// `known` holds in the context of `t` (it is a conjunct of an antecedent or of an earlier
+// conjunct): its occurrences in t become true, occurrences of its negation false. Not under a
+// binder that rebinds one of its variables, where the same text means something else.
+Term assume(const Term& t, const Term& known, const std::vector<NameSort>& knownVars) {
+  if (sameAtom(t, known)) return trueTerm();
+  if (isNegationOf(t, known)) return falseTerm();
+  if (t.args().empty() || (!t.isBool() && t.kind() != Kind::Ite)) return t;
+  if (t.kind() == Kind::Forall || t.kind() == Kind::Exists)
+    for (const auto& b : t.binders())
+      for (const auto& v : knownVars)
+        if (v.name == b.name) return t;
+  std::vector<Term> args;
+  args.reserve(t.arity());
+  bool changed = false;
+  for (const auto& a : t.args()) {
+    args.push_back(assume(a, known, knownVars));
+    changed = changed || args.back() != a;
+  }
+  return changed ? simplifyNode(t, std::move(args)) : t;
+}
+
+std::vector<Term> conjuncts(const Term& t) {
+  if (t.kind() == Kind::And) return t.args();
+  return {t};
+}
+
+Term assumeAll(Term t, const std::vector<Term>& facts) {
+  for (const auto& f : facts) {
+    if (f.kind() == Kind::BoolConst) continue;
+    t = assume(t, f, freeVars(f));
+  }
+  return t;
+}
+
 Term simplifyNode(const Term& t, std::vector<Term> args) {
   switch (t.kind()) {
     case Kind::Not: return simplifyNot(args[0]);
-    case Kind::And: return simplifyJunction(true, args);
+    case Kind::And: {
+      // a ∧ b = a ∧ b[a := true]: each conjunct may assume the ones before it.
+      Term flat = simplifyJunction(true, args);
+      if (flat.kind() != Kind::And) return flat;
+      std::vector<Term> facts;
+      std::vector<Term> out;
+      bool changed = false;
+      for (const auto& a : flat.args()) {
+        Term b = assumeAll(a, facts);
+        changed = changed || b != a;
+        facts.push_back(b);
+        out.push_back(b);
+      }
+      return changed ? simplifyJunction(true, out) : flat;
+    }
     case Kind::Or: return simplifyJunction(false, args);
     case Kind::Implies: {
       const Term& a = args[0];
@@ -129,6 +203,9 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       if (a.isTrue()) return b;
       if (a.isFalse() || b.isTrue() || a == b) return trueTerm();
       if (b.isFalse()) return simplifyNot(a);
+      // a ⇒ b = a ⇒ b[a := true], for each conjunct of a.
+      Term b2 = assumeAll(b, conjuncts(a));
+      if (b2 != b) return simplifyNode(t, {a, b2});
       return implies(a, b);
     }
     case Kind::Iff: {

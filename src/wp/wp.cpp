@@ -46,7 +46,7 @@ class Transformer {
     if (b.size() <= 1) return b.empty() ? post : command(b.front(), post, depth);
     // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence.
     if (ctx_.steps != nullptr)
-      ctx_.steps->push_back(Step{"sequence", "2.21", print(b), post, Term{}, Term{}, depth});
+      ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, Term{}, Term{}, depth});
     Term r = post;
     for (auto it = b.rbegin(); it != b.rend(); ++it) r = command(*it, r, depth + 1);
     return r;
@@ -58,11 +58,11 @@ class Transformer {
 
  private:
   Term rule(const gcl::Skip&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "skip", "2.17", print(c), post, post);
+    return finish(ctx_, depth, "skip", "2.17", print(c, ctx_.format), post, post);
   }
 
   Term rule(const gcl::Abort&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "abort", "2.18", print(c), post, falseTerm());
+    return finish(ctx_, depth, "abort", "2.18", print(c, ctx_.format), post, falseTerm());
   }
 
   Term rule(const gcl::Assign& a, const gcl::Command& c, const Term& post, int depth) {
@@ -72,39 +72,39 @@ class Transformer {
       addTarget(s, a.targets[i], a.values[i]);
       function = function || a.targets[i].arity() > 0;
     }
-    return finish(ctx_, depth, function ? "function update" : "assignment", function ? "" : "2.20", print(c), post,
+    return finish(ctx_, depth, function ? "function update" : "assignment", function ? "" : "2.20", print(c, ctx_.format), post,
                   s.apply(post));
   }
 
   Term rule(const gcl::ForallUpdate& u, const gcl::Command& c, const Term& post, int depth) {
     Substitution s;
     s.update(StateUpdate{u.target.name(), u.binders, u.target.args(), u.guard, u.value});
-    return finish(ctx_, depth, "forall update", "", print(c), post, s.apply(post));
+    return finish(ctx_, depth, "forall update", "", print(c, ctx_.format), post, s.apply(post));
   }
 
   Term rule(const gcl::Assert& a, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "assert", "", print(c), post, mkAnd(a.condition, post));
+    return finish(ctx_, depth, "assert", "", print(c, ctx_.format), post, mkAnd(a.condition, post));
   }
 
   Term rule(const gcl::HoleIntro&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "hole", "", print(c), post, post);
+    return finish(ctx_, depth, "hole", "", print(c, ctx_.format), post, post);
   }
 
   Term rule(const gcl::Call& call, const gcl::Command& c, const Term& post, int depth) {
     Term inner = block(call.body, post, depth + 1);
-    return finish(ctx_, depth, "call", "", print(c), post, inner);
+    return finish(ctx_, depth, "call", "", print(c, ctx_.format), post, inner);
   }
 
   Term rule(const gcl::If& i, const gcl::Command& c, const Term& post, int depth) {
     std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
     for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
-    return finish(ctx_, depth, "if", "2.26", print(c), post, mkAnd(std::move(parts)));
+    return finish(ctx_, depth, "if", "2.26", print(c, ctx_.format), post, mkAnd(std::move(parts)));
   }
 
   Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
     if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
     if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
-    return finish(ctx_, depth, "loop invariant", "2.40", print(c), post, d.invariant);
+    return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant);
   }
 
   WpContext& ctx_;

@@ -18,8 +18,11 @@
 #include <vector>
 
 #include "wp/gcl.h"
+#include "wp/print.h"
 
 namespace tampc::wp {
+
+using frontend::Span;
 
 // One rule application, for `--steps`.
 struct Step {
@@ -47,6 +50,7 @@ struct WpContext {
   std::vector<Step>* steps = nullptr;              // record the derivation when set
   std::vector<Obligation>* obligations = nullptr;  // where loops put their obligations
   bool simplify = true;                            // simplify each intermediate result
+  Format format = Format::Text;                    // how steps print their statements
 };
 
 Term wp(const gcl::Block& block, const Term& post, WpContext& context);

@@ -1,0 +1,130 @@
+// `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
+//        [--max-backtracks N] [--emit text|json] [-o FILE] [--timeout SEC]`:
+// plan with the incremental strategy (src/runtime/planner.h), replay the plan through the
+// checker, and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout, 4 the checker
+// rejected the plan (a bug in tampc, never printed as a plan).
+#include <charconv>
+#include <type_traits>
+#include <fstream>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "frontend/frontend.h"
+#include "runtime/checker.h"
+#include "runtime/plan_writer.h"
+#include "runtime/planner_setup.h"
+#include "world/loader.h"
+
+namespace tampc::cli {
+namespace {
+
+bool usage(const std::string& message) {
+  std::cerr << "tampc: error: " << message << " [E0601]\n";
+  return false;
+}
+
+template <typename T>
+bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
+  auto text = args.value(name);
+  if (!text) return true;
+  T value{};
+  auto [end, error] = std::from_chars(text->data(), text->data() + text->size(), value);
+  bool negative = false;
+  if constexpr (std::is_signed_v<T>) negative = value < 0;
+  if (error != std::errc() || end != text->data() + text->size() || negative)
+    return usage(fmt::format("`--{} {}` is not a non-negative integer", name, *text));
+  out = value;
+  return true;
+}
+
+int emit(const Args& args, const std::string& text) {
+  if (auto path = args.value("output")) {
+    std::ofstream file(*path, std::ios::binary);
+    file << text;
+    if (!file) {
+      std::cerr << "tampc: error: cannot write `" << *path << "` [E0601]\n";
+      return kExitBadInput;
+    }
+    return kExitOk;
+  }
+  std::cout << text;
+  return kExitOk;
+}
+
+}  // namespace
+
+int runPlan(const Args& args) {
+  if (args.positional.size() != 1) return usage("give exactly one outline file"), kExitBadInput;
+  auto domainPath = args.value("domain");
+  auto scenePath = args.value("scene");
+  if (!domainPath || !scenePath) return usage("planning needs `--domain FILE` and `--scene FILE`"), kExitBadInput;
+  std::string format = args.value("emit").value_or("text");
+  if (format != "text" && format != "json")
+    return usage(fmt::format("`--emit {}` is not available; use `text` or `json`", format)), kExitBadInput;
+  std::string strategy = args.value("strategy").value_or("incremental");
+  if (strategy != "incremental")
+    return usage(fmt::format("strategy `{}` is not available; use `incremental`", strategy)), kExitBadInput;
+  if (args.has("optimize")) return usage("`--optimize` needs the global strategy, which is not available"), kExitBadInput;
+
+  runtime::PlanRequest request;
+  request.binds = args.values("bind");
+  std::optional<std::int64_t> maxLength;
+  std::optional<std::uint64_t> maxBacktracks;
+  std::optional<double> timeout;
+  if (!numberOption(args, "max-length", maxLength) || !numberOption(args, "max-backtracks", maxBacktracks) ||
+      !numberOption(args, "timeout", timeout))
+    return kExitBadInput;
+  request.maxLength = maxLength;
+
+  frontend::SourceManager sources;
+  frontend::Diagnostics diags(sources, std::cerr);
+  frontend::LoadOptions loadOptions{args.values("include"), bundledRoot()};
+  auto unit = frontend::loadUnit(args.positional.front(), sources, diags, loadOptions);
+  diags.flush();
+  if (!unit || diags.hasErrors()) return kExitBadInput;
+  auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath}, sources, diags);
+  diags.flush();
+  if (!world) return kExitBadInput;
+  frontend::ast::Decl* outline = runtime::findOutline(*unit, diags);
+  diags.flush();
+  if (!outline) return kExitBadInput;
+
+  std::optional<runtime::PreparedOutline> prepared;
+  runtime::PlanOutcome outcome;
+  runtime::PlanOptions options;
+  options.maxBacktracks = maxBacktracks;
+  options.timeoutSeconds = timeout;
+  if (timeout) options.solver.timeoutMs = static_cast<unsigned>(*timeout * 1000);
+  try {
+    prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
+    diags.flush();
+    if (!prepared) return kExitBadInput;
+    outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                       options, sources);
+  } catch (const smt::GroundError& e) {
+    diags.error(frontend::DiagKind::PlanUnsupported, outline->nameSpan, "the planner cannot run this outline: {}",
+                e.what());
+    diags.flush();
+    return kExitBadInput;
+  }
+
+  if (outcome.kind != runtime::PlanOutcome::Kind::Found) {
+    std::string text = format == "json" ? runtime::writeNoPlanJson(outcome.noPlan, sources)
+                                        : runtime::writeNoPlanText(outcome.noPlan, sources);
+    int written = emit(args, text);
+    if (written != kExitOk) return written;
+    return outcome.kind == runtime::PlanOutcome::Kind::NoPlan ? kExitNo : kExitUnknown;
+  }
+  runtime::CheckReport report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
+  if (!report.valid()) {
+    std::cerr << "tampc: internal error: the plan found for outline `" << outline->name
+              << "` fails the checker; it is not printed:\n";
+    for (const auto& v : report.violations) std::cerr << "  " << v.describe() << "\n";
+    return kExitInternal;
+  }
+  int written = emit(args, format == "json" ? runtime::writePlanJson(outcome.plan, *world)
+                                            : runtime::writePlanText(outcome.plan, *world));
+  return written;
+}
+
+}  // namespace tampc::cli

@@ -1,0 +1,57 @@
+// `tampc world --domain D [--scene S] [--emit text|json|tp] [-o FILE]`: load a world and show it.
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "world/loader.h"
+#include "world/print.h"
+#include "world/routes.h"
+
+namespace tampc::cli {
+
+int runWorld(const Args& args) {
+  auto domain = args.value("domain");
+  if (!domain) {
+    std::cerr << "tampc: error: `world` needs `--domain FILE` [E0601]\n";
+    return kExitBadInput;
+  }
+  if (!args.positional.empty()) {
+    std::cerr << "tampc: error: `world` takes no file arguments; give the files with `--domain` and `--scene` [E0601]\n";
+    return kExitBadInput;
+  }
+  std::string emit = args.value("emit").value_or("text");
+  if (emit != "text" && emit != "json" && emit != "tp") {
+    std::cerr << "tampc: error: `--emit " << emit << "` is not known; `world` emits text, json or tp [E0601]\n";
+    return kExitBadInput;
+  }
+
+  frontend::SourceManager sources;
+  frontend::Diagnostics diags(sources, std::cerr);
+  auto world = world::loadWorld(world::WorldFiles{*domain, args.value("scene")}, sources, diags);
+  diags.flush();
+  if (!world) return kExitBadInput;
+
+  std::string text;
+  if (emit == "tp") {
+    text = world::formatTp(*world);
+  } else {
+    world::Routes routes = world::Routes::compute(world->domain);
+    text = emit == "json" ? world::formatJson(*world, routes) : world::formatSummary(*world, routes);
+  }
+
+  if (auto output = args.value("output")) {
+    std::ofstream out(*output, std::ios::binary);
+    if (out) out << text;
+    if (!out) {
+      std::cerr << "tampc: error: cannot write `" << *output << "`: " << std::strerror(errno) << " [E0601]\n";
+      return kExitBadInput;
+    }
+    return kExitOk;
+  }
+  std::cout << text;
+  return kExitOk;
+}
+
+}  // namespace tampc::cli

@@ -1,0 +1,219 @@
+// `tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]` and
+// `tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']`: weakest preconditions and proof
+// obligations (docs/wp.md).
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.h"
+#include "frontend/frontend.h"
+#include "smt/validity.h"
+#include "wp/lower.h"
+#include "wp/report.h"
+#include "wp/smt2.h"
+
+namespace tampc::cli {
+
+namespace {
+
+namespace ast = frontend::ast;
+
+int usage(const std::string& message) {
+  std::cerr << "tampc: error: " << message << "; usage: tampc wp FILE.tp | tampc wp --stmt S --post R [E0601]\n";
+  return kExitBadInput;
+}
+
+// `--stmt S --post R --decl D` is the program `program stmt() ensures R { S }` in a unit whose
+// only other declarations are `state x: T;` for each name of D (so they may be assigned; names
+// the statements assign without declaring them are Int program variables, as in any program).
+std::optional<ast::Unit> statementUnit(const Args& args, frontend::SourceManager& sources,
+                                       frontend::Diagnostics& diags) {
+  auto body = frontend::parseStatements("--stmt", *args.value("stmt"), sources, diags);
+  ast::ExprPtr post = frontend::parseExpression("--post", *args.value("post"), sources, diags);
+  std::optional<std::vector<ast::Binder>> decls;
+  if (auto text = args.value("decl")) decls = frontend::parseBinders("--decl", *text, sources, diags);
+  else decls.emplace();
+  if (!body || !post || !decls || diags.hasErrors()) return std::nullopt;
+
+  ast::Module module;
+  for (auto& b : *decls) {
+    auto decl = std::make_unique<ast::Decl>();
+    decl->name = b.name;
+    decl->nameSpan = b.span;
+    decl->span = b.span;
+    decl->node = ast::StateDecl{{}, b.sort};
+    module.decls.push_back(std::move(decl));
+  }
+  auto program = std::make_unique<ast::Decl>();
+  program->name = "stmt";
+  ast::ProgramDecl p;
+  p.postconditions.push_back(std::move(post));
+  p.body = std::move(*body);
+  program->node = std::move(p);
+  module.decls.push_back(std::move(program));
+  ast::Unit unit;
+  unit.modules.push_back(std::move(module));
+  frontend::checkUnit(unit, diags);
+  if (diags.hasErrors()) return std::nullopt;
+  return unit;
+}
+
+struct Tally {
+  int valid = 0, fails = 0, unknown = 0;
+  void add(smt::Verdict v) { (v == smt::Verdict::Valid ? valid : v == smt::Verdict::Fails ? fails : unknown)++; }
+  int total() const { return valid + fails + unknown; }
+  int exitCode() const { return fails > 0 ? kExitNo : unknown > 0 ? kExitUnknown : kExitOk; }
+  std::string line() const {
+    return std::to_string(total()) + (total() == 1 ? " obligation: " : " obligations: ") + std::to_string(valid) + " valid, " + std::to_string(fails) +
+           " fail, " + std::to_string(unknown) + " unknown";
+  }
+};
+
+// Walks a lowered unit once, feeding the readable report and the SMT-LIB formulas together.
+class Driver {
+ public:
+  Driver(wp::Format format, bool steps, std::optional<unsigned> timeoutMs, const frontend::SourceManager& sources,
+         const std::vector<wp::Term>& axioms)
+      : format_(format), steps_(steps), report_(format, steps, sources), axioms_(axioms) {
+    if (timeoutMs) {
+      checker_.emplace(*timeoutMs);
+      for (const auto& a : axioms) checker_->addAxiom(a);
+    }
+  }
+
+  void file(const wp::LoweredUnit& unit) {
+    for (const auto& a : unit.actions) {
+      report_.heading("action", a.signature);
+      plain("", "wp." + a.name, a.body, wp::trueTerm());
+    }
+    for (const auto& o : unit.outlines) {
+      report_.heading("outline", o.signature);
+      for (std::size_t i = 0; i < o.pieces.size(); ++i)
+        plain(o.pieces[i].title, "wp." + o.name + "." + std::to_string(i + 1), o.pieces[i].body, o.pieces[i].post);
+    }
+    for (const auto& p : unit.programs) {
+      report_.heading("program", p.signature);
+      std::string prefix = unit.programs.size() > 1 ? p.name + "." : "";
+      for (const auto& o : wp::programObligations(p.spec, steps_, format_)) obligation(prefix, o);
+    }
+    finish();
+  }
+
+  // `--stmt`: the wp itself, then the obligations of its loops if it has any.
+  void statement(const wp::LoweredProgram& p) {
+    std::vector<wp::Step> steps;
+    std::vector<wp::Obligation> loops;
+    wp::WpContext ctx{steps_ ? &steps : nullptr, &loops, true, format_};
+    wp::Term result = wp::wp(p.spec.body, p.spec.post, ctx);
+    report_.bare(result, steps);
+    formulas_.push_back({"wp", result, wp::Smt2Mode::Satisfiable});
+    for (const auto& o : loops) obligation("", o);
+    finish();
+  }
+
+  std::string report() const { return report_.text(); }
+  std::string smt2(const std::string& comment) const { return wp::smt2Script(axioms_, formulas_, comment); }
+  int exitCode() const { return tally_.exitCode(); }
+
+ private:
+  void plain(const std::string& title, const std::string& name, const wp::gcl::Block& body, const wp::Term& post) {
+    std::vector<wp::Step> steps;
+    wp::WpContext ctx{steps_ ? &steps : nullptr, nullptr, true, format_};
+    wp::Term result = wp::wp(body, post, ctx);
+    report_.formula(title, result, steps);
+    formulas_.push_back({name, result, wp::Smt2Mode::Satisfiable});
+  }
+
+  void obligation(const std::string& prefix, wp::Obligation o) {
+    o.name = prefix + o.name;
+    formulas_.push_back({o.name, o.formula, wp::Smt2Mode::Valid});
+    if (!checker_) {
+      report_.obligation(o, nullptr);
+      return;
+    }
+    smt::ValidityResult r = checker_->check(o.formula);
+    tally_.add(r.verdict);
+    wp::CheckOutcome outcome{smt::verdictName(r.verdict), {}, r.reason};
+    for (const auto& v : r.counterexample) outcome.values.emplace_back(v.term, v.value);
+    report_.obligation(o, &outcome);
+  }
+
+  void finish() {
+    if (checker_ && tally_.total() > 0) report_.summary(tally_.line());
+  }
+
+  wp::Format format_;
+  bool steps_;
+  wp::Report report_;
+  std::vector<wp::Term> axioms_;
+  std::optional<smt::ValidityChecker> checker_;
+  std::vector<wp::NamedFormula> formulas_;
+  Tally tally_;
+};
+
+}  // namespace
+
+int runWp(const Args& args) {
+  std::string formatName = args.value("format").value_or("text");
+  bool smt2 = formatName == "smt2";
+  wp::Format format = wp::Format::Text;
+  if (formatName == "unicode") format = wp::Format::Unicode;
+  else if (formatName == "latex") format = wp::Format::Latex;
+  else if (formatName != "text" && !smt2) return usage("`--format " + formatName + "` is not known; use text, unicode, latex or smt2");
+  bool statementMode = args.has("stmt");
+  if (statementMode && !args.positional.empty()) return usage("give either a file or `--stmt`, not both");
+  if (statementMode != args.has("post")) return usage("`--stmt` and `--post` go together");
+  if (args.has("decl") && !statementMode) return usage("`--decl` declares names for `--stmt`");
+  if (!statementMode && args.positional.size() != 1) return usage("`wp` takes exactly one file");
+  if (smt2 && args.has("check")) return usage("`--check` prints verdicts; run the `--format smt2` script with `z3 -in` instead");
+  if (smt2 && args.has("steps")) return usage("`--steps` shows a derivation, which `--format smt2` cannot");
+  std::optional<unsigned> timeoutMs;
+  if (args.has("check")) {
+    timeoutMs = 10000;
+    if (auto t = args.value("timeout")) {
+      char* end = nullptr;
+      unsigned long seconds = std::strtoul(t->c_str(), &end, 10);
+      if (t->empty() || *end != '\0' || seconds == 0 || seconds > 86400)
+        return usage("`--timeout` takes a number of seconds between 1 and 86400");
+      timeoutMs = static_cast<unsigned>(seconds * 1000);
+    }
+  }
+
+  frontend::SourceManager sources;
+  frontend::Diagnostics diags(sources, std::cerr);
+  std::optional<ast::Unit> unit;
+  std::string origin;
+  if (statementMode) {
+    unit = statementUnit(args, sources, diags);
+    origin = "--stmt '" + *args.value("stmt") + "' --post '" + *args.value("post") + "'";
+  } else {
+    origin = args.positional.front();
+    unit = frontend::loadUnit(origin, sources, diags, frontend::LoadOptions{args.values("include"), bundledRoot()});
+  }
+  diags.flush();
+  if (!unit || diags.hasErrors()) return kExitBadInput;
+  wp::LoweredUnit lowered = wp::lowerUnit(*unit, diags);
+  diags.flush();
+  if (diags.hasErrors()) return kExitBadInput;
+
+  Driver driver(format, args.has("steps"), timeoutMs, sources, lowered.axioms);
+  if (statementMode) driver.statement(lowered.programs.front());
+  else driver.file(lowered);
+  std::string text = smt2 ? driver.smt2("tampc wp " + origin) : driver.report();
+
+  if (auto output = args.value("output")) {
+    std::ofstream out(*output, std::ios::binary);
+    if (out) out << text;
+    if (!out) {
+      std::cerr << "tampc: error: cannot write `" << *output << "`: " << std::strerror(errno) << " [E0601]\n";
+      return kExitBadInput;
+    }
+  } else {
+    std::cout << text;
+  }
+  return driver.exitCode();
+}
+
+}  // namespace tampc::cli

@@ -1,0 +1,237 @@
+#include "runtime/planner_setup.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+
+#include "frontend/builtins.h"
+#include "wp/print.h"
+
+namespace tampc::runtime {
+
+namespace ast = frontend::ast;
+using frontend::DiagKind;
+using smt::Value;
+
+frontend::ast::Decl* findOutline(ast::Unit& unit, frontend::Diagnostics& diags) {
+  ast::Decl* found = nullptr;
+  for (auto& decl : unit.modules.back().decls) {
+    if (!std::holds_alternative<ast::OutlineDecl>(decl->node)) continue;
+    if (found) {
+      diags.error(DiagKind::PlanNoOutline, decl->nameSpan,
+                  "this file has more than one outline; tampc runs the first, `{}`", found->name);
+      return nullptr;
+    }
+    found = decl.get();
+  }
+  if (!found)
+    diags.error(DiagKind::PlanNoOutline, frontend::Span{unit.modules.back().file, 0, 0},
+                "this file has no `outline` to run");
+  return found;
+}
+
+namespace {
+
+std::optional<std::int64_t> parseInt(const std::string& text) {
+  std::int64_t value = 0;
+  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+// The value of `text` for a parameter of `sort`, or nothing.
+std::optional<Value> entityNamed(const std::string& text, ast::Sort sort, const world::World& world) {
+  const auto& d = world.domain;
+  switch (sort.base) {
+    case ast::BaseSort::Int:
+      if (auto v = parseInt(text)) return Value::integer(*v);
+      return std::nullopt;
+    case ast::BaseSort::Bool:
+      if (text == "true" || text == "false") return Value::boolean(text == "true");
+      return std::nullopt;
+    case ast::BaseSort::Region:
+      if (auto id = d.findRegion(text)) return Value::entity(sort.base, id->index);
+      return std::nullopt;
+    case ast::BaseSort::Area:
+      if (auto id = d.findArea(text)) return Value::entity(sort.base, id->index);
+      return std::nullopt;
+    case ast::BaseSort::Base:
+      if (auto id = d.findBase(text)) return Value::entity(sort.base, id->index);
+      return std::nullopt;
+    case ast::BaseSort::Slot:
+      if (auto id = d.findSlot(text)) return Value::entity(sort.base, id->index);
+      return std::nullopt;
+    case ast::BaseSort::Object:
+      if (world.scene)
+        if (auto id = world.scene->findObject(text)) return Value::entity(sort.base, id->index);
+      return std::nullopt;
+    default: return std::nullopt;
+  }
+}
+
+const char* thesisDefault(const std::string& param) {
+  if (param == "machine") return "masina_za_obradu";
+  if (param == "storage") return "skladiste";
+  return nullptr;
+}
+
+// The travel bound of a `require always traveled < X` (or `<=`) with X a parameter or literal.
+void findBound(const ast::OutlineDecl& outline, const std::map<std::string, Value>& bindings,
+               std::optional<std::int64_t>& bound, bool& strict) {
+  for (const auto& r : outline.requirements) {
+    if (r.kind != ast::RequireKind::Always) continue;
+    const auto* b = std::get_if<ast::Binary>(&r.condition->node);
+    if (!b || (b->op != ast::BinaryOp::Lt && b->op != ast::BinaryOp::Le)) continue;
+    const auto* lhs = std::get_if<ast::NameRef>(&b->lhs->node);
+    if (!lhs || lhs->name != "traveled" || lhs->ref != ast::RefKind::State) continue;
+    std::optional<std::int64_t> value;
+    if (const auto* n = std::get_if<ast::NameRef>(&b->rhs->node)) {
+      auto it = bindings.find(n->name);
+      if (n->ref == ast::RefKind::Local && it != bindings.end() && it->second.tag == Value::Tag::Int)
+        value = it->second.v;
+    } else if (const auto* i = std::get_if<ast::IntLiteral>(&b->rhs->node)) {
+      value = i->value;
+    }
+    if (value && (!bound || *value < *bound)) {
+      bound = value;
+      strict = b->op == ast::BinaryOp::Lt;
+    }
+  }
+}
+
+// The areas every Path hole must not cross: top-level `!crosses(?p, A)` conjuncts of the
+// outline's `require path`, which DESIGN.md §3 turns into routes over the remaining graph.
+void findAvoided(const wp::Term& t, const std::map<std::string, Value>& bindings, std::vector<world::AreaId>& out) {
+  if (t.kind() == wp::Kind::And) {
+    for (const auto& a : t.args()) findAvoided(a, bindings, out);
+    return;
+  }
+  if (t.kind() != wp::Kind::Not) return;
+  const wp::Term& inner = t.arg(0);
+  if (inner.kind() != wp::Kind::App || inner.symbol() != wp::SymbolKind::Builtin ||
+      inner.builtin() != static_cast<int>(frontend::Builtin::Crosses))
+    return;
+  const wp::Term& area = inner.arg(1);
+  if (area.kind() != wp::Kind::Var) return;
+  auto it = bindings.find(area.name());
+  if (it == bindings.end() || it->second.tag != Value::Tag::Entity) return;
+  world::AreaId id{it->second.index()};
+  if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+}
+
+void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Value>& bindings,
+                     std::vector<world::AreaId>& out) {
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<wp::gcl::Assert>(&c.node); a && a->kind == wp::gcl::AssertKind::Path)
+      findAvoided(a->condition, bindings, out);
+    if (const auto* call = std::get_if<wp::gcl::Call>(&c.node)) scanPathAsserts(call->body, bindings, out);
+  }
+}
+
+}  // namespace
+
+std::optional<PreparedOutline> prepareOutline(ast::Unit& unit, ast::Decl& outline, const world::World& world,
+                                              const PlanRequest& request, frontend::Diagnostics& diags) {
+  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
+  std::map<std::string, std::string> given;
+  bool ok = true;
+  for (const auto& bind : request.binds) {
+    auto eq = bind.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      diags.error(DiagKind::PlanBadBinding, {}, "`--bind {}` is not of the form NAME=VALUE", bind);
+      ok = false;
+      continue;
+    }
+    std::string name = bind.substr(0, eq);
+    if (std::none_of(decl.params.begin(), decl.params.end(), [&](const ast::Param& p) { return p.name == name; })) {
+      diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `{}` to bind", outline.name, name);
+      ok = false;
+      continue;
+    }
+    given[name] = bind.substr(eq + 1);
+  }
+  std::map<std::string, Value> bindings;
+  for (const auto& p : decl.params) {
+    ast::Sort sort = p.sort.sort;
+    std::string text;
+    std::string how;
+    if (auto it = given.find(p.name); it != given.end()) {
+      text = it->second;
+      how = fmt::format("`--bind {}={}`", p.name, text);
+    } else if (p.name == "max_length" && sort.base == ast::BaseSort::Int && request.maxLength) {
+      bindings[p.name] = Value::integer(*request.maxLength);
+      continue;
+    } else if (entityNamed(p.name, sort, world)) {
+      text = p.name;
+    } else if (const char* fallback = thesisDefault(p.name); fallback && entityNamed(fallback, sort, world)) {
+      text = fallback;
+    } else {
+      diags.error(DiagKind::PlanUnboundParameter, p.span,
+                  "parameter `{}: {}` has no value; give one with `--bind {}=...`{}", p.name,
+                  ast::sortName(sort), p.name, p.name == "max_length" ? " or `--max-length N`" : "");
+      ok = false;
+      continue;
+    }
+    if (auto v = entityNamed(text, sort, world)) {
+      bindings[p.name] = *v;
+    } else {
+      diags.error(DiagKind::PlanBadBinding, p.span, "{} names no {} of the world", how,
+                  sort.base == ast::BaseSort::Int ? "integer" : "`" + ast::sortName(sort) + "`");
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+
+  auto program = buildProgram(unit, outline, diags);
+  if (!program) return std::nullopt;
+  PreparedOutline prepared;
+  prepared.bindings = std::move(bindings);
+  for (const auto& piece : program->lowered.pieces) scanPathAsserts(piece.body, prepared.bindings, prepared.avoided);
+  prepared.routes = std::make_unique<world::Routes>(world::Routes::compute(
+      world.domain, prepared.avoided.empty() ? world::EdgeFilter{} : world::avoidingAreas(prepared.avoided)));
+  prepared.view = std::make_unique<smt::WorldView>(world, *prepared.routes);
+  std::string error;
+  auto initial = initialState(unit, *prepared.view, error);
+  if (!initial) {
+    diags.error(DiagKind::PlanUnboundParameter, outline.nameSpan, "{}", error);
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < program->remainingSymbols.size(); ++i)
+    initial->add(StateSymbol{program->remainingSymbols[i], {program->remainingSorts[i]}, wp::boolSort()},
+                 *prepared.view, Value::boolean(false));
+  prepared.initial = std::move(*initial);
+  findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
+  prepared.program = std::move(*program);
+  return prepared;
+}
+
+CheckOptions checkOptionsFor(const PreparedOutline& prepared) {
+  CheckOptions options;
+  options.maxLength = prepared.bound;
+  options.strict = prepared.strictBound;
+  if (!prepared.avoided.empty()) options.allowedPaths = world::avoidingAreas(prepared.avoided);
+  if (!prepared.program.final.isTrue()) {
+    const PreparedOutline* p = &prepared;
+    options.goal = [p](const ReplayedState& replayed) -> std::vector<std::string> {
+      // The replayed physical state, with every other state symbol as the initial state has it.
+      State state = p->initial;
+      auto set = [&](const char* name, std::span<const Value> args, Value v) {
+        if (auto id = state.symbolId(name)) state.write(*id, args, v);
+      };
+      set("robot", {}, Value::entity(wp::BaseSort::Base, replayed.robot.index));
+      set("holding", {}, replayed.holding ? Value::entity(wp::BaseSort::Object, replayed.holding->index) : Value::none());
+      set("traveled", {}, Value::integer(replayed.traveled));
+      for (std::uint32_t o = 0; o < replayed.loc.size(); ++o) {
+        Value object = Value::entity(wp::BaseSort::Object, o);
+        const auto& slot = replayed.loc[o];
+        set("loc", std::span<const Value>(&object, 1), slot ? Value::entity(wp::BaseSort::Slot, slot->index) : Value::none());
+        set("processed", std::span<const Value>(&object, 1), Value::boolean(replayed.processed(world::ObjectId{o})));
+      }
+      if (holdsOn(p->program.final, *p->view, state, p->bindings)) return {};
+      return {fmt::format("does not satisfy `require final` {}", wp::print(p->program.final))};
+    };
+  }
+  return options;
+}
+
+}  // namespace tampc::runtime

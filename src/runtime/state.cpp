@@ -1,0 +1,101 @@
+#include "runtime/state.h"
+
+#include <fmt/format.h>
+
+namespace tampc::runtime {
+
+using frontend::ast::BaseSort;
+using frontend::ast::Sort;
+
+std::size_t State::add(StateSymbol symbol, const smt::WorldView& world, Value initial) {
+  std::size_t id = symbols_.size();
+  std::vector<std::size_t> dims;
+  std::size_t cells = 1;
+  for (const auto& s : symbol.args) {
+    dims.push_back(world.entities(s.base).size());
+    cells *= dims.back();
+  }
+  offsets_.push_back(cells_.size());
+  dims_.push_back(std::move(dims));
+  cells_.resize(cells_.size() + cells, initial);
+  ids_[symbol.name] = id;
+  symbols_.push_back(std::move(symbol));
+  return id;
+}
+
+std::optional<std::size_t> State::symbolId(const std::string& name) const {
+  auto it = ids_.find(name);
+  if (it == ids_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::size_t> State::cellIndex(std::size_t symbol, std::span<const Value> args) const {
+  const auto& dims = dims_[symbol];
+  if (args.size() != dims.size()) return std::nullopt;
+  std::size_t index = 0;
+  for (std::size_t i = 0; i < dims.size(); ++i) {
+    if (args[i].tag != Value::Tag::Entity && args[i].tag != Value::Tag::Bool) return std::nullopt;
+    if (args[i].index() >= dims[i]) return std::nullopt;
+    index = index * dims[i] + args[i].index();
+  }
+  return offsets_[symbol] + index;
+}
+
+Value State::read(std::size_t symbol, std::span<const Value> args) const {
+  auto cell = cellIndex(symbol, args);
+  return cell ? cells_[*cell] : Value::undefined();
+}
+
+void State::write(std::size_t symbol, std::span<const Value> args, Value value) {
+  if (auto cell = cellIndex(symbol, args)) cells_[*cell] = value;
+}
+
+void State::fill(std::size_t symbol, Value value) {
+  std::size_t end = symbol + 1 < offsets_.size() ? offsets_[symbol + 1] : cells_.size();
+  for (std::size_t i = offsets_[symbol]; i < end; ++i) cells_[i] = value;
+}
+
+std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world, std::string& error) {
+  State state;
+  const auto& scene = *world.world().scene;
+  for (const auto& module : unit.modules) {
+    for (const auto& decl : module.decls) {
+      const auto* s = std::get_if<frontend::ast::StateDecl>(&decl->node);
+      if (s == nullptr) continue;
+      StateSymbol symbol{decl->name, {}, s->result.sort};
+      for (const auto& a : s->argSorts) symbol.args.push_back(a.sort);
+      Sort r = symbol.result;
+      Value zero;
+      if (r.optional) zero = Value::none();
+      else if (r.base == BaseSort::Int) zero = Value::integer(0);
+      else if (r.base == BaseSort::Bool) zero = Value::boolean(false);
+      bool objectFunction = symbol.args.size() == 1 && symbol.args[0].base == BaseSort::Object;
+      std::size_t id = state.add(symbol, world, zero);
+      if (symbol.args.empty() && decl->name == "robot" && r.base == BaseSort::Base) {
+        state.write(id, {}, Value::entity(BaseSort::Base, scene.robot().index));
+      } else if (symbol.args.empty() && decl->name == "holding" && r.base == BaseSort::Object && r.optional) {
+        if (auto held = scene.held()) state.write(id, {}, Value::entity(BaseSort::Object, held->index));
+      } else if (objectFunction && decl->name == "loc" && r.base == BaseSort::Slot && r.optional) {
+        for (std::uint32_t o = 0; o < scene.objects().size(); ++o) {
+          Value arg = Value::entity(BaseSort::Object, o);
+          const auto& slot = scene.objects()[o].slot;
+          state.write(id, std::span<const Value>(&arg, 1),
+                      slot ? Value::entity(BaseSort::Slot, slot->index) : Value::none());
+        }
+      } else if (objectFunction && r.base == BaseSort::Int && !r.optional) {
+        for (std::uint32_t o = 0; o < scene.objects().size(); ++o)
+          if (auto v = scene.objects()[o].attribute(decl->name)) {
+            Value arg = Value::entity(BaseSort::Object, o);
+            state.write(id, std::span<const Value>(&arg, 1), Value::integer(*v));
+          }
+      } else if (!zero.defined()) {
+        error = fmt::format("state `{}` of sort `{}` has no initial value in the scene", decl->name,
+                            frontend::ast::sortName(r));
+        return std::nullopt;
+      }
+    }
+  }
+  return state;
+}
+
+}  // namespace tampc::runtime

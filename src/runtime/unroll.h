@@ -1,0 +1,96 @@
+#pragma once
+// Unrolling an outline (DESIGN.md §3-§4): the outline's statement tree, with the lowered
+// straight-line pieces (wp/lower.h) at its leaves, and a cursor that walks it on a concrete
+// state, yielding one *segment* at a time: the guarded commands the planner solves as one query.
+//
+//   - A piece (straight-line calls) is one segment, cut before every call that has a `before`
+//     handler and after every call that has an `after` handler; the handler's body runs in
+//     between with its patterns bound to the call's arguments (calls inside handlers do not
+//     trigger handlers).
+//   - `foreach x in S where C` fixes its set when it starts: a synthetic state function
+//     `#remaining<N>: S -> Bool` is set to C at the start (in the first iteration's segment), and
+//     each iteration begins with a fresh element hole ?x#k, `assert #remaining<N>(?x#k)` and
+//     `#remaining<N>(?x#k) := false`. So the element is chosen by the solver and, being state,
+//     regresses through wp like everything else.
+//   - `while exists ?h. C { B }`: each iteration is a segment that starts with the holes and
+//     `assert C`; the loop ends when C has no solution.
+// Every segment instance renames its holes `?h` to `?h#k` (k unique per instance), so holes of
+// different iterations never meet when the planner regresses one segment's failure into another.
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "frontend/ast.h"
+#include "frontend/diagnostics.h"
+#include "wp/gcl.h"
+#include "wp/lower.h"
+
+namespace tampc::runtime {
+
+struct ProgramNode;
+using ProgramBlock = std::vector<ProgramNode>;
+
+struct StepsNode {
+  const wp::OutlinePiece* piece = nullptr;
+};
+struct ForeachNode {
+  std::string var;
+  wp::Sort sort;
+  wp::Term where;       // true when the loop has none
+  bool staticSet = true;  // the set depends on no state, so its size is fixed
+  std::string remaining;  // the synthetic state symbol
+  std::string title;      // `foreach o in Object where waiting0(o)`
+  frontend::Span span;
+  ProgramBlock body;
+};
+struct WhileNode {
+  std::string title;
+  frontend::Span span;
+  wp::Term condition;  // for the exit test, over the loop's own (unrenamed) holes
+  std::vector<wp::NameSort> holes;
+  ProgramBlock body;   // starts with the piece holding the holes and the condition
+};
+struct ProgramNode {
+  std::variant<StepsNode, ForeachNode, WhileNode> node;
+};
+
+struct HandlerProgram {
+  frontend::ast::HandlerWhen when;
+  std::string action;
+  std::vector<frontend::ast::Pattern> patterns;
+  ProgramBlock body;
+};
+
+struct OutlineProgram {
+  std::string name;
+  std::vector<frontend::ast::Param> params;
+  wp::LoweredOutline lowered;  // owns the pieces the nodes point to
+  ProgramBlock body;
+  std::vector<HandlerProgram> handlers;
+  wp::Term final;                 // conjunction of `require final`
+  frontend::Span finalSpan;
+  std::vector<std::string> remainingSymbols;  // one per foreach, with the loop's sort
+  std::vector<wp::Sort> remainingSorts;
+};
+
+// Builds the program of `outline` (a decl of the checked `unit`). The unit is taken by
+// non-const reference only for the expression adapter (see unroll.cpp); it is left unchanged.
+// Returns nothing after reporting errors.
+std::optional<OutlineProgram> buildProgram(frontend::ast::Unit& unit, frontend::ast::Decl& outline,
+                                           frontend::Diagnostics& diags);
+
+// Replaces variables and holes in every term of a block (the instance renaming).
+struct Renaming {
+  std::map<std::string, wp::Term> vars;
+  std::map<std::string, wp::Term> holes;
+};
+wp::gcl::Block rename(const wp::gcl::Block& block, const Renaming& renaming);
+
+// The holes a block introduces (HoleIntro), in order, including those of inlined calls.
+std::vector<wp::NameSort> introducedHoles(const wp::gcl::Block& block);
+
+}  // namespace tampc::runtime

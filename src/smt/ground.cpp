@@ -1,0 +1,501 @@
+#include "smt/ground.h"
+
+#include <algorithm>
+#include <functional>
+#include <fmt/format.h>
+
+#include "frontend/builtins.h"
+
+namespace tampc::smt {
+
+using frontend::Builtin;
+using wp::Kind;
+using wp::Term;
+
+// ---------------------------------------------------------------------------------------------
+// WorldView
+
+WorldView::WorldView(const world::World& world, const world::Routes& routes)
+    : world_(world), routes_(routes), baseCount_(world.domain.bases().size()) {
+  entities_.resize(static_cast<std::size_t>(BaseSort::Error) + 1);
+  auto fill = [&](BaseSort sort, std::size_t count) {
+    auto& list = entities_[static_cast<std::size_t>(sort)];
+    for (std::size_t i = 0; i < count; ++i) list.push_back(Value::entity(sort, static_cast<std::uint32_t>(i)));
+  };
+  const auto& d = world.domain;
+  fill(BaseSort::Object, world.scene ? world.scene->objects().size() : 0);
+  fill(BaseSort::Slot, d.slots().size());
+  fill(BaseSort::Base, d.bases().size());
+  fill(BaseSort::Region, d.regions().size());
+  fill(BaseSort::Area, d.areas().size());
+  auto& paths = entities_[static_cast<std::size_t>(BaseSort::Path)];
+  for (std::uint32_t a = 0; a < baseCount_; ++a)
+    for (std::uint32_t b = 0; b < baseCount_; ++b)
+      if (routes.reachable(world::BaseId{a}, world::BaseId{b}))
+        paths.push_back(Value::entity(BaseSort::Path, static_cast<std::uint32_t>(a * baseCount_ + b)));
+  entities_[static_cast<std::size_t>(BaseSort::Bool)] = {Value::boolean(false), Value::boolean(true)};
+}
+
+const std::vector<Value>& WorldView::entities(BaseSort sort) const {
+  return entities_[static_cast<std::size_t>(sort)];
+}
+
+bool WorldView::finite(BaseSort sort) const { return sort != BaseSort::Int; }
+
+Value WorldView::route(world::BaseId from, world::BaseId to) const {
+  if (!routes_.reachable(from, to)) return Value::undefined();
+  return Value::entity(BaseSort::Path, static_cast<std::uint32_t>(from.index * baseCount_ + to.index));
+}
+
+std::optional<world::Route> WorldView::routeOf(Value path) const {
+  if (path.tag != Value::Tag::Entity || path.sort != BaseSort::Path || baseCount_ == 0) return std::nullopt;
+  auto from = world::BaseId{static_cast<std::uint32_t>(path.index() / baseCount_)};
+  auto to = world::BaseId{static_cast<std::uint32_t>(path.index() % baseCount_)};
+  return routes_.route(from, to);
+}
+
+Value WorldView::builtin(int builtin, std::span<const Value> args) const {
+  for (const auto& arg : args)
+    if (arg.tag != Value::Tag::Entity) return Value::undefined();  // a world function of `none`
+  const auto& d = world_.domain;
+  auto slot = [&](std::size_t i) { return world::SlotId{args[i].index()}; };
+  auto base = [&](std::size_t i) { return world::BaseId{args[i].index()}; };
+  switch (static_cast<Builtin>(builtin)) {
+    case Builtin::BaseOf: return Value::entity(BaseSort::Base, d.slot(slot(0)).base.index);
+    case Builtin::RegionOf: return Value::entity(BaseSort::Region, d.regionOf(base(0)).index);
+    case Builtin::In: return Value::boolean(d.regionOf(slot(0)).index == args[1].index());
+    case Builtin::Blocks: return Value::boolean(d.blocks(slot(0), slot(1)));
+    case Builtin::Size: return Value::integer(world_.scene->object(world::ObjectId{args[0].index()}).size);
+    case Builtin::Waiting0: return Value::boolean(world_.scene->object(world::ObjectId{args[0].index()}).waiting);
+    case Builtin::Route: return route(base(0), base(1));
+    case Builtin::Length: {
+      auto from = world::BaseId{static_cast<std::uint32_t>(args[0].index() / baseCount_)};
+      auto to = world::BaseId{static_cast<std::uint32_t>(args[0].index() % baseCount_)};
+      auto distance = routes_.distance(from, to);
+      return distance ? Value::integer(*distance) : Value::undefined();
+    }
+    case Builtin::Crosses: {
+      auto r = routeOf(args[0]);
+      return r ? Value::boolean(r->crosses(d, world::AreaId{args[1].index()})) : Value::undefined();
+    }
+  }
+  return Value::undefined();
+}
+
+std::string WorldView::name(Value value) const {
+  switch (value.tag) {
+    case Value::Tag::Undefined: return "undefined";
+    case Value::Tag::None: return "none";
+    case Value::Tag::Bool: return value.v ? "true" : "false";
+    case Value::Tag::Int: return std::to_string(value.v);
+    case Value::Tag::Entity: break;
+  }
+  const auto& d = world_.domain;
+  switch (value.sort) {
+    case BaseSort::Object: return world_.scene->object(world::ObjectId{value.index()}).name;
+    case BaseSort::Slot: return d.slot(world::SlotId{value.index()}).name;
+    case BaseSort::Base: return d.base(world::BaseId{value.index()}).name;
+    case BaseSort::Region: return d.region(world::RegionId{value.index()}).name;
+    case BaseSort::Area: return d.area(world::AreaId{value.index()}).name;
+    case BaseSort::Path:
+      return d.base(world::BaseId{static_cast<std::uint32_t>(value.index() / baseCount_)}).name + "->" +
+             d.base(world::BaseId{static_cast<std::uint32_t>(value.index() % baseCount_)}).name;
+    default: return "?";
+  }
+}
+
+std::optional<bool> valuesEqual(Value a, Value b) {
+  if (!a.defined() || !b.defined()) return std::nullopt;
+  return a.tag == b.tag && a.v == b.v && (a.tag != Value::Tag::Entity || a.sort == b.sort);
+}
+
+// ---------------------------------------------------------------------------------------------
+// GroundQuery: building
+
+struct GroundQuery::Env {
+  std::vector<std::pair<std::string, Value>> bound;  // quantifier variables, innermost last
+};
+
+GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(state) {
+  true_ = constant(Value::boolean(true));
+  false_ = constant(Value::boolean(false));
+}
+
+std::uint32_t GroundQuery::addHole(const std::string& name, Sort sort) {
+  auto index = static_cast<std::uint32_t>(holes_.size());
+  HoleInfo info{name, sort, {}, world_.finite(sort.base)};
+  if (info.finite) {
+    info.domain = world_.entities(sort.base);
+    if (sort.optional) info.domain.push_back(Value::none());
+  }
+  holes_.push_back(std::move(info));
+  holeIds_[name] = index;
+  return index;
+}
+
+std::optional<std::uint32_t> GroundQuery::findHole(const std::string& name) const {
+  auto it = holeIds_.find(name);
+  if (it == holeIds_.end()) return std::nullopt;
+  return it->second;
+}
+
+void GroundQuery::addConjunct(const wp::Term& formula, std::size_t label) {
+  Env env;
+  conjuncts_.push_back(Conjunct{ground(formula, env), label});
+}
+
+Value GroundQuery::evaluate(const wp::Term& t) {
+  Env env;
+  GId g = ground(t, env);
+  if (nodes_[g].kind != GKind::Const) throw GroundError("a term with an open hole where a value is needed");
+  return nodes_[g].value;
+}
+
+GId GroundQuery::constant(Value value) {
+  GNode n;
+  n.kind = GKind::Const;
+  n.value = value;
+  nodes_.push_back(std::move(n));
+  return static_cast<GId>(nodes_.size() - 1);
+}
+
+GId GroundQuery::holeRef(std::uint32_t hole) {
+  GNode n;
+  n.kind = GKind::Hole;
+  n.a = hole;
+  n.holes = {hole};
+  nodes_.push_back(std::move(n));
+  return static_cast<GId>(nodes_.size() - 1);
+}
+
+GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
+  // And/Or absorb their constants, so a decided part never reaches the search or Z3.
+  if (kind == GKind::And || kind == GKind::Or) {
+    bool unit = kind == GKind::And;
+    std::vector<GId> kept;
+    for (GId arg : args) {
+      const GNode& n = nodes_[arg];
+      if (n.kind == GKind::Const) {
+        if (n.value.isTrue() != unit) return unit ? false_ : true_;
+        continue;
+      }
+      kept.push_back(arg);
+    }
+    if (kept.empty()) return unit ? true_ : false_;
+    if (kept.size() == 1) return kept[0];
+    args = std::move(kept);
+  }
+  if (kind == GKind::Ite && nodes_[args[0]].kind == GKind::Const)
+    return nodes_[args[0]].value.isTrue() ? args[1] : args[2];
+  GNode n;
+  n.kind = kind;
+  n.a = a;
+  n.args = std::move(args);
+  for (GId arg : n.args) {
+    const auto& hs = nodes_[arg].holes;
+    std::vector<std::uint32_t> merged;
+    std::set_union(n.holes.begin(), n.holes.end(), hs.begin(), hs.end(), std::back_inserter(merged));
+    n.holes = std::move(merged);
+  }
+  nodes_.push_back(std::move(n));
+  auto id = static_cast<GId>(nodes_.size() - 1);
+  if (nodes_[id].holes.empty()) {  // everything known: fold
+    auto v = eval(id, {});
+    nodes_.pop_back();
+    return constant(v.value_or(Value::undefined()));
+  }
+  return id;
+}
+
+std::uint32_t GroundQuery::lookupTable(bool state, std::size_t symbol) {
+  for (std::uint32_t i = 0; i < lookups_.size(); ++i)
+    if (lookups_[i].state == state && lookups_[i].symbol == symbol) return i;
+  lookups_.push_back(LookupFn{state, symbol});
+  return static_cast<std::uint32_t>(lookups_.size() - 1);
+}
+
+Value GroundQuery::apply(const LookupFn& fn, std::span<const Value> args) const {
+  if (!fn.state) return world_.builtin(static_cast<int>(fn.symbol), args);
+  for (const auto& arg : args)
+    if (arg.tag != Value::Tag::Entity && arg.tag != Value::Tag::Int && arg.tag != Value::Tag::Bool)
+      return Value::undefined();  // a state function of `none`
+  return state_.read(fn.symbol, args);
+}
+
+Value GroundQuery::lookup(std::uint32_t table, std::span<const Value> args) const {
+  return apply(lookups_[table], args);
+}
+
+bool GroundQuery::inDomain(std::uint32_t hole, Value value) const {
+  if (!value.defined()) return false;
+  const auto& info = holes_[hole];
+  if (!info.finite) return value.tag == Value::Tag::Int || value.tag == Value::Tag::Bool;
+  return std::find(info.domain.begin(), info.domain.end(), value) != info.domain.end();
+}
+
+namespace {
+
+std::optional<std::int64_t> arith(Kind kind, std::int64_t a, std::int64_t b) {
+  std::int64_t r = 0;
+  bool overflow = false;
+  switch (kind) {
+    case Kind::Add: overflow = __builtin_add_overflow(a, b, &r); break;
+    case Kind::Sub: overflow = __builtin_sub_overflow(a, b, &r); break;
+    case Kind::Mul: overflow = __builtin_mul_overflow(a, b, &r); break;
+    default: return std::nullopt;
+  }
+  if (overflow) return std::nullopt;
+  return r;
+}
+
+}  // namespace
+
+GId GroundQuery::ground(const Term& t, Env& env) {
+  switch (t.kind()) {
+    case Kind::IntConst: return constant(Value::integer(t.intValue()));
+    case Kind::BoolConst: return t.boolValue() ? true_ : false_;
+    case Kind::NoneConst: return constant(Value::none());
+    case Kind::Var: {
+      for (auto it = env.bound.rbegin(); it != env.bound.rend(); ++it)
+        if (it->first == t.name()) return constant(it->second);
+      auto found = vars_.find(t.name());
+      if (found == vars_.end()) throw GroundError(fmt::format("`{}` has no value here", t.name()));
+      return constant(found->second);
+    }
+    case Kind::Hole: {
+      if (auto f = fixed_.find(t.name()); f != fixed_.end()) return constant(f->second);
+      auto id = findHole(t.name());
+      if (!id) throw GroundError(fmt::format("hole `?{}` is not declared in this query", t.name()));
+      return holeRef(*id);
+    }
+    case Kind::App: {
+      bool state = t.symbol() == wp::SymbolKind::State;
+      if (!state && t.symbol() != wp::SymbolKind::Builtin)
+        throw GroundError(fmt::format("function `{}` has no definition the planner can evaluate", t.name()));
+      std::size_t symbol = 0;
+      if (state) {
+        auto cached = stateIds_.find(t.name());
+        if (cached == stateIds_.end()) {
+          auto id = state_.symbolId(t.name());
+          if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
+          cached = stateIds_.emplace(t.name(), *id).first;
+        }
+        symbol = cached->second;
+      } else {
+        symbol = static_cast<std::size_t>(t.builtin());
+      }
+      std::vector<GId> args;
+      args.reserve(t.arity());
+      bool allConst = true;
+      for (const auto& arg : t.args()) {
+        args.push_back(ground(arg, env));
+        allConst = allConst && nodes_[args.back()].kind == GKind::Const;
+      }
+      if (allConst) {
+        std::vector<Value> values;
+        for (GId arg : args) values.push_back(nodes_[arg].value);
+        return constant(apply(LookupFn{state, symbol}, values));
+      }
+      return make(GKind::Lookup, std::move(args), lookupTable(state, symbol));
+    }
+    case Kind::Ite: {
+      GId c = ground(t.arg(0), env);
+      if (nodes_[c].kind == GKind::Const) return ground(nodes_[c].value.isTrue() ? t.arg(1) : t.arg(2), env);
+      return make(GKind::Ite, {c, ground(t.arg(1), env), ground(t.arg(2), env)});
+    }
+    case Kind::Not: {
+      GId a = ground(t.arg(0), env);
+      if (nodes_[a].kind == GKind::Const) return nodes_[a].value.isTrue() ? false_ : true_;
+      return make(GKind::Not, {a});
+    }
+    case Kind::And:
+    case Kind::Or: {
+      bool isAnd = t.kind() == Kind::And;
+      std::vector<GId> args;
+      for (const auto& arg : t.args()) {
+        GId g = ground(arg, env);
+        if (nodes_[g].kind == GKind::Const && nodes_[g].value.isTrue() != isAnd) return g;  // decided
+        args.push_back(g);
+      }
+      return make(isAnd ? GKind::And : GKind::Or, std::move(args));
+    }
+    case Kind::Implies: {
+      GId a = ground(t.arg(0), env);
+      if (nodes_[a].kind == GKind::Const && !nodes_[a].value.isTrue()) return true_;
+      GId b = ground(t.arg(1), env);
+      if (nodes_[a].kind == GKind::Const) return b;
+      return make(GKind::Or, {make(GKind::Not, {a}), b});
+    }
+    case Kind::Iff:
+      return make(GKind::Eq, {ground(t.arg(0), env), ground(t.arg(1), env)});
+    case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge: {
+      GId a = ground(t.arg(0), env);
+      GId b = ground(t.arg(1), env);
+      // An atom over an undefined term is false, whatever the other side.
+      for (GId side : {a, b})
+        if (nodes_[side].kind == GKind::Const && !nodes_[side].value.defined()) return false_;
+      switch (t.kind()) {
+        case Kind::Eq: return make(GKind::Eq, {a, b});
+        case Kind::Ne: return make(GKind::Ne, {a, b});
+        case Kind::Lt: return make(GKind::Lt, {a, b});
+        case Kind::Le: return make(GKind::Le, {a, b});
+        case Kind::Gt: return make(GKind::Lt, {b, a});
+        default: return make(GKind::Le, {b, a});
+      }
+    }
+    case Kind::Add: case Kind::Mul: {
+      std::vector<GId> args;
+      for (const auto& arg : t.args()) args.push_back(ground(arg, env));
+      if (args.empty()) return constant(Value::integer(t.kind() == Kind::Add ? 0 : 1));
+      GId acc = args[0];
+      for (std::size_t i = 1; i < args.size(); ++i)
+        acc = make(t.kind() == Kind::Add ? GKind::Add : GKind::Mul, {acc, args[i]});
+      return acc;
+    }
+    case Kind::Sub: return make(GKind::Sub, {ground(t.arg(0), env), ground(t.arg(1), env)});
+    case Kind::Neg: return make(GKind::Neg, {ground(t.arg(0), env)});
+    case Kind::Forall:
+    case Kind::Exists: return groundQuantifier(t, env);
+  }
+  throw GroundError("unknown term kind");
+}
+
+GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
+  bool isForall = t.kind() == Kind::Forall;
+  const auto& binders = t.binders();
+  for (const auto& b : binders)
+    if (!world_.finite(b.sort.base))
+      throw GroundError(fmt::format("a quantifier over `{}` cannot be expanded", b.name));
+  std::vector<GId> parts;
+  // Odometer over the binders' domains; stops as soon as the result is decided.
+  std::vector<std::size_t> at(binders.size(), 0);
+  auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
+  for (std::size_t i = 0; i < binders.size(); ++i)
+    if (domain(i).empty()) return isForall ? true_ : false_;
+  std::size_t mark = env.bound.size();
+  while (true) {
+    env.bound.resize(mark);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(binders[i].name, domain(i)[at[i]]);
+    GId g = ground(t.body(), env);
+    if (nodes_[g].kind == GKind::Const) {
+      if (nodes_[g].value.isTrue() != isForall) {
+        env.bound.resize(mark);
+        return g;
+      }
+    } else {
+      parts.push_back(g);
+    }
+    std::size_t i = binders.size();
+    while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
+    if (i == 0) break;
+  }
+  env.bound.resize(mark);
+  return make(isForall ? GKind::And : GKind::Or, std::move(parts));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation (three-valued over partial assignments)
+
+std::optional<Value> GroundQuery::eval(GId id, const std::vector<std::optional<Value>>& assignment) const {
+  const GNode& n = nodes_[id];
+  switch (n.kind) {
+    case GKind::Const: return n.value;
+    case GKind::Hole:
+      if (n.a < assignment.size() && assignment[n.a]) return *assignment[n.a];
+      return std::nullopt;
+    case GKind::And:
+    case GKind::Or: {
+      bool isAnd = n.kind == GKind::And;
+      bool unknown = false;
+      for (GId arg : n.args) {
+        auto v = eval(arg, assignment);
+        if (!v) unknown = true;
+        else if (v->isTrue() != isAnd) return Value::boolean(!isAnd);
+      }
+      if (unknown) return std::nullopt;
+      return Value::boolean(isAnd);
+    }
+    case GKind::Not: {
+      auto v = eval(n.args[0], assignment);
+      if (!v) return std::nullopt;
+      return Value::boolean(!v->isTrue());
+    }
+    case GKind::Ite: {
+      auto c = eval(n.args[0], assignment);
+      if (!c) {
+        auto a = eval(n.args[1], assignment);
+        auto b = eval(n.args[2], assignment);
+        if (a && b && *a == *b) return a;
+        return std::nullopt;
+      }
+      return eval(n.args[c->isTrue() ? 1 : 2], assignment);
+    }
+    case GKind::Eq:
+    case GKind::Ne:
+    case GKind::Lt:
+    case GKind::Le: {
+      auto a = eval(n.args[0], assignment);
+      if (a && !a->defined()) return Value::boolean(false);
+      auto b = eval(n.args[1], assignment);
+      if (b && !b->defined()) return Value::boolean(false);
+      if (!a || !b) return std::nullopt;
+      if (n.kind == GKind::Eq) return Value::boolean(*valuesEqual(*a, *b));
+      if (n.kind == GKind::Ne) return Value::boolean(!*valuesEqual(*a, *b));
+      if (a->tag != Value::Tag::Int || b->tag != Value::Tag::Int) return Value::boolean(false);
+      return Value::boolean(n.kind == GKind::Lt ? a->v < b->v : a->v <= b->v);
+    }
+    case GKind::Add:
+    case GKind::Sub:
+    case GKind::Mul: {
+      auto a = eval(n.args[0], assignment);
+      auto b = eval(n.args[1], assignment);
+      if (!a || !b) return std::nullopt;
+      if (a->tag != Value::Tag::Int || b->tag != Value::Tag::Int) return Value::undefined();
+      auto r = arith(n.kind == GKind::Add ? Kind::Add : n.kind == GKind::Sub ? Kind::Sub : Kind::Mul, a->v, b->v);
+      return r ? Value::integer(*r) : Value::undefined();  // overflow: no value, so every atom over it is false
+    }
+    case GKind::Neg: {
+      auto a = eval(n.args[0], assignment);
+      if (!a) return std::nullopt;
+      if (a->tag != Value::Tag::Int || a->v == INT64_MIN) return Value::undefined();
+      return Value::integer(-a->v);
+    }
+    case GKind::Lookup: {
+      std::vector<Value> args;
+      args.reserve(n.args.size());
+      for (GId arg : n.args) {
+        auto v = eval(arg, assignment);
+        if (!v) return std::nullopt;
+        args.push_back(*v);
+      }
+      return apply(lookups_[n.a], args);
+    }
+    case GKind::InDomain: {
+      auto v = eval(n.args[0], assignment);
+      if (!v) return std::nullopt;
+      return Value::boolean(inDomain(n.a, *v));
+    }
+  }
+  return std::nullopt;
+}
+
+GId GroundQuery::substitute(GId root, std::uint32_t hole, GId by) {
+  std::unordered_map<GId, GId> done;
+  // Depth is that of the grounded formula, which the parser's nesting limit and the
+  // planner's regression depth bound.
+  std::function<GId(GId)> go = [&](GId id) -> GId {
+    const auto& hs = nodes_[id].holes;
+    if (!std::binary_search(hs.begin(), hs.end(), hole)) return id;
+    if (nodes_[id].kind == GKind::Hole) return by;
+    if (auto it = done.find(id); it != done.end()) return it->second;
+    std::vector<GId> args;
+    for (GId arg : nodes_[id].args) args.push_back(go(arg));
+    GNode copy = nodes_[id];
+    GId result = make(copy.kind, std::move(args), copy.a);
+    done[id] = result;
+    return result;
+  };
+  return go(root);
+}
+
+}  // namespace tampc::smt

@@ -1,0 +1,204 @@
+#pragma once
+// Grounding (DESIGN.md §3-§4): a wp formula with free holes becomes a small quantifier-free
+// formula over the holes alone, by evaluating everything the concrete world and state decide.
+//
+//   - quantifiers over world sorts expand over the world's entities (short-circuiting once the
+//     result is decided);
+//   - world functions (base, in, blocks, route, ...) and state symbols at concrete arguments
+//     become values; at arguments that depend on holes they stay as `Lookup` nodes, evaluated
+//     per value of those holes;
+//   - a term that is undefined (a world function of `none`, a route that does not exist) makes
+//     every atom over it false, so a missing route falsifies the formula at once.
+//
+// Expects: terms from src/wp whose Vars are bound by the caller (outline parameters) or by
+// quantifiers, whose quantifiers range over finite sorts (Bool or world sorts), and in which
+// predicates and defined functions are inlined. An uninterpreted user function is reported as
+// unsupported. Guarantees: the result mentions only holes, values, Boolean and Int operators,
+// `Lookup` and `InDomain`; each node lists the holes it depends on.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "wp/formula.h"
+#include "world/routes.h"
+#include "world/world.h"
+
+namespace tampc::smt {
+
+using wp::BaseSort;
+using wp::Sort;
+
+// A concrete value of any sort. Entities are their dense world index; a Path is the route
+// between two bases, encoded as `from * baseCount + to`.
+struct Value {
+  enum class Tag : std::uint8_t { Undefined, None, Bool, Int, Entity };
+  Tag tag = Tag::Undefined;
+  BaseSort sort = BaseSort::Error;  // the entity's sort (Entity only)
+  std::int64_t v = 0;
+
+  static Value undefined() { return {}; }
+  static Value none() { return {Tag::None, BaseSort::None, 0}; }
+  static Value boolean(bool b) { return {Tag::Bool, BaseSort::Bool, b ? 1 : 0}; }
+  static Value integer(std::int64_t i) { return {Tag::Int, BaseSort::Int, i}; }
+  static Value entity(BaseSort sort, std::uint32_t index) { return {Tag::Entity, sort, index}; }
+
+  bool defined() const { return tag != Tag::Undefined; }
+  bool isTrue() const { return tag == Tag::Bool && v != 0; }
+  std::uint32_t index() const { return static_cast<std::uint32_t>(v); }
+  bool operator==(const Value&) const = default;
+};
+
+// Thrown for input the grounder cannot handle (an uninterpreted function, a quantifier over
+// Int); the runtime reports it as a diagnostic. Never thrown for well-formed outlines over the
+// stdlib.
+struct GroundError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The world as the grounder sees it: entity counts per sort, the builtins' tables, names.
+class WorldView {
+ public:
+  // `routes` must be computed for `world.domain` (with the path filter of the outline's
+  // `require path`, if any); both must outlive the view. `world.scene` must be present.
+  WorldView(const world::World& world, const world::Routes& routes);
+
+  const world::World& world() const { return world_; }
+  const world::Routes& routes() const { return routes_; }
+  std::size_t baseCount() const { return baseCount_; }
+
+  // Every value of a finite sort, in declaration order (for Path: every existing route).
+  const std::vector<Value>& entities(BaseSort sort) const;
+  bool finite(BaseSort sort) const;
+
+  Value builtin(int builtin, std::span<const Value> args) const;
+  Value route(world::BaseId from, world::BaseId to) const;
+  std::optional<world::Route> routeOf(Value path) const;
+
+  std::string name(Value value) const;  // `s12`, `3`, `true`, `none`, `b0->b4`
+
+ private:
+  const world::World& world_;
+  const world::Routes& routes_;
+  std::size_t baseCount_ = 0;
+  std::vector<std::vector<Value>> entities_;  // by BaseSort
+};
+
+// The concrete state as the grounder reads it; implemented by runtime::State.
+class StateView {
+ public:
+  virtual ~StateView() = default;
+  // The value of state symbol `symbol` (an id from `symbolId`) at `args`.
+  virtual Value read(std::size_t symbol, std::span<const Value> args) const = 0;
+  virtual std::optional<std::size_t> symbolId(const std::string& name) const = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The grounded formula: a DAG in an arena owned by GroundQuery.
+
+using GId = std::uint32_t;
+enum class GKind : std::uint8_t {
+  Const, Hole,
+  Not, And, Or, Ite,
+  Eq, Ne, Lt, Le,       // Gt, Ge are rewritten into these; every atom over undefined is false
+  Add, Sub, Mul, Neg,
+  Lookup,               // a world builtin or state symbol at hole-dependent arguments
+  InDomain,             // arg[0]'s value is defined and in the domain of hole `a`
+};
+
+struct GNode {
+  GKind kind = GKind::Const;
+  Value value;                   // Const
+  std::uint32_t a = 0;           // Hole: hole index; Lookup: lookup table index; InDomain: hole
+  std::vector<GId> args;
+  std::vector<std::uint32_t> holes;  // the holes this node depends on, sorted
+};
+
+struct HoleInfo {
+  std::string name;      // unique within the query (`slot#3`)
+  Sort sort;
+  std::vector<Value> domain;  // for finite sorts; narrowed by unary facts
+  bool finite = true;         // false for Int holes: only Z3 can choose those
+};
+
+// One tracked assertion: a grounded conjunct and the label it is reported by.
+struct Conjunct {
+  GId root = 0;
+  std::size_t label = 0;
+};
+
+class GroundQuery {
+ public:
+  GroundQuery(const WorldView& world, const StateView& state);
+
+  const WorldView& world() const { return world_; }
+
+  // Declares a hole (by its name in the terms to ground); its domain is its sort's entities.
+  std::uint32_t addHole(const std::string& name, Sort sort);
+  std::optional<std::uint32_t> findHole(const std::string& name) const;
+  // Binds a free variable of the terms (an outline parameter) to a value.
+  void bindVar(const std::string& name, Value value) { vars_[name] = value; }
+  // Fixes a hole an earlier query chose: it grounds to its value.
+  void fixHole(const std::string& name, Value value) { fixed_[name] = value; }
+
+  // Grounds a term in which every hole and variable has a value (effects on the concrete
+  // state); throws GroundError when something is left open.
+  Value evaluate(const wp::Term& t);
+
+  // Grounds `formula` (Bool) and records it as a tracked conjunct.
+  void addConjunct(const wp::Term& formula, std::size_t label);
+  // Records an already grounded formula (a blocking clause built with make()).
+  void addGroundConjunct(GId root, std::size_t label) { conjuncts_.push_back(Conjunct{root, label}); }
+
+  const std::vector<HoleInfo>& holes() const { return holes_; }
+  std::vector<HoleInfo>& holes() { return holes_; }
+  const std::vector<Conjunct>& conjuncts() const { return conjuncts_; }
+  const GNode& node(GId id) const { return nodes_[id]; }
+  std::size_t nodeCount() const { return nodes_.size(); }
+
+  // Evaluates a node under a (possibly partial) assignment; nothing when it depends on an
+  // unassigned hole.
+  std::optional<Value> eval(GId id, const std::vector<std::optional<Value>>& assignment) const;
+  // Evaluates a Lookup with concrete arguments.
+  Value lookup(std::uint32_t table, std::span<const Value> args) const;
+  // Whether `value` lies in the (current) domain of hole `hole`.
+  bool inDomain(std::uint32_t hole, Value value) const;
+
+  // Builders used by the grounder and by the decision procedure (hole substitution).
+  GId constant(Value value);
+  GId holeRef(std::uint32_t hole);
+  GId make(GKind kind, std::vector<GId> args, std::uint32_t a = 0);
+  // `id` with every occurrence of hole `hole` replaced by node `by`.
+  GId substitute(GId id, std::uint32_t hole, GId by);
+
+ private:
+  struct LookupFn {
+    bool state = false;
+    std::size_t symbol = 0;  // state symbol id or frontend::Builtin
+  };
+  struct Env;
+  GId ground(const wp::Term& t, Env& env);
+  GId groundQuantifier(const wp::Term& t, Env& env);
+  Value apply(const LookupFn& fn, std::span<const Value> args) const;
+  std::uint32_t lookupTable(bool state, std::size_t symbol);
+
+  const WorldView& world_;
+  const StateView& state_;
+  std::vector<GNode> nodes_;
+  std::vector<HoleInfo> holes_;
+  std::unordered_map<std::string, std::uint32_t> holeIds_;
+  std::unordered_map<std::string, Value> vars_;
+  std::unordered_map<std::string, Value> fixed_;
+  std::vector<LookupFn> lookups_;
+  std::unordered_map<std::string, std::size_t> stateIds_;  // cache of state.symbolId
+  std::vector<Conjunct> conjuncts_;
+  GId true_ = 0, false_ = 0;
+};
+
+// Comparison of two values by the language's rules: an atom over an undefined value is false.
+std::optional<bool> valuesEqual(Value a, Value b);  // nothing when either is undefined
+
+}  // namespace tampc::smt

@@ -1,0 +1,70 @@
+#pragma once
+// The planner's solver: decides a grounded query (ground.h) and returns hole values or an unsat
+// core of tracked conjuncts. Propagation and small finite search (ground_solve.h) decide most
+// queries; the rest go to Z3 through this interface, so no other folder sees Z3.
+//
+// Z3 use (DESIGN.md §4, measured): one context per Solver, created on the first query that needs
+// it (creating it costs ~5 ms, so a run that never needs Z3 never pays); one solver made from the
+// `smt` tactic, reused with push/pop (~0.5 ms per query, against ~6 ms for a fresh default
+// solver). Each conjunct is asserted as a tracked assertion, so Z3's unsat core names conjuncts.
+//
+// The Z3 encoding: a hole is an Int constant that indexes its domain (0 <= h < |domain|); each
+// conjunct becomes the disjunction, over the assignments of its own holes that make it true, of
+// the conjunction of those equalities (a finite table, computed by evaluation). So Z3 sees
+// quantifier-free Boolean combinations of small-range integer equalities: exactly the part of
+// the query grounding could not decide.
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "smt/ground.h"
+
+namespace tampc::smt {
+
+struct GroundAnswer;
+
+enum class Status { Sat, Unsat, Unknown };
+const char* statusName(Status status);  // "sat", "unsat", "unknown"
+
+struct SolveResult {
+  Status status = Status::Unknown;
+  std::string reason;               // Unknown: why (`timeout`, `too large to ground`)
+  std::vector<Value> model;         // Sat: one value per hole of the query
+  std::vector<std::size_t> core;    // Unsat: labels of a minimal set of conjuncts that conflict
+  bool usedZ3 = false;
+};
+
+struct SolverOptions {
+  unsigned timeoutMs = 0;               // per Z3 query; 0 = none
+  std::size_t effortLimit = 200000;     // assignments tried without Z3 before asking Z3
+  std::size_t tableLimit = 1u << 16;    // largest assignment table of one conjunct for Z3
+  bool alwaysZ3 = false;                // propagate, but leave every search to Z3 (tests compare)
+};
+
+struct SolverStats {
+  std::size_t queries = 0;
+  std::size_t z3Queries = 0;
+};
+
+class Solver {
+ public:
+  explicit Solver(SolverOptions options = {});
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  // Decides the conjunction of every conjunct of `query`.
+  SolveResult solve(GroundQuery& query);
+  const SolverStats& stats() const { return stats_; }
+
+ private:
+  class Z3Session;
+  SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual);
+
+  SolverOptions options_;
+  SolverStats stats_;
+  std::unique_ptr<Z3Session> z3_;
+};
+
+}  // namespace tampc::smt

@@ -1,0 +1,129 @@
+#include "smt/validity.h"
+
+#include <z3++.h>
+
+#include <algorithm>
+#include <set>
+
+#include "smt/formula_to_z3.h"
+#include "wp/print.h"
+
+namespace tampc::smt {
+
+namespace {
+
+std::string valueText(const z3::expr& v) {
+  int64_t n = 0;
+  if (v.is_numeral_i64(n)) return std::to_string(n);
+  if (v.is_true()) return "true";
+  if (v.is_false()) return "false";
+  return v.to_string();
+}
+
+// The terms a counterexample shows: free names first, then applications outside quantifiers.
+std::vector<wp::Term> shownTerms(const wp::Term& claim) {
+  std::vector<wp::Term> names;
+  std::vector<wp::Term> applications;
+  auto addUnique = [](std::vector<wp::Term>& to, const wp::Term& t) {
+    for (const auto& existing : to)
+      if (existing == t) return;
+    to.push_back(t);
+  };
+  for (const auto& v : wp::freeVars(claim)) addUnique(names, wp::var(v.name, v.sort));
+  for (const auto& h : wp::holes(claim)) addUnique(names, wp::hole(h.name, h.sort));
+  wp::walk(claim, [&](const wp::Term& t) {
+    if (t.kind() == wp::Kind::Forall || t.kind() == wp::Kind::Exists) return false;
+    if (t.kind() == wp::Kind::App) addUnique(t.arity() == 0 ? names : applications, t);
+    return true;
+  });
+  names.insert(names.end(), applications.begin(), applications.end());
+  return names;
+}
+
+std::set<std::string> symbolNames(const wp::Term& t) {
+  std::set<std::string> out;
+  for (const auto& use : wp::symbols(t)) out.insert(use.name);
+  return out;
+}
+
+// The axioms that share a symbol with the claim, directly or through other chosen axioms. The
+// others constrain only symbols the claim never mentions, so (being consistent) they cannot
+// change its validity; leaving them out lets Z3 build counterexamples without having to find a
+// model of, say, every axiom about `gcd` for a claim that does not mention `gcd`.
+std::vector<wp::Term> relevantAxioms(const std::vector<wp::Term>& axioms, const wp::Term& claim) {
+  std::set<std::string> wanted = symbolNames(claim);
+  std::vector<bool> chosen(axioms.size(), false);
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t i = 0; i < axioms.size(); ++i) {
+      if (chosen[i]) continue;
+      std::set<std::string> names = symbolNames(axioms[i]);
+      bool shares = std::any_of(names.begin(), names.end(), [&](const std::string& n) { return wanted.count(n) > 0; });
+      if (!shares) continue;
+      chosen[i] = grew = true;
+      wanted.insert(names.begin(), names.end());
+    }
+  }
+  std::vector<wp::Term> out;
+  for (std::size_t i = 0; i < axioms.size(); ++i)
+    if (chosen[i]) out.push_back(axioms[i]);
+  return out;
+}
+
+}  // namespace
+
+struct ValidityChecker::Impl {
+  explicit Impl(unsigned timeoutMs) : solver(ctx), toZ3(ctx) {
+    z3::params p(ctx);
+    p.set("timeout", timeoutMs);
+    solver.set(p);
+  }
+
+  z3::context ctx;
+  z3::solver solver;
+  FormulaToZ3 toZ3;
+  std::vector<wp::Term> axioms;
+};
+
+ValidityChecker::ValidityChecker(unsigned timeoutMs) : impl_(std::make_unique<Impl>(timeoutMs)) {}
+ValidityChecker::~ValidityChecker() = default;
+
+void ValidityChecker::addAxiom(const wp::Term& axiom) { impl_->axioms.push_back(axiom); }
+
+ValidityResult ValidityChecker::check(const wp::Term& claim) {
+  ValidityResult result;
+  z3::solver& s = impl_->solver;
+  s.push();
+  for (const auto& axiom : relevantAxioms(impl_->axioms, claim)) s.add(impl_->toZ3.translate(axiom));
+  s.add(!impl_->toZ3.translate(claim));
+  switch (s.check()) {
+    case z3::unsat: result.verdict = Verdict::Valid; break;
+    case z3::sat: {
+      result.verdict = Verdict::Fails;
+      z3::model model = s.get_model();
+      for (const auto& t : shownTerms(claim))
+        result.counterexample.push_back({wp::print(t), valueText(model.eval(impl_->toZ3.translate(t), true))});
+      break;
+    }
+    case z3::unknown:
+      result.verdict = Verdict::Unknown;
+      result.reason = s.reason_unknown();
+      break;
+  }
+  s.pop();
+  return result;
+}
+
+ValidityResult ValidityChecker::equivalent(const wp::Term& a, const wp::Term& b) {
+  return check(a.isBool() ? wp::iff(a, b) : wp::eq(a, b));
+}
+
+const char* verdictName(Verdict v) {
+  switch (v) {
+    case Verdict::Valid: return "valid";
+    case Verdict::Fails: return "fails";
+    default: return "unknown";
+  }
+}
+
+}  // namespace tampc::smt

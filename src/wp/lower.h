@@ -1,0 +1,63 @@
+#pragma once
+// Lowering: the checked AST (frontend::checkUnit ran without errors) to guarded commands.
+//
+// - Expressions become Terms. Predicates and defined functions are inlined (the checker rules out
+//   recursion, so this terminates); quantifier binders are renamed where an inlined argument
+//   would be captured. `none` takes the optional sort of where it stands.
+// - An action call is inlined: its `out` holes come into scope (HoleIntro), then its `where`
+//   clause, its `requires`, the outline's `require path` for each new Path hole, its effects,
+//   and the outline's `require always`, all as asserts (see gcl::Assert for why not assumes).
+// - Outlines are cut into pieces the runtime treats one at a time: the straight-line steps
+//   between loops, each `foreach` and `while exists` body (one iteration), each handler body.
+//   A piece never contains a loop. Handlers are not inlined at calls; the runtime runs them.
+// - Programs keep their `do` loops (with invariant and bound) for obligations.h.
+// Constructs that cannot be lowered are reported as E04xx and left out.
+#include <string>
+#include <vector>
+
+#include "frontend/ast.h"
+#include "frontend/diagnostics.h"
+#include "wp/gcl.h"
+#include "wp/obligations.h"
+
+namespace tampc::wp {
+
+struct LoweredAction {
+  std::string name;
+  std::string signature;  // `pickup(o: Object, out ?p: Path)`
+  Span span;
+  gcl::Block body;        // out holes, requires, effects
+};
+
+// One piece of an outline: wp(body, post) is what must hold before it runs.
+struct OutlinePiece {
+  std::string title;  // `loop 1: foreach o: Object where waiting0(o)`, `steps before loop 2`, ...
+  Span span;
+  gcl::Block body;
+  Term post;          // `require final` for the last steps, else true (always is asserted per step)
+};
+
+struct LoweredOutline {
+  std::string name;
+  std::string signature;
+  Span span;
+  std::vector<OutlinePiece> pieces;
+};
+
+struct LoweredProgram {
+  std::string name;
+  std::string signature;
+  ProgramSpec spec;
+};
+
+struct LoweredUnit {
+  std::vector<Term> axioms;  // of every module
+  // Declarations of the root module, in source order:
+  std::vector<LoweredAction> actions;
+  std::vector<LoweredOutline> outlines;
+  std::vector<LoweredProgram> programs;
+};
+
+LoweredUnit lowerUnit(const frontend::ast::Unit& unit, frontend::Diagnostics& diags);
+
+}  // namespace tampc::wp

@@ -1,0 +1,128 @@
+#include "wp/report.h"
+
+namespace tampc::wp {
+
+Report::Report(Format format, bool steps, const frontend::SourceManager& sources)
+    : format_(format), steps_(steps), sources_(sources) {}
+
+std::string Report::place(Span span) const {
+  if (!span.valid()) return "";
+  return "line " + std::to_string(sources_.file(span.file).lineCol(span.begin).line);
+}
+
+std::string Report::math(const Term& t) const { return print(t, format_); }
+
+std::string Report::lines(const Term& t, std::size_t indent) const { return printLines(t, format_, indent); }
+
+std::string Report::words(const std::string& s) const {
+  if (format_ != Format::Latex) return s;
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '\\': out += "\\textbackslash{}"; break;
+      case '{': case '}': case '_': case '#': case '&': case '%': case '$': out += std::string("\\") + c; break;
+      case '^': out += "\\^{}"; break;
+      case '~': out += "\\~{}"; break;
+      case '<': out += "\\textless{}"; break;
+      case '>': out += "\\textgreater{}"; break;
+      case '|': out += "\\textbar{}"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void Report::heading(const std::string& kind, const std::string& signature) {
+  if (format_ == Format::Latex) {
+    out_ += "\\paragraph{" + kind + " \\texttt{" + words(signature) + "}}\n";
+  } else {
+    if (!first_) out_ += "\n";
+    out_ += kind + " " + signature + "\n";
+  }
+  first_ = false;
+}
+
+void Report::formula(const std::string& title, const Term& wp, const std::vector<Step>& steps) {
+  std::string holeList;
+  for (const auto& h : holes(wp)) holeList += (holeList.empty() ? "" : ", ") + ("?" + h.name + ": " + printSort(h.sort));
+  if (format_ == Format::Latex) {
+    if (!title.empty()) out_ += "\\noindent " + words(title) + "\\par\n";
+    out_ += "\\[ \\mathrm{wp} = " + math(wp) + " \\]\n";
+    if (!holeList.empty()) out_ += "\\noindent Holes: \\texttt{" + words(holeList) + "}\\par\n";
+    if (steps_) derivation(steps, "");
+    return;
+  }
+  std::string indent = "  ";
+  if (!title.empty()) {
+    out_ += "  " + title + "\n";
+    indent = "    ";
+  }
+  out_ += indent + "wp: " + lines(wp, indent.size() + 4) + "\n";
+  if (!holeList.empty()) out_ += indent + "holes: " + holeList + "\n";
+  if (steps_) derivation(steps, indent);
+}
+
+void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
+  std::string where = place(o.span);
+  std::string about = o.equation.empty() ? where : where.empty() ? o.equation : o.equation + ", " + where;
+  std::string title = o.name + (about.empty() ? "" : " (" + about + ")") + ": " + o.description;
+  std::string verdict;
+  if (outcome != nullptr) {
+    verdict = outcome->verdict;
+    if (!outcome->values.empty()) {
+      verdict += "; counterexample: ";
+      for (std::size_t i = 0; i < outcome->values.size(); ++i)
+        verdict += (i > 0 ? ", " : "") + outcome->values[i].first + " = " + outcome->values[i].second;
+    }
+    if (!outcome->reason.empty()) verdict += " (" + outcome->reason + ")";
+  }
+  if (format_ == Format::Latex) {
+    out_ += "\\noindent\\texttt{" + words(o.name) + "}" + words(title.substr(o.name.size())) + "\n";
+    out_ += "\\[ " + math(o.formula) + " \\]\n";
+    if (!verdict.empty()) out_ += "\\noindent\\textit{" + words(verdict) + "}\\par\n";
+    if (steps_) derivation(o.steps, "");
+    return;
+  }
+  out_ += "  " + title + "\n";
+  out_ += "    " + lines(o.formula, 4) + "\n";
+  if (!verdict.empty()) out_ += "    " + verdict + "\n";
+  if (steps_) derivation(o.steps, "    ");
+}
+
+void Report::bare(const Term& wp, const std::vector<Step>& steps) {
+  if (steps_) derivation(steps, "");
+  out_ += format_ == Format::Latex ? "\\[ " + math(wp) + " \\]\n" : lines(wp, 0) + "\n";
+  first_ = false;
+}
+
+void Report::summary(const std::string& line) {
+  out_ += format_ == Format::Latex ? "\\noindent " + words(line) + "\\par\n" : "\n" + line + "\n";
+}
+
+void Report::derivation(const std::vector<Step>& steps, const std::string& indent) {
+  if (steps.empty()) return;
+  bool latex = format_ == Format::Latex;
+  out_ += latex ? "\\begin{itemize}\n" : indent + "derivation:\n";
+  for (const auto& s : steps) {
+    std::string rule = s.rule + (s.equation.empty() ? "" : " (" + s.equation + ")");
+    std::string pad = indent + std::string(2 + 2 * static_cast<std::size_t>(s.depth), ' ');
+    std::string wpOf = "wp(" + s.command + ", " + math(s.post) + ")";
+    if (latex) {
+      out_ += "\\item " + words(rule) + ": $\\mathrm{wp}(" + s.command + ",\\ " + math(s.post) + ")";
+      if (!s.raw.isNull()) out_ += " = " + math(s.raw);
+      if (!s.result.isNull() && s.result != s.raw) out_ += " = " + math(s.result);
+      out_ += "$\n";
+      continue;
+    }
+    if (s.raw.isNull()) {  // a sequence: its parts follow, last first
+      out_ += pad + "[" + rule + "] " + wpOf + ", from the last statement to the first\n";
+      continue;
+    }
+    out_ += pad + "[" + rule + "] " + wpOf + "\n";
+    out_ += pad + "  = " + math(s.raw) + "\n";
+    if (s.result != s.raw) out_ += pad + "  = " + math(s.result) + "\n";
+  }
+  if (latex) out_ += "\\end{itemize}\n";
+}
+
+}  // namespace tampc::wp

@@ -1,0 +1,50 @@
+#pragma once
+// The readable output of `tampc wp` (text, unicode, latex; smt2 is smt2.h): headings for
+// actions, outlines and programs, each wp with its holes, each obligation with its name,
+// thesis equation, place, formula and (after `--check`) verdict, and `--steps` derivations.
+// docs/wp.md shows the layout.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "frontend/source.h"
+#include "wp/print.h"
+#include "wp/wp.h"
+
+namespace tampc::wp {
+
+// What `--check` found for one obligation, already in words (src/smt decides; wp only prints).
+struct CheckOutcome {
+  std::string verdict;                                       // "valid", "fails", "unknown"
+  std::vector<std::pair<std::string, std::string>> values;   // counterexample: term, value
+  std::string reason;                                        // why unknown
+};
+
+class Report {
+ public:
+  Report(Format format, bool steps, const frontend::SourceManager& sources);
+
+  void heading(const std::string& kind, const std::string& signature);
+  void formula(const std::string& title, const Term& wp, const std::vector<Step>& steps);
+  void obligation(const Obligation& o, const CheckOutcome* outcome);
+  void summary(const std::string& line);
+  // `--stmt`: the formula alone on its line, and its derivation before it.
+  void bare(const Term& wp, const std::vector<Step>& steps);
+
+  const std::string& text() const { return out_; }
+
+ private:
+  std::string place(Span span) const;
+  std::string math(const Term& t) const;
+  std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
+  std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
+  void derivation(const std::vector<Step>& steps, const std::string& indent);
+
+  Format format_;
+  bool steps_;
+  const frontend::SourceManager& sources_;
+  std::string out_;
+  bool first_ = true;
+};
+
+}  // namespace tampc::wp

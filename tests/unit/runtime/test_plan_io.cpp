@@ -1,0 +1,238 @@
+// Plan writers and the JSON reader: exact text and JSON forms, round trips, and a located E0504
+// for every kind of malformed input.
+#include <doctest/doctest.h>
+
+#include <sstream>
+
+#include "frontend/diagnostics.h"
+#include "runtime/plan_reader.h"
+#include "runtime/plan_writer.h"
+#include "test_checker_world.h"
+
+namespace tampc::runtime {
+namespace {
+
+using test::checkerWorld;
+using test::Steps;
+using test::validPlan;
+
+struct Read {
+  frontend::SourceManager sources;
+  std::ostringstream err;
+  std::optional<StoredPlan> stored;
+  std::vector<std::string> messages;  // rendered first lines: "plan.json:L:C: error: ... [E0504]"
+};
+
+std::unique_ptr<Read> read(const std::string& text, const world::World& world) {
+  auto result = std::make_unique<Read>();
+  frontend::FileId file = result->sources.add("plan.json", text);
+  frontend::Diagnostics diags(result->sources, result->err);
+  result->stored = readPlanJson(file, result->sources, world, diags);
+  for (const auto& d : diags.reported()) {
+    std::string rendered = diags.render(d);
+    result->messages.push_back(rendered.substr(0, rendered.find('\n')));
+  }
+  return result;
+}
+
+// The first diagnostic for `text`, which must fail to read.
+std::string firstError(const std::string& text, const world::World& world) {
+  auto result = read(text, world);
+  CHECK(!result->stored);
+  REQUIRE(!result->messages.empty());
+  return result->messages.front();
+}
+
+TEST_CASE("the JSON form is exactly DESIGN.md §6") {
+  auto world = checkerWorld();
+  Steps s(world);
+  Plan plan;
+  plan.outline = "demo";
+  plan.steps = {s.move({"b0", "b1", "b2"}, 7), s.pickup("o1", "s5"), s.move({"b2", "b1"}, 4), s.place("o1", "s2"),
+                s.run("masina_za_obradu")};
+  CHECK(writePlanJson(plan, world) ==
+        "{\n"
+        "  \"status\": \"sat\",\n"
+        "  \"outline\": \"demo\",\n"
+        "  \"total_length\": 11,\n"
+        "  \"steps\": [\n"
+        "    {\"action\": \"move\", \"route\": [\"b0\", \"b1\", \"b2\"], \"length\": 7},\n"
+        "    {\"action\": \"pickup\", \"object\": \"o1\", \"slot\": \"s5\"},\n"
+        "    {\"action\": \"move\", \"route\": [\"b2\", \"b1\"], \"length\": 4},\n"
+        "    {\"action\": \"place\", \"object\": \"o1\", \"slot\": \"s2\"},\n"
+        "    {\"action\": \"run\", \"region\": \"masina_za_obradu\"}\n"
+        "  ]\n"
+        "}\n");
+  plan.steps.clear();
+  CHECK(writePlanJson(plan, world) ==
+        "{\n  \"status\": \"sat\",\n  \"outline\": \"demo\",\n  \"total_length\": 0,\n  \"steps\": []\n}\n");
+}
+
+TEST_CASE("the text form numbers steps and keeps a running total") {
+  auto world = checkerWorld();
+  Plan plan = validPlan(world);
+  std::string text = writePlanText(plan, world);
+  CHECK(text.rfind("plan for outline pack_process_store on domain little, scene three (incremental strategy)\n", 0) == 0);
+  CHECK(text.find("\n   1. pickup  o0 from s1\n   2. move    b0 -> b1  length 3, total 3\n   3. place   o0 on s2\n") !=
+        std::string::npos);
+  CHECK(text.find("\n   8. run     masina_za_obradu\n") != std::string::npos);
+  CHECK(text.find("\n  14. move    b1 -> b2  length 4, total 21\n  15. place   o0 on s6\n") != std::string::npos);
+  CHECK(text.substr(text.rfind('\n', text.size() - 2) + 1) ==
+        "15 steps (6 moves, 4 pickups, 4 places, 1 run), total length 21\n");
+  Plan empty;
+  empty.outline = "nothing";
+  world.scene.reset();
+  CHECK(writePlanText(empty, world) ==
+        "plan for outline nothing on domain little\n0 steps (0 moves, 0 pickups, 0 places, 0 runs), total length 0\n");
+}
+
+TEST_CASE("write, read, write gives the same plan and the same bytes") {
+  auto world = checkerWorld();
+  Plan plan = validPlan(world);
+  std::string json = writePlanJson(plan, world);
+  auto result = read(json, world);
+  INFO(result->err.str());
+  REQUIRE(result->stored);
+  const Plan& back = result->stored->plan;
+  CHECK(back.outline == plan.outline);
+  CHECK(back.strategy.empty());
+  REQUIRE(back.steps.size() == plan.steps.size());
+  for (std::size_t i = 0; i < plan.steps.size(); ++i) {
+    CHECK(back.steps[i].action.index() == plan.steps[i].action.index());
+    if (const auto* move = std::get_if<MoveStep>(&plan.steps[i].action)) {
+      CHECK(std::get<MoveStep>(back.steps[i].action).route == move->route);
+      CHECK(std::get<MoveStep>(back.steps[i].action).length == move->length);
+    }
+  }
+  CHECK(writePlanJson(back, world) == json);
+  REQUIRE(result->stored->stepSpans.size() == plan.steps.size());
+  // Each step's span is its object on its own line.
+  const auto& file = result->sources.file(result->stored->stepSpans[1].file);
+  CHECK(file.lineCol(result->stored->stepSpans[1].begin).line == 7);
+  CHECK(file.lineCol(result->stored->stepSpans[1].begin).column == 5);
+  CHECK(json.substr(result->stored->stepSpans[1].begin,
+                    result->stored->stepSpans[1].end - result->stored->stepSpans[1].begin) ==
+        R"({"action": "move", "route": ["b0", "b1"], "length": 3})");
+  CHECK(json[result->stored->steps.begin] == '[');
+}
+
+TEST_CASE("the reader accepts any layout and key order") {
+  auto world = checkerWorld();
+  auto result = read(R"({"steps":[{"slot":"s1","object":"o0","action":"pickup"},{"length":3,"action":"move","route":["b0","b1"]}],
+                         "total_length":3,"outline":"x","status":"sat"})",
+                     world);
+  INFO(result->err.str());
+  REQUIRE(result->stored);
+  CHECK(result->stored->plan.steps.size() == 2);
+}
+
+TEST_CASE("malformed JSON points at the offending byte") {
+  auto world = checkerWorld();
+  CHECK(firstError("{\n  \"status\": \"sat\",\n  \"outline\" \"x\"\n}", world).rfind("plan.json:3:13: error: invalid JSON: syntax error while parsing object separator", 0) == 0);
+  CHECK(firstError("", world) ==
+        "plan.json:1:1: error: invalid JSON: syntax error while parsing value - unexpected end of input; "
+        "expected '[', '{', or a literal [E0504]");
+  CHECK(firstError("{} x", world) ==
+        "plan.json:1:4: error: invalid JSON: syntax error while parsing value - invalid literal; "
+        "expected end of input [E0504]");
+  CHECK(firstError("{\"a\": \"\xff\"}", world).rfind("plan.json:1:7: error: invalid JSON: syntax error while parsing value - invalid string: ill-formed UTF-8 byte", 0) == 0);
+  std::string deep(100000, '[');
+  CHECK(firstError(deep, world) ==
+        "plan.json:1:33: error: the JSON nests deeper than 32 levels, which no plan does [E0504]");
+  CHECK(firstError(R"({"status": "sat", "status": "sat"})", world) ==
+        "plan.json:1:19: error: the field `status` is given twice [E0504]");
+}
+
+TEST_CASE("missing fields, unknown fields and wrong types") {
+  auto world = checkerWorld();
+  CHECK(firstError("[]", world) == "plan.json:1:1: error: a plan is a JSON object, not an array [E0504]");
+  auto result = read(R"({"status": "sat", "outline": 7, "steps": {}, "extra": 1})", world);
+  CHECK(!result->stored);
+  REQUIRE(result->messages.size() == 4);
+  CHECK(result->messages[0] ==
+        "plan.json:1:46: error: unknown field `extra` in the plan; expected `status`, `outline`, `total_length`, `steps` [E0504]");
+  CHECK(result->messages[1] == "plan.json:1:30: error: `outline` must be a string, not an integer [E0504]");
+  CHECK(result->messages[2] == "plan.json:1:1: error: the plan has no `total_length` field [E0504]");
+  CHECK(result->messages[3] == "plan.json:1:42: error: `steps` must be an array, not an object [E0504]");
+
+  std::string head = R"({"status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  CHECK(firstError(head + R"({"action": "fly"}]})", world) ==
+        "plan.json:1:75: error: unknown action `fly`; expected `move`, `pickup`, `place` or `run` [E0504]");
+  CHECK(firstError(head + R"({"action": "move", "route": ["b0", "b1"]}]})", world) ==
+        "plan.json:1:64: error: step 1 has no `length` field [E0504]");
+  CHECK(firstError(head + R"({"action": "move", "route": ["b0"], "length": 1.5}]})", world) ==
+        "plan.json:1:110: error: `length` must be an integer, not a number with a fraction or exponent [E0504]");
+  CHECK(firstError(head + R"({"action": "move", "route": ["b0"], "length": 99999999999999999999}]})", world) ==
+        "plan.json:1:110: error: `length` does not fit in a 64-bit integer [E0504]");
+  CHECK(firstError(head + R"({"action": "move", "route": [3], "length": 0}]})", world) ==
+        "plan.json:1:93: error: a route lists base names, not an integer [E0504]");
+  CHECK(firstError(head + R"({"action": "run", "region": "r", "slot": "s0"}]})", world) ==
+        "plan.json:1:97: error: unknown field `slot` in step 1 (a run); expected `action`, `region` [E0504]");
+  CHECK(firstError(head + R"(7]})", world) == "plan.json:1:64: error: step 1 must be an object, not an integer [E0504]");
+  CHECK(firstError(R"({"status": "unsat", "outline": "x", "total_length": 0, "steps": []})", world) ==
+        "plan.json:1:12: error: the file records that no plan was found (`status` is `unsat`), so there is no plan to read [E0504]");
+  CHECK(firstError(R"({"status": "maybe", "outline": "x", "total_length": 0, "steps": []})", world) ==
+        "plan.json:1:12: error: `status` must be `sat`, not `maybe` [E0504]");
+}
+
+TEST_CASE("names must denote entities of the expected kind") {
+  auto world = checkerWorld();
+  std::string head = R"({"status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  CHECK(firstError(head + R"({"action": "pickup", "object": "o9", "slot": "s0"}]})", world) ==
+        "plan.json:1:95: error: scene `three` has no object `o9` [E0504]");
+  CHECK(firstError(head + R"({"action": "pickup", "object": "s0", "slot": "o0"}]})", world) ==
+        "plan.json:1:95: error: `s0` is a slot, not an object [E0504]");
+  CHECK(firstError(head + R"({"action": "place", "object": "o0", "slot": "o1"}]})", world) ==
+        "plan.json:1:108: error: `o1` is an object, not a slot [E0504]");
+  CHECK(firstError(head + R"({"action": "move", "route": ["b0", "food"], "length": 0}]})", world) ==
+        "plan.json:1:99: error: `food` is an area, not a base [E0504]");
+  CHECK(firstError(head + R"({"action": "run", "region": "kitchen"}]})", world) ==
+        "plan.json:1:92: error: domain `little` has no region `kitchen` [E0504]");
+  // Escapes inside a string do not confuse the located span.
+  CHECK(firstError(head + R"({"action": "run", "region": "a\"\\"}]})", world) ==
+        "plan.json:1:92: error: domain `little` has no region `a\"\\` [E0504]");
+}
+
+TEST_CASE("total_length must equal the sum of the move lengths") {
+  auto world = checkerWorld();
+  CHECK(firstError(R"({"status": "sat", "outline": "x", "total_length": 4,
+  "steps": [{"action": "move", "route": ["b0", "b1"], "length": 3}]})",
+                   world) == "plan.json:1:51: error: `total_length` is 4, but the move lengths add up to 3 [E0504]");
+  CHECK(firstError(R"({"status": "sat", "outline": "x", "total_length": 4,
+  "steps": [{"action": "move", "route": ["b0", "b1"], "length": 9223372036854775807},
+            {"action": "move", "route": ["b0", "b1"], "length": 1}]})",
+                   world) == "plan.json:1:51: error: the move lengths add up to more than a 64-bit integer holds [E0504]");
+}
+
+TEST_CASE("the unsat form") {
+  frontend::SourceManager sources;
+  frontend::FileId file = sources.add("outlines/x.tp", "outline x() {\n  require final free(s);\n}\n");
+  NoPlan noPlan;
+  noPlan.outline = "x";
+  noPlan.reason = "no free slot of \"skladiste\" for o19";
+  noPlan.iteration = 20;
+  noPlan.requirement = "free(?slot)";
+  noPlan.source = frontend::Span{file, 16, 36};
+  CHECK(writeNoPlanJson(noPlan, sources) ==
+        "{\n"
+        "  \"status\": \"unsat\",\n"
+        "  \"reason\": \"no free slot of \\\"skladiste\\\" for o19\",\n"
+        "  \"iteration\": 20,\n"
+        "  \"requirement\": \"free(?slot)\",\n"
+        "  \"source\": \"outlines/x.tp:2:3\"\n"
+        "}\n");
+  CHECK(writeNoPlanText(noPlan, sources) ==
+        "no plan for outline x: no free slot of \"skladiste\" for o19\n"
+        "  in iteration 20, requirement `free(?slot)`, at outlines/x.tp:2:3\n");
+  NoPlan unknown;
+  unknown.kind = NoPlan::Kind::Unknown;
+  unknown.outline = "x";
+  unknown.reason = "timeout";
+  CHECK(writeNoPlanJson(unknown, sources) ==
+        "{\n  \"status\": \"unknown\",\n  \"reason\": \"timeout\",\n  \"iteration\": null,\n"
+        "  \"requirement\": null,\n  \"source\": null\n}\n");
+  CHECK(writeNoPlanText(unknown, sources) == "unknown: the search for a plan for outline x gave up: timeout\n");
+}
+
+}  // namespace
+}  // namespace tampc::runtime
