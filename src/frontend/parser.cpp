@@ -54,34 +54,31 @@ class NestingScanner {
       operators_.insert(kinds.type(t));
   }
 
-  // Returns the first token that nests too deeply, or null.
-  antlr4::Token* firstTooDeep(const std::vector<antlr4::Token*>& tokens) const {
-    std::vector<std::size_t> operatorsAtLevel{0};
-    std::size_t depth = 0;  // open brackets + operators at every open level
-    for (antlr4::Token* token : tokens) {
-      std::size_t type = token->getType();
-      if (opens_.count(type)) {
-        operatorsAtLevel.push_back(0);
-        ++depth;
-      } else if (closes_.count(type)) {
-        if (operatorsAtLevel.size() > 1) {
-          depth -= operatorsAtLevel.back() + 1;
-          operatorsAtLevel.pop_back();
-        }
-      } else if (separators_.count(type)) {
-        depth -= operatorsAtLevel.back();
-        operatorsAtLevel.back() = 0;
-      } else if (operators_.count(type)) {
-        ++operatorsAtLevel.back();
-        ++depth;
+  // Feeds the next token; true when it nests too deeply.
+  bool tooDeep(const antlr4::Token& token) {
+    std::size_t type = token.getType();
+    if (opens_.count(type)) {
+      operatorsAtLevel_.push_back(0);
+      ++depth_;
+    } else if (closes_.count(type)) {
+      if (operatorsAtLevel_.size() > 1) {
+        depth_ -= operatorsAtLevel_.back() + 1;
+        operatorsAtLevel_.pop_back();
       }
-      if (depth > kMaxNesting) return token;
+    } else if (separators_.count(type)) {
+      depth_ -= operatorsAtLevel_.back();
+      operatorsAtLevel_.back() = 0;
+    } else if (operators_.count(type)) {
+      ++operatorsAtLevel_.back();
+      ++depth_;
     }
-    return nullptr;
+    return depth_ > kMaxNesting;
   }
 
  private:
   std::set<std::size_t> opens_, closes_, separators_, operators_;
+  std::vector<std::size_t> operatorsAtLevel_{0};
+  std::size_t depth_ = 0;  // open brackets + operators at every open level
 };
 
 // Step 4: ANTLR reports "mismatched input 'x' expecting {';', '}'}"; we say
@@ -220,11 +217,15 @@ class ParseSession {
     parser_.addErrorListener(&listener_);
   }
 
-  // Steps 1-3; false when the text must not be parsed.
+  // Steps 1-3 in one streaming pass that keeps no tokens, so hostile input (a 10 MB line of
+  // operators) is rejected at its first too-deep token without materialising millions of
+  // tokens. False when the text must not be parsed.
   bool prepare() {
-    tokens_.fill();
+    NestingScanner nesting(tokenKinds(parser_.getVocabulary()));
     bool clean = true;
-    for (antlr4::Token* token : tokens_.getTokens()) {
+    for (;;) {
+      std::unique_ptr<antlr4::Token> token = lexer_.nextToken();
+      if (token->getType() == antlr4::Token::EOF) break;
       Span where{file_, offsets_.byteOffset(token->getStartIndex()),
                  offsets_.byteOffset(token->getStopIndex() + 1)};
       switch (token->getType()) {
@@ -242,19 +243,16 @@ class ParseSession {
           clean = false;
           break;
         default:
-          break;
+          if (clean && nesting.tooDeep(*token)) {
+            diags_.error(DiagKind::NestingTooDeep, where,
+                         "brackets and operators nest more than {} levels deep here; split the expression",
+                         kMaxNesting);
+            return false;
+          }
       }
     }
-    if (!clean) return false;
-    NestingScanner scanner(tokenKinds(parser_.getVocabulary()));
-    if (antlr4::Token* deep = scanner.firstTooDeep(tokens_.getTokens())) {
-      Span where{file_, offsets_.byteOffset(deep->getStartIndex()), offsets_.byteOffset(deep->getStopIndex() + 1)};
-      diags_.error(DiagKind::NestingTooDeep, where,
-                   "brackets and operators nest more than {} levels deep here; split the expression",
-                   kMaxNesting);
-      return false;
-    }
-    return true;
+    lexer_.reset();  // the parser lexes again from the start
+    return clean;
   }
 
   TampParser& parser() { return parser_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <optional>
+#include <unordered_map>
 
 namespace tampc::smt {
 namespace {
@@ -40,6 +41,46 @@ void eliminateDefinitions(Work& w) {
       }
     }
   }
+}
+
+// After unary facts narrowed the domains, a subterm over a few holes may take one value on all
+// of them (`base(?slot)` when every remaining slot is in the machine): it becomes that value,
+// so the holes drop out of the conjuncts that only used them there.
+GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
+  // Copies, not references: make() may grow the arena.
+  const GKind kind = w.q.node(id).kind;
+  if (w.q.node(id).holes.empty() || kind == GKind::Hole) return id;
+  if (auto it = done.find(id); it != done.end()) return it->second;
+  const std::vector<GId> original = w.q.node(id).args;
+  const std::uint32_t a = w.q.node(id).a;
+  std::vector<GId> args;
+  bool changed = false;
+  for (GId arg : original) {
+    args.push_back(foldOverDomains(w, arg, done));
+    changed = changed || args.back() != arg;
+  }
+  GId current = changed ? w.q.make(kind, std::move(args), a) : id;
+  const std::vector<std::uint32_t> hs = w.q.node(current).holes;
+  std::size_t product = 1;
+  for (auto h : hs) product *= std::max<std::size_t>(w.domains[h].size(), 1);
+  if (w.q.node(current).kind != GKind::Const && !hs.empty() && hs.size() <= 2 && product <= 64) {
+    std::vector<std::optional<Value>> assignment(w.domains.size());
+    std::optional<Value> common;
+    bool same = true;
+    std::vector<std::size_t> at(hs.size(), 0);
+    for (bool more = product > 0; more && same;) {
+      for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = w.domains[hs[i]][at[i]];
+      auto v = w.q.eval(current, assignment);
+      if (!v || (common && !(*v == *common))) same = false;
+      else common = v;
+      std::size_t i = hs.size();
+      while (i > 0 && ++at[i - 1] == w.domains[hs[i - 1]].size()) at[--i] = 0;
+      more = i > 0;
+    }
+    if (same && common) current = w.q.constant(*common);
+  }
+  done[id] = current;
+  return current;
 }
 
 struct Search {
@@ -95,42 +136,57 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   }
   eliminateDefinitions(w);
   for (const auto& h : holes) w.domains.push_back(h.domain);
-  // Step 3, and the holes step 4 must still choose.
+  // Step 3 to a fixpoint: filter domains by unary conjuncts, fold what the narrowed domains
+  // decide, and look again (folding can leave a conjunct with one hole).
   std::vector<std::size_t> multi;
   std::vector<bool> needed(holes.size(), false);
-  for (std::size_t i = 0; i < w.roots.size(); ++i) {
-    const GNode& n = query.node(w.roots[i]);
-    if (n.kind == GKind::Const) {
-      if (!n.value.isTrue()) {
-        answer.status = GroundAnswer::Status::Unsat;
-        answer.failed = {i};
-        return answer;
+  std::vector<bool> applied(w.roots.size(), false);
+  for (bool progress = true; progress;) {
+    progress = false;
+    multi.clear();
+    for (std::size_t i = 0; i < w.roots.size(); ++i) {
+      if (applied[i]) continue;
+      const GNode& n = query.node(w.roots[i]);
+      if (n.kind == GKind::Const) {
+        if (!n.value.isTrue()) {
+          answer.status = GroundAnswer::Status::Unsat;
+          answer.failed = {i};
+          return answer;
+        }
+        applied[i] = true;
+        continue;
       }
-      continue;
+      for (auto h : n.holes)
+        if (!holes[h].finite) return answer;  // an Int hole: Z3's job
+      if (n.holes.size() == 1) {
+        std::uint32_t h = n.holes[0];
+        std::vector<std::optional<Value>> assignment(holes.size());
+        std::vector<Value> kept;
+        for (const Value& v : w.domains[h]) {
+          assignment[h] = v;
+          auto value = query.eval(w.roots[i], assignment);
+          if (value && value->isTrue()) kept.push_back(v);
+        }
+        progress = progress || kept.size() != w.domains[h].size();
+        w.domains[h] = std::move(kept);
+        applied[i] = true;
+        needed[h] = true;
+        if (w.domains[h].empty()) {
+          answer.status = GroundAnswer::Status::Unsat;
+          answer.failed = {i};
+          return answer;
+        }
+        continue;
+      }
+      multi.push_back(i);
     }
-    for (auto h : n.holes)
-      if (!holes[h].finite) return answer;  // an Int hole: Z3's job
-    if (n.holes.size() == 1) {
-      std::uint32_t h = n.holes[0];
-      std::vector<std::optional<Value>> assignment(holes.size());
-      std::vector<Value> kept;
-      for (const Value& v : w.domains[h]) {
-        assignment[h] = v;
-        auto value = query.eval(w.roots[i], assignment);
-        if (value && value->isTrue()) kept.push_back(v);
-      }
-      w.domains[h] = std::move(kept);
-      if (w.domains[h].empty()) {
-        answer.status = GroundAnswer::Status::Unsat;
-        answer.failed = {i};
-        return answer;
-      }
-      needed[h] = true;
-      continue;
+    if (progress) {
+      std::unordered_map<GId, GId> done;
+      for (std::size_t i : multi) w.roots[i] = foldOverDomains(w, w.roots[i], done);
     }
-    multi.push_back(i);
-    for (auto h : n.holes) needed[h] = true;
   }
+  for (std::size_t i : multi)
+    for (auto h : query.node(w.roots[i]).holes) needed[h] = true;
   // Step 4.
   Search search{w, {}, {}, std::vector<std::optional<Value>>(holes.size()), 0, effortLimit, false};
   for (std::size_t h = 0; h < holes.size(); ++h)

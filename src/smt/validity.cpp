@@ -108,6 +108,9 @@ ValidityResult ValidityChecker::check(const wp::Term& claim) {
     case z3::unknown:
       result.verdict = Verdict::Unknown;
       result.reason = s.reason_unknown();
+      // Z3 says `canceled` when its timer stops a query midway and `timeout` when it expires
+      // between steps; for the user both are the timeout they set.
+      if (result.reason == "canceled") result.reason = "timeout";
       break;
   }
   s.pop();

@@ -144,6 +144,8 @@ std::optional<bool> compareLiterals(Kind k, const Term& a, const Term& b) {
 
 Term simplifyNode(const Term& t, std::vector<Term> args);
 
+constexpr std::size_t kContextLimit = 48;
+
 // `known` holds in the context of `t` (it is a conjunct of an antecedent or of an earlier
 // conjunct): its occurrences in t become true, occurrences of its negation false. Not under a
 // binder that rebinds one of its variables, where the same text means something else.
@@ -182,17 +184,20 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
   switch (t.kind()) {
     case Kind::Not: return simplifyNot(args[0]);
     case Kind::And: {
-      // a ∧ b = a ∧ b[a := true]: each conjunct may assume the ones before it.
+      // Each conjunct may assume the others: c_i becomes c_i under the already rewritten
+      // c_1'..c_{i-1}' and the original c_{i+1}..c_n. (Sound in both directions by induction:
+      // downwards from c_n' when the result holds, upwards from c_1' when the input holds.)
+      // The pass is quadratic, so very wide conjunctions (grounded ones) skip it.
       Term flat = simplifyJunction(true, args);
-      if (flat.kind() != Kind::And) return flat;
-      std::vector<Term> facts;
-      std::vector<Term> out;
+      if (flat.kind() != Kind::And || flat.arity() > kContextLimit) return flat;
+      std::vector<Term> out = flat.args();
       bool changed = false;
-      for (const auto& a : flat.args()) {
-        Term b = assumeAll(a, facts);
-        changed = changed || b != a;
-        facts.push_back(b);
-        out.push_back(b);
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        Term c = out[i];
+        for (std::size_t j = 0; j < out.size(); ++j)
+          if (j != i && out[j].kind() != Kind::BoolConst) c = assume(c, out[j], freeVars(out[j]));
+        changed = changed || c != out[i];
+        out[i] = c;
       }
       return changed ? simplifyJunction(true, out) : flat;
     }

@@ -76,8 +76,8 @@ TEST_CASE("simplify is an equivalence and never grows a formula") {
   RandomFormulas gen(20260412);
   ValidityChecker checker(5000);
   int changed = 0;
-  for (int i = 0; i < 300; ++i) {
-    Term f = gen.formula(4);
+  for (int i = 0; i < 600; ++i) {
+    Term f = gen.formula(3 + i % 3);
     Term s = simplify(f);
     if (s != f) ++changed;
     INFO("formula: " << print(f));
@@ -88,5 +88,5 @@ TEST_CASE("simplify is an equivalence and never grows a formula") {
     CHECK(simplify(s) == simplify(simplify(s)));
   }
   // The generator must exercise the simplifier, or the test proves nothing.
-  CHECK(changed > 200);
+  CHECK(changed > 400);
 }
