@@ -14,6 +14,7 @@ struct OptionSpec {
   bool repeatable = false; // --bind a=b --bind c=d
   std::string help;
   std::string shortName;   // "o" for -o, "I" for -I
+  std::string valueName = "VALUE";  // how --help shows the value: FILE, N, NAME=ENTITY
 };
 
 struct Args {

@@ -18,22 +18,22 @@ struct Command {
   int (*run)(const Args&);
 };
 
-const OptionSpec kInclude{"include", true, true, "search DIR for imports", "I"};
-const OptionSpec kDomain{"domain", true, false, "domain file (thesis .txt or our syntax)", ""};
-const OptionSpec kScene{"scene", true, false, "scene file (thesis .txt or our syntax)", ""};
-const OptionSpec kOutput{"output", true, false, "write the result to FILE", "o"};
+const OptionSpec kInclude{"include", true, true, "search DIR for imports", "I", "DIR"};
+const OptionSpec kDomain{"domain", true, false, "domain file (thesis .txt or our syntax)", "", "FILE"};
+const OptionSpec kScene{"scene", true, false, "scene file (thesis .txt or our syntax)", "", "FILE"};
+const OptionSpec kOutput{"output", true, false, "write the result to FILE", "o", "FILE"};
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"plan", "tampc OUTLINE.tp --domain D --scene S [options]",
        {kInclude, kDomain, kScene, kOutput,
-        {"bind", true, true, "bind an outline parameter: NAME=ENTITY or NAME=INT", ""},
-        {"max-length", true, false, "bind the outline parameter `max_length`", ""},
+        {"bind", true, true, "bind an outline parameter", "", "NAME=ENTITY|NAME=INT"},
+        {"max-length", true, false, "bind the outline parameter `max_length`", "", "N"},
         {"strategy", true, false, "incremental (default) or global", ""},
         {"optimize", true, false, "length: minimise the total travel (global strategy)", ""},
-        {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", ""},
+        {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", "", "N"},
         {"emit", true, false, "text (default), json, html or smt2", ""},
-        {"timeout", true, false, "solver timeout in seconds", ""}},
+        {"timeout", true, false, "solver timeout in seconds", "", "SEC"}},
        runPlan},
       {"parse", "tampc parse FILE... [--dump-ast]",
        {kInclude, {"dump-ast", false, false, "print the AST with source spans", ""}},
@@ -47,16 +47,16 @@ const std::vector<Command>& commands() {
         {"check", false, false, "have Z3 decide every obligation", ""},
         {"steps", false, false, "show the derivation rule by rule", ""},
         {"format", true, false, "text (default), unicode, latex or smt2", ""},
-        {"stmt", true, false, "statements to transform instead of a file", ""},
-        {"post", true, false, "the postcondition for --stmt", ""},
-        {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", ""},
-        {"timeout", true, false, "solver timeout in seconds", ""}},
+        {"stmt", true, false, "statements to transform instead of a file", "", "STMTS"},
+        {"post", true, false, "the postcondition for --stmt", "", "EXPR"},
+        {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", "", "DECLS"},
+        {"timeout", true, false, "solver timeout in seconds", "", "SEC"}},
        runWp},
       {"check", "tampc check PLAN.json --domain D --scene S [--max-length N] [--machine R] [--storage R]",
        {kDomain, kScene,
-        {"max-length", true, false, "the bound the plan's travel must stay under", ""},
-        {"machine", true, false, "the region whose `run` processes objects (default masina_za_obradu)", ""},
-        {"storage", true, false, "the region where processed objects must end (default skladiste)", ""}},
+        {"max-length", true, false, "the bound the plan's travel must stay under", "", "N"},
+        {"machine", true, false, "the region whose `run` processes objects (default masina_za_obradu)", "", "REGION"},
+        {"storage", true, false, "the region where processed objects must end (default skladiste)", "", "REGION"}},
        runCheck},
   };
   return table;
@@ -67,9 +67,9 @@ void printHelp(std::ostream& out) {
   for (const auto& command : commands()) {
     out << "  " << command.synopsis << "\n";
     for (const auto& option : command.options) {
-      std::string flag = "--" + option.name + (option.takesValue ? " VALUE" : "");
+      std::string flag = "--" + option.name + (option.takesValue ? " " + option.valueName : "");
       if (!option.shortName.empty()) flag = "-" + option.shortName + ", " + flag;
-      out << "      " << flag << std::string(flag.size() < 28 ? 28 - flag.size() : 1, ' ')
+      out << "      " << flag << std::string(flag.size() < 32 ? 32 - flag.size() : 1, ' ')
           << option.help << "\n";
     }
   }
@@ -79,7 +79,7 @@ void printHelp(std::ostream& out) {
 
 int run(const std::vector<std::string>& argv) {
   if (argv.size() < 2) {
-    printHelp(std::cerr);
+    std::cerr << "tampc: error: no command or outline given; see `tampc --help` [E0601]\n";
     return kExitBadInput;
   }
   const std::string& first = argv[1];

@@ -19,11 +19,11 @@ Term gcl::guardsDisjunction(const std::vector<Guarded>& branches) {
 namespace {
 
 // Records one rule application and returns its (optionally simplified) result.
-Term finish(WpContext& ctx, int depth, const char* rule, const char* equation, std::string command,
+Term finish(WpContext& ctx, int depth, std::string rule, const char* equation, std::string command,
             const Term& post, const Term& raw) {
   Term result = ctx.simplify ? simplify(raw) : raw;
   if (ctx.steps != nullptr)
-    ctx.steps->push_back(Step{rule, equation, std::move(command), post, raw, result, depth});
+    ctx.steps->push_back(Step{std::move(rule), equation, std::move(command), post, raw, result, depth});
   return result;
 }
 
@@ -83,7 +83,8 @@ class Transformer {
   }
 
   Term rule(const gcl::Assert& a, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "assert", "", print(c, ctx_.format), post, mkAnd(a.condition, post));
+    return finish(ctx_, depth, a.origin.empty() ? "assert" : a.origin, "", print(c, ctx_.format), post,
+                  mkAnd(a.condition, post));
   }
 
   Term rule(const gcl::HoleIntro&, const gcl::Command& c, const Term& post, int depth) {
