@@ -715,7 +715,6 @@ PlanOutcome Planner::run(const State& initial) {
   auto finish = [&](PlanOutcome::Kind kind) {
     outcome.kind = kind;
     outcome.stats = stats_;
-    if (std::getenv("TAMPC_DEBUG")) fprintf(stderr, "DEBUG segments=%zu backtracks=%zu learned=%zu queries=%zu z3=%zu\n", stats_.segments, stats_.backtracks, stats_.learned, stats_.queries, stats_.z3Queries);
     return outcome;
   };
 

@@ -76,10 +76,6 @@ SolveResult Solver::solve(GroundQuery& query) {
     for (std::size_t i : minimizeCore(query, start, effort)) result.core.push_back(query.conjuncts()[i].label);
     return result;
   }
-  if (std::getenv("TAMPC_DEBUG")) {
-    for (std::size_t h = 0; h < query.holes().size(); ++h) fprintf(stderr, "hole %s dom=%zu def=%d\n", query.holes()[h].name.c_str(), answer.domains[h].size(), (int)answer.defs[h].has_value());
-    for (auto r : answer.roots) { fprintf(stderr, " root:"); for (auto h : query.node(r).holes) fprintf(stderr, " %u", h); fprintf(stderr, "\n"); }
-  }
   try {
     return solveWithZ3(query, answer);
   } catch (const z3::exception& e) {
