@@ -189,7 +189,8 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
     for (auto h : query.node(w.roots[i]).holes) needed[h] = true;
   // Step 4.
   Search search{w, {}, {}, std::vector<std::optional<Value>>(holes.size()), 0, effortLimit, false};
-  for (std::size_t h = 0; h < holes.size(); ++h)
+  // Without a conjunct over several holes, every value left in a domain works: no search.
+  for (std::size_t h = 0; h < holes.size() && !multi.empty(); ++h)
     if (needed[h] && !w.defs[h]) search.order.push_back(h);
   std::stable_sort(search.order.begin(), search.order.end(),
                    [&](std::size_t a, std::size_t b) { return w.domains[a].size() < w.domains[b].size(); });
@@ -209,7 +210,6 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
     answer.defs = w.defs;
     return answer;
   };
-  if (search.order.empty() && !multi.empty()) return giveUp();
   if (!search.run(0)) {
     if (search.exhausted) return giveUp();
     answer.status = GroundAnswer::Status::Unsat;

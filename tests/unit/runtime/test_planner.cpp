@@ -1,0 +1,72 @@
+// The incremental planner end to end on shipped outlines and worlds: plans pass the checker,
+// the thesis totals come out, and outlines without a plan say why.
+#include <doctest/doctest.h>
+
+#include <sstream>
+
+#include "frontend/frontend.h"
+#include "runtime/checker.h"
+#include "runtime/planner_setup.h"
+#include "world/loader.h"
+
+using namespace tampc;
+
+namespace {
+
+struct Run {
+  frontend::SourceManager sources;
+  std::ostringstream err;
+  frontend::Diagnostics diags{sources, err};
+  std::optional<frontend::ast::Unit> unit;
+  std::optional<world::World> world;
+  std::optional<runtime::PreparedOutline> prepared;
+  runtime::PlanOutcome outcome;
+
+  Run(const std::string& outline, const std::string& domain, const std::string& scene, std::int64_t maxLength) {
+    std::string root = TAMPC_SOURCE_ROOT;
+    unit = frontend::loadUnit(root + "/" + outline, sources, diags, {{}, root});
+    REQUIRE(unit);
+    world = world::loadWorld(world::WorldFiles{domain, scene}, sources, diags);
+    REQUIRE(world);
+    auto* decl = runtime::findOutline(*unit, diags);
+    REQUIRE(decl);
+    runtime::PlanRequest request;
+    request.maxLength = maxLength;
+    prepared = runtime::prepareOutline(*unit, *decl, *world, request, diags);
+    REQUIRE(prepared);
+    outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                       runtime::PlanOptions{}, sources);
+  }
+};
+
+const std::string kConfigs = "/work/shared/thesis-configs/";
+
+}  // namespace
+
+TEST_CASE("thesis outline: the worked example and a Table 6.1 pair give the thesis totals") {
+  for (auto [scene, total] : {std::pair{"Scena_SAT_5predmeta", 63}, std::pair{"Scena_SAT_20predmeta", 249}}) {
+    Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_10blokiranja.txt", kConfigs + scene + std::string(".txt"), 300);
+    REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+    CHECK(run.outcome.plan.totalLength() == total);
+    auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
+    CHECK(report.valid());
+  }
+}
+
+TEST_CASE("mutually blocking machine slots that are all needed: no plan, with the reason") {
+  Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt", kConfigs + "Scena_UNSAT.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.source.valid());
+  CHECK_FALSE(run.outcome.noPlan.requirement.empty());
+}
+
+TEST_CASE("pack_process_store: mutually blocking slots are fine when only one is needed") {
+  // Physical rules only: the outline needs no heuristic to avoid the blocked pair as long as
+  // enough other slots remain (the thesis example has 5 machine slots for 5 objects, two pairs
+  // block each other one way; pack_process_store must still find a plan).
+  Run run("outlines/pack_process_store.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt",
+          kConfigs + "Scena_SAT_primer_iz_rada.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+  auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
+  CHECK(report.valid());
+}

@@ -1,0 +1,160 @@
+// The grounder and the solver: grounding decides what the world and state decide, propagation
+// and the finite search agree with Z3, and unsat cores name the conflicting conjuncts.
+#include <doctest/doctest.h>
+
+#include "frontend/builtins.h"
+#include "smt/ground.h"
+#include "smt/solver.h"
+
+using namespace tampc;
+using smt::Value;
+using wp::BaseSort;
+
+namespace {
+
+// Two regions, two bases joined by a path of length 3, three slots, two objects on s0 and s2.
+struct Fixture {
+  world::World w;
+  world::Routes routes;
+  Fixture() {
+    auto& d = w.domain;
+    auto table = d.addRegion({"table", {}, {}});
+    auto shelf = d.addRegion({"shelf", {}, {}});
+    auto b0 = d.addBase({"b0", table, {}, {}});
+    auto b1 = d.addBase({"b1", shelf, {}, {}});
+    d.addSlot({"s0", b0, {}, {}});
+    d.addSlot({"s1", b1, {}, {}});
+    d.addSlot({"s2", b1, {}, {}});
+    d.addPath({b0, b1, 3, {}, {}});
+    d.addBlocking({world::SlotId{2}, world::SlotId{1}, {}});
+    world::Scene scene("scene", "d", {});
+    scene.setRobot(b0, {});
+    scene.addObject({"cup", world::SlotId{0}, 2, true, {}, {}});
+    scene.addObject({"pan", world::SlotId{2}, 5, false, {}, {}});
+    w.scene = std::move(scene);
+    routes = world::Routes::compute(d);
+  }
+};
+
+// loc(o) as the scene has it; nothing else.
+struct LocState : smt::StateView {
+  const world::World& w;
+  explicit LocState(const world::World& world) : w(world) {}
+  Value read(std::size_t, std::span<const Value> args) const override {
+    const auto& slot = w.scene->object(world::ObjectId{args[0].index()}).slot;
+    return slot ? Value::entity(BaseSort::Slot, slot->index) : Value::none();
+  }
+  std::optional<std::size_t> symbolId(const std::string& name) const override {
+    if (name == "loc") return 0;
+    return std::nullopt;
+  }
+};
+
+wp::Sort sort(BaseSort b, bool optional = false) { return wp::Sort{b, optional}; }
+wp::Term loc(wp::Term o) { return wp::app(wp::SymbolKind::State, "loc", {o}, sort(BaseSort::Slot, true)); }
+wp::Term builtin(frontend::Builtin b, std::vector<wp::Term> args, wp::Sort result) {
+  return wp::app(wp::SymbolKind::Builtin, std::string(frontend::builtinInfo(b).name), std::move(args), result,
+                 static_cast<int>(b));
+}
+wp::Term slotHole() { return wp::hole("s", sort(BaseSort::Slot)); }
+wp::Term free(wp::Term s) {
+  return wp::forall({{"o", sort(BaseSort::Object)}},
+                    wp::compare(wp::Kind::Ne, loc(wp::var("o", sort(BaseSort::Object))), s));
+}
+
+}  // namespace
+
+TEST_CASE("grounding evaluates world and state and decides closed formulas") {
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  smt::GroundQuery q(view, state);
+  CHECK_THROWS_AS(q.evaluate(free(wp::var("x", sort(BaseSort::Slot)))), smt::GroundError);  // unbound
+  q.bindVar("x", Value::entity(BaseSort::Slot, 1));
+  CHECK(q.evaluate(free(wp::var("x", sort(BaseSort::Slot)))).isTrue());
+  q.bindVar("x", Value::entity(BaseSort::Slot, 2));
+  CHECK_FALSE(q.evaluate(free(wp::var("x", sort(BaseSort::Slot)))).isTrue());
+  // A route that does not exist makes its atom false: b0 -> b0 exists, lengths add up.
+  wp::Term b0 = wp::var("b0", sort(BaseSort::Base));
+  wp::Term b1 = wp::var("b1", sort(BaseSort::Base));
+  q.bindVar("b0", Value::entity(BaseSort::Base, 0));
+  q.bindVar("b1", Value::entity(BaseSort::Base, 1));
+  wp::Term len = builtin(frontend::Builtin::Length, {builtin(frontend::Builtin::Route, {b0, b1}, sort(BaseSort::Path))},
+                         wp::intSort());
+  CHECK(q.evaluate(len).v == 3);
+}
+
+TEST_CASE("unary facts decide a slot without Z3; cores name the conflict") {
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  for (bool z3 : {false, true}) {
+    smt::SolverOptions options;
+    options.alwaysZ3 = z3;
+    smt::Solver solver(options);
+    {
+      smt::GroundQuery q(view, state);
+      q.addHole("s", sort(BaseSort::Slot));
+      q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
+      q.addConjunct(free(slotHole()), 0);
+      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 1);
+      auto r = solver.solve(q);
+      REQUIRE(r.status == smt::Status::Sat);
+      CHECK(r.model[0] == Value::entity(BaseSort::Slot, 1));  // s1: free and on the shelf
+      CHECK_FALSE(r.usedZ3);
+    }
+    {
+      // Also on the table: conflicts with the shelf; the third conjunct is irrelevant.
+      smt::GroundQuery q(view, state);
+      q.addHole("s", sort(BaseSort::Slot));
+      q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
+      q.bindVar("table", Value::entity(BaseSort::Region, 0));
+      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 7);
+      q.addConjunct(wp::trueTerm(), 8);
+      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("table", sort(BaseSort::Region))}, wp::boolSort()), 9);
+      auto r = solver.solve(q);
+      REQUIRE(r.status == smt::Status::Unsat);
+      std::sort(r.core.begin(), r.core.end());
+      CHECK(r.core == std::vector<std::size_t>{7, 9});
+    }
+  }
+}
+
+TEST_CASE("the finite search and Z3 agree on two-hole queries") {
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  smt::SolverOptions z3Only;
+  z3Only.alwaysZ3 = true;
+  smt::Solver bySearch, byZ3(z3Only);
+  wp::Term a = wp::hole("a", sort(BaseSort::Slot));
+  wp::Term b = wp::hole("b", sort(BaseSort::Slot));
+  auto blocks = [&](wp::Term x, wp::Term y) { return builtin(frontend::Builtin::Blocks, {x, y}, wp::boolSort()); };
+  auto base = [&](wp::Term x) { return builtin(frontend::Builtin::BaseOf, {x}, sort(BaseSort::Base)); };
+  std::vector<std::vector<wp::Term>> cases = {
+      {blocks(a, b)},
+      {blocks(a, b), free(a)},                          // s2 is taken
+      {wp::compare(wp::Kind::Ne, a, b), wp::eq(base(a), base(b)), free(a), free(b)},  // needs two free slots at one base
+      {wp::compare(wp::Kind::Ne, a, b), wp::eq(base(a), base(b))},
+      {wp::mkOr(blocks(a, b), blocks(b, a)), wp::mkNot(blocks(a, b))},
+  };
+  for (const auto& conjuncts : cases) {
+    smt::GroundQuery q1(view, state), q2(view, state);
+    for (auto* q : {&q1, &q2}) {
+      q->addHole("a", sort(BaseSort::Slot));
+      q->addHole("b", sort(BaseSort::Slot));
+      for (std::size_t i = 0; i < conjuncts.size(); ++i) q->addConjunct(conjuncts[i], i);
+    }
+    auto r1 = bySearch.solve(q1);
+    auto r2 = byZ3.solve(q2);
+    CHECK(r1.status == r2.status);
+    if (r1.status == smt::Status::Sat) {
+      // Each model satisfies every conjunct.
+      for (auto* r : {&r1, &r2}) {
+        std::vector<std::optional<Value>> assignment(r->model.begin(), r->model.end());
+        for (const auto& c : q1.conjuncts()) CHECK(q1.eval(c.root, assignment)->isTrue());
+      }
+    }
+  }
+  CHECK(byZ3.stats().z3Queries > 0);
+}
