@@ -33,10 +33,13 @@ requiresClause : 'requires' expr ;
 ensuresClause  : 'ensures' expr ;
 
 // A block is a list of statements. Simple statements are separated by `;` (a trailing `;` is
-// optional); statements that end with a keyword or `}` need no separator.
+// optional); statements that end with a keyword or `}` need no separator. The grammar accepts
+// simple statements side by side and the AST builder asks for the `;` between them: that keeps
+// the choice between "another statement" and "the end of the block" a one-token decision, and
+// lets the message say exactly where the `;` is missing.
 block    : '{' stmtList '}' ;
-stmtList : stmtItem* simpleStmt? ;
-stmtItem : compoundStmt | simpleStmt ';' | ';' ;
+stmtList : stmtItem* ;
+stmtItem : compoundStmt | simpleStmt | ';' ;
 
 compoundStmt
   : 'foreach' name 'in' sort ('where' expr)? block                     # foreachStmt
@@ -46,13 +49,14 @@ compoundStmt
   | 'do' expr loopAnnotation* '->' stmtList ('[]' guardedCommand)* 'od' # doStmt
   ;
 
+// `x := e`, `x, y := e, f`, `forall x: S. c ==> f(x) := e` (the quantifier's body extends to
+// the `:=`) and action calls `a(x, ?h) where c` all start with an expression; the builder tells
+// them apart by what follows it.
 simpleStmt
   : 'skip'                                                           # skipStmt
   | 'abort'                                                          # abortStmt
-  | 'require' name expr                                                # requireStmt
-  | 'forall' binders '.' expr ':=' expr                              # forallUpdateStmt
-  | expr (',' expr)* ':=' expr (',' expr)*                           # assignStmt
-  | expr ('where' expr)?                                             # callStmt
+  | 'require' name expr                                              # requireStmt
+  | expr (',' expr)* (assign=':=' expr (',' expr)* | 'where' expr)?  # exprStmt
   ;
 
 guardedCommand : expr '->' stmtList ;

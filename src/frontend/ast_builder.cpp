@@ -165,14 +165,12 @@ Block AstBuilder::buildStmtList(P::StmtListContext& ctx) { return buildStmtList(
 
 Block AstBuilder::buildStmtList(P::StmtListContext& ctx, OutlineDecl* outline) {
   Block block;
-  auto add = [&](StmtPtr stmt) {
-    if (stmt) block.push_back(std::move(stmt));
-  };
   for (auto* item : ctx.stmtItem()) {
-    if (item->compoundStmt()) add(buildCompound(*item->compoundStmt(), outline));
-    else if (item->simpleStmt()) add(buildSimple(*item->simpleStmt(), outline));
+    StmtPtr stmt;
+    if (item->compoundStmt()) stmt = buildCompound(*item->compoundStmt(), outline);
+    else if (item->simpleStmt()) stmt = buildSimple(*item->simpleStmt(), outline);
+    if (stmt) block.push_back(std::move(stmt));
   }
-  if (ctx.simpleStmt()) add(buildSimple(*ctx.simpleStmt(), outline));
   return block;
 }
 
@@ -293,66 +291,71 @@ StmtPtr AstBuilder::buildSimple(P::SimpleStmtContext& ctx, OutlineDecl* outline)
     outline->requirements.push_back(Requirement{*parsed, buildExpr(*c->expr()), where});
     return nullptr;
   }
-  if (auto* c = dynamic_cast<P::ForallUpdateStmtContext*>(&ctx)) {
-    // `forall x: S. c ==> f(x) := e` parses its left side as one expression; split the guard off.
-    ExprPtr lhs = buildExpr(*c->expr(0));
-    ExprPtr guard;
-    if (auto* implies = std::get_if<Binary>(&lhs->node); implies && implies->op == BinaryOp::Implies) {
-      guard = std::move(implies->lhs);
-      lhs = std::move(implies->rhs);
-    }
-    auto target = buildLValue(std::move(lhs));
-    if (!target) return nullptr;
-    return makeStmt(where, ForallUpdate{buildBinders(*c->binders()), std::move(guard),
-                                        std::move(*target), buildExpr(*c->expr(1))});
+  auto* c = dynamic_cast<P::ExprStmtContext*>(&ctx);
+  if (c == nullptr) return nullptr;
+  // The children are `e, e, ... := e, e, ...` or `e where c` or `e`.
+  std::vector<P::ExprContext*> before, after;
+  bool afterSeparator = false;
+  for (auto* child : c->children) {
+    if (auto* e = dynamic_cast<P::ExprContext*>(child)) (afterSeparator ? after : before).push_back(e);
+    else afterSeparator = afterSeparator || child->getText() == ":=" || child->getText() == "where";
   }
-  if (auto* c = dynamic_cast<P::AssignStmtContext*>(&ctx)) {
-    // The children are `e, e, ... := e, e, ...`; everything before the `:=` is a target.
-    Assign node;
-    bool valid = true;
-    bool afterAssign = false;
-    for (auto* child : c->children) {
-      auto* e = dynamic_cast<P::ExprContext*>(child);
-      if (e == nullptr) {
-        afterAssign = afterAssign || child->getText() == ":=";
-        continue;
+  if (c->assign != nullptr) return buildAssignment(where, before, after);
+  if (before.size() > 1) {
+    diags_.error(DiagKind::SyntaxError, span(*before[1]), "expected `:=` after the targets of an assignment");
+    return nullptr;
+  }
+  ExprPtr callee = buildExpr(*before[0]);
+  Call call;
+  if (auto* apply = std::get_if<Apply>(&callee->node)) {
+    call.action = apply->callee;
+    call.actionSpan = apply->calleeSpan;
+    call.args = std::move(apply->args);
+  } else if (auto* name = std::get_if<NameRef>(&callee->node)) {
+    call.action = name->name;  // `run` without parentheses is still a call; the checker decides
+    call.actionSpan = callee->span;
+  } else {
+    diags_.error(DiagKind::SyntaxError, callee->span,
+                 "expected a statement; an expression alone is not one (an action call looks like `pickup(o, ?p)`)");
+    return nullptr;
+  }
+  if (!after.empty()) call.where = buildExpr(*after[0]);
+  return makeStmt(where, std::move(call));
+}
+
+StmtPtr AstBuilder::buildAssignment(Span where, const std::vector<P::ExprContext*>& targets,
+                                    const std::vector<P::ExprContext*>& values) {
+  Assign node;
+  bool valid = true;
+  for (auto* e : targets) {
+    ExprPtr lhs = buildExpr(*e);
+    // `forall x: S. c ==> f(x) := e`: the quantifier's body reaches up to the `:=`; its guard is
+    // split off the target.
+    auto* quantified = std::get_if<Quantified>(&lhs->node);
+    if (quantified && quantified->quantifier == Quantifier::Forall && targets.size() == 1 && values.size() == 1) {
+      ExprPtr body = std::move(quantified->body);
+      ExprPtr guard;
+      if (auto* implies = std::get_if<Binary>(&body->node); implies && implies->op == BinaryOp::Implies) {
+        guard = std::move(implies->lhs);
+        body = std::move(implies->rhs);
       }
-      if (afterAssign) {
-        node.values.push_back(buildExpr(*e));
-      } else if (auto target = buildLValue(buildExpr(*e))) {
-        node.targets.push_back(std::move(*target));
-      } else {
-        valid = false;
-      }
+      auto target = buildLValue(std::move(body));
+      if (!target) return nullptr;
+      return makeStmt(where, ForallUpdate{std::move(quantified->binders), std::move(guard), std::move(*target),
+                                          buildExpr(*values[0])});
     }
-    if (!valid) return nullptr;
-    if (node.targets.size() != node.values.size()) {
-      diags_.error(DiagKind::WrongArity, where, "{} target{} but {} value{} in a concurrent assignment",
-                   node.targets.size(), node.targets.size() == 1 ? "" : "s", node.values.size(),
-                   node.values.size() == 1 ? "" : "s");
-      return nullptr;
-    }
-    return makeStmt(where, std::move(node));
+    if (auto target = buildLValue(std::move(lhs))) node.targets.push_back(std::move(*target));
+    else valid = false;
   }
-  if (auto* c = dynamic_cast<P::CallStmtContext*>(&ctx)) {
-    ExprPtr callee = buildExpr(*c->expr(0));
-    Call call;
-    if (auto* apply = std::get_if<Apply>(&callee->node)) {
-      call.action = apply->callee;
-      call.actionSpan = apply->calleeSpan;
-      call.args = std::move(apply->args);
-    } else if (auto* name = std::get_if<NameRef>(&callee->node)) {
-      call.action = name->name;  // `run` without parentheses is still a call; the checker decides
-      call.actionSpan = callee->span;
-    } else {
-      diags_.error(DiagKind::SyntaxError, callee->span,
-                   "expected a statement; an expression alone is not one (an action call looks like `pickup(o, ?p)`)");
-      return nullptr;
-    }
-    if (c->expr().size() > 1) call.where = buildExpr(*c->expr(1));
-    return makeStmt(where, std::move(call));
+  for (auto* e : values) node.values.push_back(buildExpr(*e));
+  if (!valid) return nullptr;
+  if (node.targets.size() != node.values.size()) {
+    diags_.error(DiagKind::WrongArity, where, "{} target{} but {} value{} in a concurrent assignment",
+                 node.targets.size(), node.targets.size() == 1 ? "" : "s", node.values.size(),
+                 node.values.size() == 1 ? "" : "s");
+    return nullptr;
   }
-  return nullptr;
+  return makeStmt(where, std::move(node));
 }
 
 Binder AstBuilder::buildBinder(P::BinderContext& ctx) {

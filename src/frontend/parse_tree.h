@@ -57,6 +57,8 @@ class AstBuilder {
   ast::Block buildStmtList(P::StmtListContext& ctx, ast::OutlineDecl* outline);
   ast::StmtPtr buildCompound(P::CompoundStmtContext& ctx, ast::OutlineDecl* outline);
   ast::StmtPtr buildSimple(P::SimpleStmtContext& ctx, ast::OutlineDecl* outline);
+  ast::StmtPtr buildAssignment(Span where, const std::vector<P::ExprContext*>& targets,
+                               const std::vector<P::ExprContext*>& values);
   ast::GuardedCommand buildGuarded(P::GuardedCommandContext& ctx);
   std::optional<ast::LValue> buildLValue(ast::ExprPtr expr);
   ast::Binder buildBinder(P::BinderContext& ctx);

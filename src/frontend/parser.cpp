@@ -190,6 +190,31 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
   long lastIndex_ = -1;
 };
 
+// The grammar lets simple statements stand side by side (grammar/Tamp.g4 says why); the `;`
+// between two of them is checked here, on every statement list of the tree, so that it is
+// reported even in a file that has other syntax errors.
+void reportMissingSeparators(antlr4::tree::ParseTree* tree, FileId file, const OffsetMap& offsets,
+                             Diagnostics& diags) {
+  if (auto* list = dynamic_cast<TampParser::StmtListContext*>(tree)) {
+    bool separatorMissing = false;
+    for (auto* item : list->stmtItem()) {
+      bool simple = item->simpleStmt() != nullptr;
+      if (!simple && item->compoundStmt() == nullptr) {  // a `;`
+        separatorMissing = false;
+        continue;
+      }
+      if (separatorMissing) {
+        antlr4::Token* start = item->getStart();
+        diags.error(DiagKind::SyntaxError,
+                    Span{file, offsets.byteOffset(start->getStartIndex()), offsets.byteOffset(start->getStopIndex() + 1)},
+                    "expected `;` before `{}`", start->getText());
+      }
+      separatorMissing = simple;
+    }
+  }
+  for (auto* child : tree->children) reportMissingSeparators(child, file, offsets, diags);
+}
+
 // Lexer errors cannot happen (BAD_CHAR matches any character), but ANTLR's default listener
 // would print to the console if one did; this one stays silent.
 class SilentListener : public antlr4::BaseErrorListener {
@@ -214,7 +239,6 @@ class ParseSession {
     lexer_.removeErrorListeners();
     lexer_.addErrorListener(&silent_);
     parser_.removeErrorListeners();
-    parser_.addErrorListener(&listener_);
   }
 
   // Steps 1-3 in one streaming pass that keeps no tokens, so hostile input (a 10 MB line of
@@ -255,7 +279,32 @@ class ParseSession {
     return clean;
   }
 
-  TampParser& parser() { return parser_; }
+  // Step 4 in two stages, the usual ANTLR recipe: SLL prediction never falls back to full-context
+  // LL and is several times faster on a cold start, which is every run of a command-line tool;
+  // it is exact whenever it succeeds. Only a file it rejects (a syntax error, or a rare
+  // construct SLL cannot decide) is parsed again with full LL, error recovery and our messages.
+  template <typename Context>
+  Context* parse(Context* (TampParser::*rule)()) {
+    auto* interpreter = parser_.getInterpreter<antlr4::atn::ParserATNSimulator>();
+    parser_.removeErrorListeners();
+    parser_.setErrorHandler(std::make_shared<antlr4::BailErrorStrategy>());
+    interpreter->setPredictionMode(antlr4::atn::PredictionMode::SLL);
+    try {
+      return (parser_.*rule)();
+    } catch (const antlr4::ParseCancellationException&) {
+    }
+    parser_.reset();
+    parser_.addErrorListener(&listener_);
+    parser_.setErrorHandler(std::make_shared<antlr4::DefaultErrorStrategy>());
+    interpreter->setPredictionMode(antlr4::atn::PredictionMode::LL);
+    return (parser_.*rule)();
+  }
+  // Syntax errors the grammar leaves to us (missing separators); false if there were any.
+  bool checkTree(antlr4::tree::ParseTree* tree) {
+    std::size_t before = diags_.errorCount();
+    reportMissingSeparators(tree, file_, offsets_, diags_);
+    return diags_.errorCount() == before;
+  }
   bool parsedCleanly() const { return listener_.errors() == 0; }
   AstBuilder builder() { return AstBuilder(file_, offsets_, diags_); }
 
@@ -310,8 +359,8 @@ ast::Module parseModule(FileId file, const SourceManager& sources, Diagnostics& 
   if (!checkText(file, sources, diags)) return module;
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return module;
-  auto* tree = session.parser().file();
-  if (!session.parsedCleanly()) return module;
+  auto* tree = session.parse(&TampParser::file);
+  if (!session.checkTree(tree) || !session.parsedCleanly()) return module;
   return session.builder().buildFile(*tree);
 }
 
@@ -321,8 +370,8 @@ std::optional<ast::Block> parseStatements(const std::string& origin, const std::
   if (file == kNoFile) return std::nullopt;
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return std::nullopt;
-  auto* tree = session.parser().stmtsOnly();
-  if (!session.parsedCleanly()) return std::nullopt;
+  auto* tree = session.parse(&TampParser::stmtsOnly);
+  if (!session.checkTree(tree) || !session.parsedCleanly()) return std::nullopt;
   std::size_t before = diags.errorCount();
   ast::Block block = session.builder().buildStmtList(*tree->stmtList());
   if (diags.errorCount() != before) return std::nullopt;
@@ -335,8 +384,8 @@ ast::ExprPtr parseExpression(const std::string& origin, const std::string& text,
   if (file == kNoFile) return nullptr;
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return nullptr;
-  auto* tree = session.parser().exprOnly();
-  if (!session.parsedCleanly()) return nullptr;
+  auto* tree = session.parse(&TampParser::exprOnly);
+  if (!session.checkTree(tree) || !session.parsedCleanly()) return nullptr;
   return session.builder().buildExpr(*tree->expr());
 }
 
@@ -346,8 +395,8 @@ std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, 
   if (file == kNoFile) return std::nullopt;
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return std::nullopt;
-  auto* tree = session.parser().bindersOnly();
-  if (!session.parsedCleanly()) return std::nullopt;
+  auto* tree = session.parse(&TampParser::bindersOnly);
+  if (!session.checkTree(tree) || !session.parsedCleanly()) return std::nullopt;
   if (tree->binders() == nullptr) return std::vector<ast::Binder>{};
   return session.builder().buildBinders(*tree->binders());
 }

@@ -158,3 +158,15 @@ TEST_CASE("text that is not UTF-8 or has NUL bytes is rejected before lexing") {
   CHECK(Parsed(std::string("state a\0: Int;", 14)).codes() == std::vector<std::string>{"E0004"});
   CHECK(Parsed("").codes().empty());
 }
+
+TEST_CASE("a missing `;` between statements is reported where the next one starts") {
+  Parsed p("action a() { x := 1 y := 2; }");
+  REQUIRE(p.codes() == std::vector<std::string>{"E0104"});
+  CHECK(p.errors.str().find("1:21: error: expected `;` before `y`") != std::string::npos);
+  // The last statement of a block needs none, and compound statements never do.
+  CHECK(Parsed("program q() { x := 1; if x > 0 -> x := 2 [] x <= 0 -> skip fi x := 3 }").codes().empty());
+}
+
+TEST_CASE("nesting right below the limit still parses") {
+  CHECK(Parsed("predicate p() = " + std::string(250, '(') + "x" + std::string(250, ')') + ";").codes().empty());
+}
