@@ -1,7 +1,4 @@
 // `tampc world --domain D [--scene S] [--emit text|json|tp] [-o FILE]`: load a world and show it.
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -41,17 +38,7 @@ int runWorld(const Args& args) {
     text = emit == "json" ? world::formatJson(*world, routes) : world::formatSummary(*world, routes);
   }
 
-  if (auto output = args.value("output")) {
-    std::ofstream out(*output, std::ios::binary);
-    if (out) out << text;
-    if (!out) {
-      std::cerr << "tampc: error: cannot write `" << *output << "`: " << std::strerror(errno) << " [E0601]\n";
-      return kExitBadInput;
-    }
-    return kExitOk;
-  }
-  std::cout << text;
-  return kExitOk;
+  return writeResult(args, text) ? kExitOk : kExitBadInput;
 }
 
 }  // namespace tampc::cli

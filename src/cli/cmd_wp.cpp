@@ -1,9 +1,6 @@
 // `tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]` and
 // `tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']`: weakest preconditions and proof
 // obligations (docs/wp.md).
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -203,16 +200,7 @@ int runWp(const Args& args) {
   else driver.file(lowered);
   std::string text = smt2 ? driver.smt2("tampc wp " + origin) : driver.report();
 
-  if (auto output = args.value("output")) {
-    std::ofstream out(*output, std::ios::binary);
-    if (out) out << text;
-    if (!out) {
-      std::cerr << "tampc: error: cannot write `" << *output << "`: " << std::strerror(errno) << " [E0601]\n";
-      return kExitBadInput;
-    }
-  } else {
-    std::cout << text;
-  }
+  if (!writeResult(args, text)) return kExitBadInput;
   return driver.exitCode();
 }
 

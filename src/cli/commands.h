@@ -2,6 +2,8 @@
 // One function per subcommand, each in its own cmd_<name>.cpp. They return the process exit code
 // (DESIGN.md §5): 0 ok, 1 no plan / an obligation fails, 2 bad usage or input, 3 solver unknown or
 // timeout, 4 internal error (the checker rejected a plan).
+#include <string>
+
 #include "cli/args.h"
 
 namespace tampc::cli {
@@ -17,6 +19,10 @@ int runWorld(const Args& args);
 int runWp(const Args& args);
 int runPlan(const Args& args);
 int runCheck(const Args& args);
+
+// Writes a command's result to `-o FILE` or stdout; false (after an E0601 message) when the file
+// cannot be written.
+bool writeResult(const Args& args, const std::string& text);
 
 // The folder holding the bundled `stdlib/` (for `import "stdlib/tamp.tp"`).
 std::string bundledRoot();
