@@ -44,7 +44,7 @@ std::string headerList(bool scene) {
   for (const auto& s : kSections) {
     if (s.inScene != scene) continue;
     if (!list.empty()) list += ", ";
-    list += "`" + std::string(s.header) + "`";
+    list += fmt::format("`{}`", s.header);
   }
   return list;
 }
@@ -490,7 +490,7 @@ std::optional<Scene> loadScene(FileId file, const Domain& domain, const SourceMa
       auto held = check.boolean(record, 3);
       if (!slot || !size || !waiting || !held) continue;
       Object object;
-      object.name = "o" + std::to_string(i);
+      object.name = fmt::format("o{}", i);
       // A held object is in the robot's hand; the slot field is range-checked and then ignored.
       if (!*held) object.slot = SlotId{*slot};
       object.size = *size;
