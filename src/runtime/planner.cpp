@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <memory>
+#include <set>
 #include <unordered_map>
 
 #include "frontend/builtins.h"
+#include "smt/ground_solve.h"
 #include "wp/print.h"
 #include "wp/subst.h"
 #include "wp/wp.h"
@@ -102,6 +104,158 @@ void splitConjuncts(const Term& t, std::vector<Term>& out) {
     return;
   }
   if (!t.isTrue()) out.push_back(t);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Conflicts as state nogoods
+
+// One cell of the state: a state symbol at argument values.
+struct Cell {
+  std::size_t symbol = 0;
+  std::vector<Value> args;
+};
+
+bool valueLess(const Value& a, const Value& b) {
+  return std::tie(a.tag, a.sort, a.v) < std::tie(b.tag, b.sort, b.v);
+}
+
+struct CellLess {
+  bool operator()(const Cell& a, const Cell& b) const {
+    if (a.symbol != b.symbol) return a.symbol < b.symbol;
+    return std::lexicographical_compare(a.args.begin(), a.args.end(), b.args.begin(), b.args.end(), valueLess);
+  }
+};
+
+// The state as a conflict reads it: every cell the grounder and the decision procedure look at
+// is recorded, so the conflict is known to depend on those cells only.
+class RecordingState : public smt::StateView {
+ public:
+  explicit RecordingState(const State& state) : state_(state) {}
+  Value read(std::size_t symbol, std::span<const Value> args) const override {
+    reads_.insert(Cell{symbol, {args.begin(), args.end()}});
+    return state_.read(symbol, args);
+  }
+  std::optional<std::size_t> symbolId(const std::string& name) const override { return state_.symbolId(name); }
+  const std::set<Cell, CellLess>& reads() const { return reads_; }
+
+ private:
+  const State& state_;
+  mutable std::set<Cell, CellLess> reads_;
+};
+
+// A failed segment's conflict over the state at its start: no completion of the outline exists
+// from that position in any state where `term` holds. `symbols` names the state it reads.
+struct Nogood {
+  Term term;
+  std::set<std::string> symbols;
+  std::size_t label = 0;  // the requirement to name when this conflict ends the search
+};
+
+bool readsSymbol(const Term& t, const std::string& name) {
+  bool found = false;
+  wp::walk(t, [&](const Term& s) {
+    if (s.kind() == wp::Kind::App && s.symbol() == wp::SymbolKind::State && s.name() == name) found = true;
+    return !found;
+  });
+  return found;
+}
+
+// Whether `t` grows (weakly) with the Int state variable `name`: a sum of it and of terms that do
+// not read it.
+bool growsWith(const Term& t, const std::string& name) {
+  if (!readsSymbol(t, name)) return true;
+  if (t.kind() == wp::Kind::App && t.symbol() == wp::SymbolKind::State && t.name() == name && t.arity() == 0)
+    return true;
+  if (t.kind() == wp::Kind::Add)
+    return std::all_of(t.args().begin(), t.args().end(), [&](const Term& a) { return growsWith(a, name); });
+  return false;
+}
+
+// Whether a larger value of `name` can only make `t` false (at `positive` polarity): every
+// occurrence is on the growing side of an upper bound, as in `traveled + length(?p) < max`.
+// Then a conflict at value v is a conflict at every value >= v.
+bool antiMonotone(const Term& t, const std::string& name, bool positive = true) {
+  if (!readsSymbol(t, name)) return true;
+  auto bound = [&](const Term& small, const Term& large) {
+    // `small < large` is harder when small grows (positive) or easier when large grows.
+    return positive ? growsWith(small, name) && !readsSymbol(large, name)
+                    : growsWith(large, name) && !readsSymbol(small, name);
+  };
+  switch (t.kind()) {
+    case wp::Kind::Not: return antiMonotone(t.arg(0), name, !positive);
+    case wp::Kind::And:
+    case wp::Kind::Or:
+      return std::all_of(t.args().begin(), t.args().end(), [&](const Term& a) { return antiMonotone(a, name, positive); });
+    case wp::Kind::Implies: return antiMonotone(t.arg(0), name, !positive) && antiMonotone(t.arg(1), name, positive);
+    case wp::Kind::Forall:
+    case wp::Kind::Exists: return antiMonotone(t.body(), name, positive);
+    case wp::Kind::Lt:
+    case wp::Kind::Le: return bound(t.arg(0), t.arg(1));
+    case wp::Kind::Gt:
+    case wp::Kind::Ge: return bound(t.arg(1), t.arg(0));
+    default: return false;
+  }
+}
+
+// The symbols a block may write, under any values of its holes.
+void writtenSymbols(const gcl::Block& block, std::set<std::string>& out) {
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
+      for (const auto& t : a->targets) out.insert(t.name());
+    } else if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node)) {
+      out.insert(u->target.name());
+    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
+      writtenSymbols(call->body, out);
+    } else if (const auto* i = std::get_if<gcl::If>(&c.node)) {
+      for (const auto& b : i->branches) writtenSymbols(b.body, out);
+    }
+  }
+}
+
+// Whether every assignment to the state variable `name` in `block` moves it along a route: it is
+// preceded, with nothing in between that changes its meaning, by an assert `?h == route(name, E)`
+// and assigns exactly E. Then `name` stays among the bases reachable from its initial value.
+bool movesAlongRoutes(const gcl::Block& block, const std::string& name, std::vector<Term> routed) {
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<gcl::Assert>(&c.node)) {
+      std::vector<Term> parts;
+      splitConjuncts(a->condition, parts);
+      for (const auto& part : parts) {
+        if (part.kind() != wp::Kind::Eq) continue;
+        for (int side = 0; side < 2; ++side) {
+          const Term& r = part.arg(1 - side);
+          if (part.arg(side).kind() == wp::Kind::Hole && r.kind() == wp::Kind::App &&
+              r.symbol() == wp::SymbolKind::Builtin && r.builtin() == static_cast<int>(frontend::Builtin::Route) &&
+              r.arg(0).kind() == wp::Kind::App && r.arg(0).symbol() == wp::SymbolKind::State &&
+              r.arg(0).name() == name && r.arg(0).arity() == 0)
+            routed.push_back(r.arg(1));
+        }
+      }
+    } else if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
+      for (std::size_t i = 0; i < a->targets.size(); ++i)
+        if (a->targets[i].name() == name &&
+            std::find(routed.begin(), routed.end(), a->values[i]) == routed.end())
+          return false;
+      for (const auto& t : a->targets)
+        std::erase_if(routed, [&](const Term& e) { return t.name() == name || readsSymbol(e, t.name()); });
+    } else if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node)) {
+      if (u->target.name() == name) return false;
+      std::erase_if(routed, [&](const Term& e) { return readsSymbol(e, u->target.name()); });
+    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
+      if (!movesAlongRoutes(call->body, name, routed)) return false;
+      std::set<std::string> written;
+      writtenSymbols(call->body, written);
+      for (const auto& w : written)
+        std::erase_if(routed, [&](const Term& e) { return w == name || readsSymbol(e, w); });
+    } else if (const auto* i = std::get_if<gcl::If>(&c.node)) {
+      for (const auto& b : i->branches)
+        if (!movesAlongRoutes(b.body, name, routed)) return false;
+      routed.clear();
+    } else if (std::holds_alternative<gcl::Do>(c.node)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -226,6 +380,12 @@ class Planner {
   void execute(const gcl::Block& block, State& state, GroundQuery& q, Plan& plan);
   void emitSteps(const gcl::Call& call, const State& before, const State& after, GroundQuery& q, Plan& plan);
 
+  // --- conflicts ---
+  std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
+  Term valueTerm(Value value, wp::Sort sort);
+  std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
+  void computeInvariants(const State& initial);
+
   bool timedOut() const { return deadline_ && std::chrono::steady_clock::now() > *deadline_; }
   NoPlan noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind kind, std::string reason = {});
 
@@ -242,6 +402,10 @@ class Planner {
   std::size_t sequence_ = 0;
   PlanStats stats_;
   std::string unknownReason_;
+  std::map<std::string, Value> entityVars_;  // `#Slot3`: the entity constants nogoods mention
+  // Per state symbol: the values it can take in any run, where that is smaller than its sort
+  // (a Base that only moves along routes stays in its start's connected part of the graph).
+  std::map<std::size_t, std::vector<Value>> invariant_;
 };
 
 std::size_t Planner::addLabel(Label label) {
@@ -503,7 +667,187 @@ std::optional<Segment> Planner::next(Cursor& cursor, const State& state, bool& u
 GroundQuery Planner::makeQuery(const State& state) const {
   GroundQuery q(view_, state);
   for (const auto& [name, value] : bindings_) q.bindVar(name, value);
+  for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
   return q;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Conflict analysis
+
+Term Planner::valueTerm(Value value, wp::Sort sort) {
+  switch (value.tag) {
+    case Value::Tag::Bool: return wp::boolConst(value.isTrue());
+    case Value::Tag::Int: return wp::intConst(value.v);
+    case Value::Tag::None: return wp::noneConst(wp::Sort{sort.base, true});
+    case Value::Tag::Entity: {
+      std::string name = fmt::format("#{}{}", frontend::ast::sortName(wp::Sort{value.sort, false}), value.index());
+      entityVars_.emplace(name, value);
+      return wp::var(name, wp::Sort{value.sort, false});
+    }
+    case Value::Tag::Undefined: break;
+  }
+  throw std::logic_error("a state cell without a value");
+}
+
+std::optional<std::size_t> Planner::bestLabel(const std::vector<std::size_t>& core) const {
+  // A written requirement of the latest segment, and of those the latest in it: the one whose
+  // failure closed the conflict (the route after the slot, the bound after the route).
+  std::optional<std::size_t> best;
+  for (std::size_t id : core) {
+    const Label& l = labels_[id];
+    if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
+    if (!best || std::tie(l.sequence, id) > std::tie(labels_[*best].sequence, *best)) best = id;
+  }
+  return best;
+}
+
+void Planner::computeInvariants(const State& initial) {
+  const auto& symbols = initial.symbols();
+  for (std::size_t id = 0; id < symbols.size(); ++id) {
+    const auto& sym = symbols[id];
+    if (!sym.args.empty() || sym.result.base != wp::BaseSort::Base || sym.result.optional) continue;
+    bool routed = true;
+    auto check = [&](const ProgramBlock& block, const auto& self) -> void {
+      for (const auto& n : block) {
+        if (!routed) return;
+        std::visit(
+            [&](const auto& node) {
+              using T = std::decay_t<decltype(node)>;
+              if constexpr (std::is_same_v<T, StepsNode>) routed = movesAlongRoutes(node.piece->body, sym.name, {});
+              else self(node.body, self);
+            },
+            n.node);
+      }
+    };
+    check(program_.body, check);
+    for (const auto& h : program_.handlers) check(h.body, check);
+    Value start = initial.read(id, {});
+    if (!routed || start.tag != Value::Tag::Entity) continue;
+    std::vector<Value> reach;
+    for (const auto& b : view_.entities(wp::BaseSort::Base))
+      if (b == start || view_.routes().reachable(world::BaseId{start.index()}, world::BaseId{b.index()}))
+        reach.push_back(b);
+    invariant_[id] = std::move(reach);
+  }
+}
+
+// The conflict of a failed segment as a nogood over its start state: the cells the unsat core
+// reads, generalised. A cell is dropped when the core stays unsatisfiable whatever value (of its
+// invariant) the cell has -- checked by opening the cell as a hole, jointly with every cell
+// dropped before -- and an Int cell the core only bounds from above is kept as a lower bound.
+// What remains depends on history only through those cells, so the parent must avoid them.
+std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::size_t>& core) {
+  for (std::size_t id : core)
+    if (labels_[id].kind == Label::Kind::Blocking) return std::nullopt;  // tied to one concrete state
+  // The core's requirements first, then the segment's others: the decision procedure looks at
+  // conjuncts in order, so with cells open it meets the conflict before it enumerates the rest.
+  std::vector<Requirement> coreReqs, allReqs;
+  std::vector<Requirement> own = node.base;
+  if (auto it = learned_.find(node.segment.key); it != learned_.end())
+    own.insert(own.end(), it->second.begin(), it->second.end());
+  for (const auto& r : own)
+    if (std::find(core.begin(), core.end(), r.label) != core.end()) coreReqs.push_back(r);
+  if (coreReqs.empty()) return std::nullopt;
+  allReqs = coreReqs;
+  for (const auto& r : own)
+    if (std::find(core.begin(), core.end(), r.label) == core.end()) allReqs.push_back(r);
+  constexpr std::size_t kEffort = 20000;
+  auto decide = [&](const smt::StateView& state, const std::vector<Cell>& open, const std::vector<Requirement>& reqs) {
+    GroundQuery q(view_, state);
+    for (const auto& [name, value] : bindings_) q.bindVar(name, value);
+    for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      const auto& sym = node.state.symbols()[open[i].symbol];
+      auto hole = q.addHole(fmt::format("#cell{}", i), sym.result);
+      if (auto inv = invariant_.find(open[i].symbol); inv != invariant_.end()) q.holes()[hole].domain = inv->second;
+      q.openCell(open[i].symbol, open[i].args, hole);
+    }
+    declareHoles(q, reqs, {});
+    for (const auto& r : reqs) q.addConjunct(r.term, r.label);
+    std::vector<std::size_t> all(q.conjuncts().size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    return smt::decideGround(q, all, kEffort).status == smt::GroundAnswer::Status::Unsat;
+  };
+  const auto& symbols = node.state.symbols();
+  auto openable = [&](const Cell& c) {
+    return symbols[c.symbol].result.base != wp::BaseSort::Int;  // an Int cell has no finite domain
+  };
+  std::vector<Cell> open;
+  std::vector<Requirement> reqs;
+  // First the strongest generalisation: the whole segment with every finite cell open. When that
+  // stays unsatisfiable the segment fails whatever happened before, up to Int cells; its
+  // requirements are then minimised under the open cells (the minimal core of the concrete
+  // state may lean on a cell, such as where an object stands, that a fuller core does not need).
+  RecordingState whole(node.state);
+  if (!decide(whole, {}, allReqs)) return std::nullopt;
+  for (const auto& cell : whole.reads())
+    if (openable(cell)) open.push_back(cell);
+  if (decide(node.state, open, allReqs)) {
+    reqs = allReqs;
+    for (std::size_t k = reqs.size(); k-- > 0;) {
+      std::vector<Requirement> trial = reqs;
+      trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
+      if (decide(node.state, open, trial)) reqs = std::move(trial);
+    }
+  } else {
+    // Otherwise the core, with the cells it reads opened by symbol, then one by one.
+    open.clear();
+    reqs = coreReqs;
+    RecordingState recording(node.state);
+    if (!decide(recording, {}, reqs)) return std::nullopt;
+    std::vector<Cell> candidates;
+    for (const auto& cell : recording.reads())
+      if (openable(cell)) candidates.push_back(cell);
+    auto tryOpen = [&](const std::vector<Cell>& more) {
+      std::vector<Cell> trial = open;
+      trial.insert(trial.end(), more.begin(), more.end());
+      if (!decide(node.state, trial, reqs)) return false;
+      open = std::move(trial);
+      return true;
+    };
+    if (!tryOpen(candidates)) {
+      for (std::size_t i = 0; i < candidates.size();) {
+        std::size_t j = i;
+        while (j < candidates.size() && candidates[j].symbol == candidates[i].symbol) ++j;
+        std::vector<Cell> group(candidates.begin() + static_cast<std::ptrdiff_t>(i),
+                                candidates.begin() + static_cast<std::ptrdiff_t>(j));
+        if (!tryOpen(group) && group.size() > 1)
+          for (const auto& c : group) tryOpen({c});
+        i = j;
+      }
+    }
+  }
+  // The nogood: every cell the final (unsatisfiable) decision reads; an Int state variable that
+  // every requirement only bounds from above becomes a lower bound.
+  RecordingState final(node.state);
+  if (!decide(final, open, reqs)) return std::nullopt;
+  std::vector<Cell> kept, atLeast;
+  for (const auto& cell : final.reads()) {
+    const auto& sym = symbols[cell.symbol];
+    bool isInt = sym.result.base == wp::BaseSort::Int && !sym.result.optional;
+    bool bound = isInt && sym.args.empty() && std::all_of(reqs.begin(), reqs.end(), [&](const Requirement& r) {
+                   return antiMonotone(r.term, sym.name);
+                 });
+    (bound ? atLeast : kept).push_back(cell);
+  }
+  std::vector<std::size_t> used;
+  for (const auto& r : reqs) used.push_back(r.label);
+  Nogood nogood;
+  nogood.label = bestLabel(used).value_or(used.front());
+  std::vector<Term> conditions;
+  auto cellTerm = [&](const Cell& c) {
+    const auto& sym = symbols[c.symbol];
+    std::vector<Term> args;
+    for (std::size_t i = 0; i < c.args.size(); ++i) args.push_back(valueTerm(c.args[i], sym.args[i]));
+    nogood.symbols.insert(sym.name);
+    return wp::app(wp::SymbolKind::State, sym.name, std::move(args), sym.result);
+  };
+  for (const auto& c : kept)
+    conditions.push_back(wp::eq(cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
+  for (const auto& c : atLeast)
+    conditions.push_back(wp::compare(wp::Kind::Ge, cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
+  nogood.term = wp::mkAnd(std::move(conditions));
+  return nogood;
 }
 
 void Planner::declareHoles(GroundQuery& q, const std::vector<Requirement>& reqs,
@@ -680,12 +1024,8 @@ NoPlan Planner::noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind ki
   out.outline = program_.name;
   // The requirement to name: a written one (not the loop's element, not a blocking clause),
   // from the latest segment, since that is where the search ran out.
-  const Label* best = nullptr;
-  for (std::size_t id : core) {
-    const Label& l = labels_[id];
-    if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
-    if (!best || l.sequence > best->sequence) best = &l;
-  }
+  auto bestId = bestLabel(core);
+  const Label* best = bestId ? &labels_[*bestId] : nullptr;
   if (best) {
     out.iteration = best->iteration;
     out.requirement = sourceText(best->span, sources_);
@@ -707,6 +1047,7 @@ PlanOutcome Planner::run(const State& initial) {
   Plan plan;
   plan.outline = program_.name;
   plan.strategy = "incremental";
+  computeInvariants(initial);
   std::vector<Node> stack;
   Cursor cursor;
   enterBlock(cursor, program_.body, {}, "", std::nullopt);
@@ -767,69 +1108,66 @@ PlanOutcome Planner::run(const State& initial) {
     smt::SolveResult result = solveNode(node);
     // Backtrack until some segment has a choice again.
     while (result.status == smt::Status::Unsat) {
-      if (stack.empty()) {
-        outcome.noPlan = noPlanFrom(result.core, NoPlan::Kind::Unsat);
-        return finish(PlanOutcome::Kind::NoPlan);
-      }
-      Node parent = std::move(stack.back());
-      stack.pop_back();
-      ++stats_.backtracks;
-      if (options_.maxBacktracks && stats_.backtracks > *options_.maxBacktracks) {
-        outcome.noPlan = noPlanFrom(result.core, NoPlan::Kind::Unknown,
-                                    fmt::format("gave up after {} backtracks", *options_.maxBacktracks));
-        return finish(PlanOutcome::Kind::Unknown);
-      }
-      if (timedOut()) {
-        outcome.noPlan = noPlanFrom({}, NoPlan::Kind::Unknown, "the time limit ran out");
-        return finish(PlanOutcome::Kind::Unknown);
-      }
-      // Learn from the failure where that is sound and small; block the choice otherwise.
-      bool regressed = false;
-      if (options_.learn && !node.segment.structural) {
-        std::vector<Requirement> core;
-        bool usable = true;
-        for (std::size_t id : result.core) {
-          if (labels_[id].kind == Label::Kind::Blocking) usable = false;
+      // The conflict as a nogood over the failed segment's start state; without one (the core
+      // holds a blocking clause, or the segment was reached by a state-dependent decision) the
+      // parent's choice is blocked: plain chronological backtracking.
+      std::optional<Nogood> nogood;
+      if (options_.learn && !node.segment.structural) nogood = analyze(node, result.core);
+      std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
+      // Conflict-directed backjumping: a parent that cannot write any cell of the nogood fails
+      // with the same nogood (its position leads to the failed one whatever it chooses, since
+      // the failed segment was not reached by a state-dependent decision), so it is skipped.
+      std::optional<Node> parent;
+      while (!parent) {
+        if (stack.empty()) {
+          outcome.noPlan = noPlanFrom(reason, NoPlan::Kind::Unsat);
+          return finish(PlanOutcome::Kind::NoPlan);
         }
-        if (usable) {
-          std::vector<Requirement> all = node.base;
-          auto it = learned_.find(node.segment.key);
-          if (it != learned_.end()) all.insert(all.end(), it->second.begin(), it->second.end());
-          for (const auto& r : all)
-            if (std::find(result.core.begin(), result.core.end(), r.label) != result.core.end()) core.push_back(r);
-          std::vector<Requirement> lifted;
-          std::vector<std::string> foreign;
-          gcl::Block effects = effectsOf(parent.segment.block);
-          for (const auto& r : core) {
-            wp::WpContext ctx;
-            Term t = wp::wp(effects, r.term, ctx);
-            for (const auto& h : wp::holes(t))
-              if (std::none_of(parent.segment.holes.begin(), parent.segment.holes.end(),
-                               [&](const wp::NameSort& own) { return own.name == h.name; }) &&
-                  std::find(foreign.begin(), foreign.end(), h.name) == foreign.end())
-                foreign.push_back(h.name);
-            std::vector<Term> parts;
-            splitConjuncts(t, parts);
-            for (auto& part : parts) {
-              labels_.push_back(labels_[r.label]);  // the same requirement, one level up
-              lifted.push_back(Requirement{std::move(part), labels_.size() - 1});
-            }
-          }
-          auto& list = learned_[parent.segment.key];
-          if (!core.empty() && foreign.size() <= options_.regressionHoleLimit &&
-              list.size() + lifted.size() <= kMaxLearnedPerPosition) {
-            for (auto& r : lifted) list.push_back(std::move(r));
-            stats_.learned += lifted.size();
-            regressed = true;
+        Node candidate = std::move(stack.back());
+        stack.pop_back();
+        ++stats_.backtracks;
+        if (options_.maxBacktracks && stats_.backtracks > *options_.maxBacktracks) {
+          outcome.noPlan = noPlanFrom(reason, NoPlan::Kind::Unknown,
+                                      fmt::format("gave up after {} backtracks", *options_.maxBacktracks));
+          return finish(PlanOutcome::Kind::Unknown);
+        }
+        if (timedOut()) {
+          outcome.noPlan = noPlanFrom({}, NoPlan::Kind::Unknown, "the time limit ran out");
+          return finish(PlanOutcome::Kind::Unknown);
+        }
+        if (nogood) {
+          std::set<std::string> written;
+          writtenSymbols(candidate.segment.block, written);
+          bool culprit = std::any_of(nogood->symbols.begin(), nogood->symbols.end(),
+                                     [&](const std::string& name) { return written.count(name) > 0; });
+          if (!culprit) {
+            if (candidate.segment.structural) nogood.reset();  // its own position is not fixed
+            node = std::move(candidate);
+            continue;
           }
         }
+        parent = std::move(candidate);
       }
-      if (!regressed) parent.blocked.push_back(parent.model);
-      state = parent.state;
-      cursor = parent.before;
-      plan.steps.resize(parent.steps);
-      finalDone = parent.finalBefore;
-      node = std::move(parent);
+      // The parent must not lead into the nogood: ¬wp(parent's effects, nogood) joins its
+      // position's requirements (a fact about the position, so it is kept for later visits).
+      bool learned = false;
+      if (nogood) {
+        auto& list = learned_[parent->segment.key];
+        if (list.size() < kMaxLearnedPerPosition) {
+          wp::WpContext ctx;
+          Term t = wp::wp(effectsOf(parent->segment.block), wp::mkNot(nogood->term), ctx);
+          labels_.push_back(labels_[nogood->label]);
+          list.push_back(Requirement{std::move(t), labels_.size() - 1});
+          ++stats_.learned;
+          learned = true;
+        }
+      }
+      if (!learned) parent->blocked.push_back(parent->model);
+      state = parent->state;
+      cursor = parent->before;
+      plan.steps.resize(parent->steps);
+      finalDone = parent->finalBefore;
+      node = std::move(*parent);
       result = solveNode(node);
     }
     if (result.status == smt::Status::Unknown) {

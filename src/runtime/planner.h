@@ -7,18 +7,20 @@
 // grounded on the concrete state and decided by smt::Solver. The model fills the holes; the
 // planner executes the segment's effects on the state and records the physical steps.
 //
-// Search: depth-first over segments. When a segment has no solution, the planner goes back to
-// the previous one and asks for another choice there. What it excludes is learned from the
-// failure: the unsat core (a set of requirements over the failed segment's start state, with its
-// holes existential) is regressed through the previous segment with wp, so the next choice there
-// must make the core satisfiable, which rules out the failed choice and every other choice
-// that fails for the same reason. A learned requirement holds of the position (the same segment
-// reached again later), so it is kept. Where regression is not sound (the failed segment was
-// reached by a decision that depends on the state: a `while exists` test, a `foreach` whose set
-// reads state) or would give a query over too many holes, the planner blocks the previous
-// choice instead (a blocking clause), which is plain chronological backtracking. Either way the
+// Search: depth-first over segments. When a segment has no solution, its unsat core becomes a
+// *nogood* over the segment's start state: the state cells the core reads, generalised by
+// opening cells as holes (a cell is dropped when the core stays unsatisfiable whatever value
+// its invariant allows: any value of its sort, or for a Base that only moves along routes, the
+// bases reachable from its start), with an Int state variable that the requirements only bound
+// from above kept as a lower bound (`traveled >= 90`). Parents that cannot write any cell of the
+// nogood are jumped over (conflict-directed backjumping); when none can, no plan exists. The
+// first parent that can learns ¬wp(its effects, nogood) as a requirement of its position, which
+// excludes every choice that leads into the same conflict. Where that is not sound (the failed
+// segment was reached by a decision that depends on the state: a `while exists` test, a
+// `foreach` whose set reads state, or the core holds a blocking clause) the planner blocks the
+// previous choice instead (a blocking clause): plain chronological backtracking. Either way the
 // search is complete: when the first segment runs out of choices, no plan exists under the
-// outline.
+// outline; a --max-backtracks or --timeout limit answers Unknown, never NoPlan.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -39,15 +41,14 @@ struct PlanOptions {
   std::optional<std::uint64_t> maxBacktracks;  // none = unlimited
   std::optional<double> timeoutSeconds;        // the whole search
   smt::SolverOptions solver;
-  bool learn = true;                 // regress cores; false = blocking clauses only (for tests)
-  std::size_t regressionHoleLimit = 8;  // largest number of holes a learned requirement may bring
+  bool learn = true;                 // learn nogoods; false = blocking clauses only (for tests)
   std::size_t whileLimit = 10000;    // iterations of one `while exists` before giving up
 };
 
 struct PlanStats {
   std::size_t segments = 0;    // queries answered sat and executed
   std::size_t backtracks = 0;
-  std::size_t learned = 0;     // requirements regressed into earlier segments
+  std::size_t learned = 0;     // nogoods learned as requirements of earlier segments
   std::size_t queries = 0;
   std::size_t z3Queries = 0;
 };

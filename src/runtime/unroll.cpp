@@ -91,7 +91,9 @@ struct Builder {
         out.push_back(ProgramNode{std::move(node)});
       } else if (auto* w = std::get_if<ast::WhileExists>(&s->node)) {
         flush();
-        WhileNode node;
+        // Built in place: moving a filled WhileNode into the variant trips GCC 12's
+        // -Wmaybe-uninitialized (a false positive in <variant>).
+        auto& node = std::get<WhileNode>(out.emplace_back(ProgramNode{WhileNode{}}).node);
         node.span = s->span;
         for (const auto& h : w->holes) node.holes.push_back({h.name, h.sort.sort});
         node.condition = lowerExpression(w->condition, diags);
@@ -99,7 +101,6 @@ struct Builder {
         for (const auto& h : node.holes) binders += (binders.empty() ? "?" : ", ?") + h.name;
         node.title = fmt::format("while exists {}. {}", binders, wp::print(node.condition));
         walk(w->body, true, node.body);
-        out.push_back(ProgramNode{std::move(node)});
       } else {
         pending = true;
       }

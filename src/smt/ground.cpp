@@ -139,6 +139,16 @@ std::optional<std::uint32_t> GroundQuery::findHole(const std::string& name) cons
   return it->second;
 }
 
+void GroundQuery::openCell(std::size_t symbol, std::vector<Value> args, std::uint32_t hole) {
+  openCells_.push_back(OpenCell{symbol, std::move(args), hole});
+}
+
+const GroundQuery::OpenCell* GroundQuery::openCell(std::size_t symbol, std::span<const Value> args) const {
+  for (const auto& c : openCells_)
+    if (c.symbol == symbol && std::equal(c.args.begin(), c.args.end(), args.begin(), args.end())) return &c;
+  return nullptr;
+}
+
 void GroundQuery::addConjunct(const wp::Term& formula, std::size_t label) {
   Env env;
   conjuncts_.push_back(Conjunct{ground(formula, env), label});
@@ -197,6 +207,10 @@ GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
     std::set_union(n.holes.begin(), n.holes.end(), hs.begin(), hs.end(), std::back_inserter(merged));
     n.holes = std::move(merged);
   }
+  if (kind == GKind::Lookup && lookups_[a].state)  // it may read any open cell of its symbol
+    for (const auto& c : openCells_)
+      if (c.symbol == lookups_[a].symbol && !std::binary_search(n.holes.begin(), n.holes.end(), c.hole))
+        n.holes.insert(std::lower_bound(n.holes.begin(), n.holes.end(), c.hole), c.hole);
   nodes_.push_back(std::move(n));
   auto id = static_cast<GId>(nodes_.size() - 1);
   if (nodes_[id].holes.empty()) {  // everything known: fold
@@ -294,6 +308,8 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       if (allConst) {
         std::vector<Value> values;
         for (GId arg : args) values.push_back(nodes_[arg].value);
+        if (state && !openCells_.empty())
+          if (const OpenCell* open = openCell(symbol, values)) return holeRef(open->hole);
         return constant(apply(LookupFn{state, symbol}, values));
       }
       return make(GKind::Lookup, std::move(args), lookupTable(state, symbol));
@@ -468,6 +484,11 @@ std::optional<Value> GroundQuery::eval(GId id, const std::vector<std::optional<V
         if (!v) return std::nullopt;
         args.push_back(*v);
       }
+      if (!openCells_.empty() && lookups_[n.a].state)
+        if (const OpenCell* open = openCell(lookups_[n.a].symbol, args)) {
+          if (open->hole < assignment.size() && assignment[open->hole]) return *assignment[open->hole];
+          return std::nullopt;
+        }
       return apply(lookups_[n.a], args);
     }
     case GKind::InDomain: {

@@ -143,6 +143,11 @@ class GroundQuery {
   void bindVar(const std::string& name, Value value) { vars_[name] = value; }
   // Fixes a hole an earlier query chose: it grounds to its value.
   void fixHole(const std::string& name, Value value) { fixed_[name] = value; }
+  // Treats the state cell `symbol(args)` as unknown: it grounds to hole `hole` instead of its
+  // value. The planner uses this to ask whether a conflict holds whatever the cell's value is
+  // (conflict generalisation); declare every open cell before adding conjuncts.
+  void openCell(std::size_t symbol, std::vector<Value> args, std::uint32_t hole);
+  bool hasOpenCells() const { return !openCells_.empty(); }
 
   // Grounds a term in which every hole and variable has a value (effects on the concrete
   // state); throws GroundError when something is left open.
@@ -195,6 +200,13 @@ class GroundQuery {
   std::vector<LookupFn> lookups_;
   std::unordered_map<std::string, std::size_t> stateIds_;  // cache of state.symbolId
   std::vector<Conjunct> conjuncts_;
+  struct OpenCell {
+    std::size_t symbol = 0;
+    std::vector<Value> args;
+    std::uint32_t hole = 0;
+  };
+  std::vector<OpenCell> openCells_;
+  const OpenCell* openCell(std::size_t symbol, std::span<const Value> args) const;
   GId true_ = 0, false_ = 0;
 };
 

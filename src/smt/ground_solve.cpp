@@ -92,6 +92,112 @@ struct Search {
   std::size_t limit = 0;
   bool exhausted = false;
 
+  // The unassigned hole whose value the three-valued evaluation of `id` waits for first.
+  std::optional<std::uint32_t> waitingFor(GId id) const {
+    const GNode& n = w.q.node(id);
+    if (n.kind == GKind::Hole) return assignment[n.a] ? std::nullopt : std::optional<std::uint32_t>(n.a);
+    if (n.kind == GKind::Ite) {
+      auto c = w.q.eval(n.args[0], assignment);
+      if (!c) return waitingFor(n.args[0]);
+      return waitingFor(n.args[c->isTrue() ? 1 : 2]);
+    }
+    for (GId arg : n.args)
+      if (!w.q.eval(arg, assignment)) return waitingFor(arg);
+    // Every argument is known: a Lookup of an open cell waits for that cell's hole.
+    for (auto h : n.holes)
+      if (!assignment[h]) return h;
+    return std::nullopt;
+  }
+
+  // The assigned holes the three-valued evaluation of `id` actually consults (the argument that
+  // decides an And/Or, the branch an Ite takes, the one open cell a Lookup reads).
+  void consulted(GId id, std::vector<std::uint32_t>& out) const {
+    const GNode& n = w.q.node(id);
+    if (n.holes.empty()) return;
+    if (n.kind == GKind::Hole) {
+      if (assignment[n.a]) out.push_back(n.a);
+      return;
+    }
+    if (n.kind == GKind::And || n.kind == GKind::Or) {
+      for (GId arg : n.args) {
+        auto v = w.q.eval(arg, assignment);
+        if (v && v->isTrue() != (n.kind == GKind::And)) {  // this argument alone decides
+          consulted(arg, out);
+          return;
+        }
+      }
+      for (GId arg : n.args) consulted(arg, out);
+      return;
+    }
+    if (n.kind == GKind::Ite) {
+      auto c = w.q.eval(n.args[0], assignment);
+      consulted(n.args[0], out);
+      if (c) consulted(n.args[c->isTrue() ? 1 : 2], out);
+      return;
+    }
+    for (GId arg : n.args) consulted(arg, out);
+    if (n.kind == GKind::Lookup) {  // an open cell read at these arguments
+      std::vector<std::uint32_t> own;
+      for (GId arg : n.args) consulted(arg, own);
+      for (auto h : n.holes)
+        if (assignment[h] && std::find(own.begin(), own.end(), h) == own.end()) {
+          auto without = assignment;
+          without[h].reset();
+          if (!w.q.eval(id, without)) out.push_back(h);
+        }
+    }
+  }
+
+  // With open cells a Lookup depends on many holes of which one value of its arguments reads
+  // only one; a fixed order would enumerate all of them. So the next hole is the one the first
+  // undecided conjunct waits for, the search ends as soon as every conjunct holds, and a failure
+  // jumps back over holes that none of the refuted conjuncts consulted (conflict-directed
+  // backjumping), so holes assigned for unrelated conjuncts are not re-enumerated.
+  // Returns nothing when a solution was found, else the conflict: the holes it depends on.
+  std::optional<std::vector<std::uint32_t>> runDynamic(const std::vector<std::size_t>& roots) {
+    std::optional<std::uint32_t> next;
+    bool undecided = false;
+    for (std::size_t r : roots) {
+      auto value = w.q.eval(w.roots[r], assignment);
+      if (value && !value->isTrue()) {
+        std::vector<std::uint32_t> conflict;
+        consulted(w.roots[r], conflict);
+        return conflict;
+      }
+      if (value || next) continue;
+      undecided = true;
+      next = waitingFor(w.roots[r]);
+      for (auto h : w.q.node(w.roots[r]).holes)
+        if (!next && !assignment[h]) next = h;
+    }
+    if (!next) {
+      if (!undecided) return std::nullopt;
+      std::vector<std::uint32_t> all;
+      for (std::uint32_t h = 0; h < assignment.size(); ++h)
+        if (assignment[h]) all.push_back(h);
+      return all;
+    }
+    std::vector<std::uint32_t> conflict;
+    for (const Value& v : w.domains[*next]) {
+      if (++effort > limit) {
+        exhausted = true;
+        break;
+      }
+      assignment[*next] = v;
+      auto sub = runDynamic(roots);
+      if (!sub) return std::nullopt;
+      if (exhausted) break;
+      if (std::find(sub->begin(), sub->end(), *next) == sub->end()) {  // this hole is no culprit
+        assignment[*next].reset();
+        return sub;
+      }
+      for (auto h : *sub)
+        if (h != *next && std::find(conflict.begin(), conflict.end(), h) == conflict.end()) conflict.push_back(h);
+    }
+    assignment[*next].reset();
+    return conflict;
+  }
+
   bool run(std::size_t depth) {
     if (depth == order.size()) return true;
     std::uint32_t hole = static_cast<std::uint32_t>(order[depth]);
@@ -210,7 +316,8 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
     answer.defs = w.defs;
     return answer;
   };
-  if (!search.run(0)) {
+  bool found = query.hasOpenCells() ? !search.runDynamic(multi) : search.run(0);
+  if (!found) {
     if (search.exhausted) return giveUp();
     answer.status = GroundAnswer::Status::Unsat;
     answer.failed = multi;

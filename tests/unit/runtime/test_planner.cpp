@@ -70,3 +70,21 @@ TEST_CASE("pack_process_store: mutually blocking slots are fine when only one is
   auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
   CHECK(report.valid());
 }
+
+TEST_CASE("an isolated storage is no plan without search, naming the route requirement") {
+  // Packing succeeds; the first storing iteration fails for every state the robot can reach
+  // (the storage's base lies outside its part of the graph), so its conflict is a nogood that no
+  // earlier choice can change and the search ends there instead of re-packing 20 objects.
+  Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_nema_putanje_do_skladista.txt",
+          kConfigs + "Scena_SAT_20predmeta.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement.find("route(") != std::string::npos);
+  CHECK(run.outcome.noPlan.iteration == 1);
+  CHECK(run.outcome.stats.backtracks <= 25);  // one jump per packing iteration at most
+}
+
+TEST_CASE("a bound that the paths exceed: no plan, naming the bound") {
+  Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_preduge_putanje.txt", kConfigs + "Scena_UNSAT.txt", 100);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
+}

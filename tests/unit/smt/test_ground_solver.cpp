@@ -4,6 +4,7 @@
 
 #include "frontend/builtins.h"
 #include "smt/ground.h"
+#include "smt/ground_solve.h"
 #include "smt/solver.h"
 
 using namespace tampc;
@@ -157,4 +158,35 @@ TEST_CASE("the finite search and Z3 agree on two-hole queries") {
     }
   }
   CHECK(byZ3.stats().z3Queries > 0);
+}
+
+TEST_CASE("an open state cell is an unknown: a conflict over it holds whatever its value") {
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  wp::Term cup = wp::var("cup", sort(BaseSort::Object));
+  wp::Term pan = wp::var("pan", sort(BaseSort::Object));
+  wp::Term s1 = wp::var("s1", sort(BaseSort::Slot));
+  auto decide = [&](bool open, std::vector<wp::Term> conjuncts) {
+    smt::GroundQuery q(view, state);
+    q.bindVar("cup", Value::entity(BaseSort::Object, 0));
+    q.bindVar("pan", Value::entity(BaseSort::Object, 1));
+    q.bindVar("s1", Value::entity(BaseSort::Slot, 1));
+    if (open) q.openCell(0, {Value::entity(BaseSort::Object, 0)}, q.addHole("cell", sort(BaseSort::Slot, true)));
+    q.addHole("o", sort(BaseSort::Object));
+    for (std::size_t i = 0; i < conjuncts.size(); ++i) q.addConjunct(conjuncts[i], i);
+    std::vector<std::size_t> all(conjuncts.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    return smt::decideGround(q, all, 10000).status;
+  };
+  using S = smt::GroundAnswer::Status;
+  wp::Term o = wp::hole("o", sort(BaseSort::Object));
+  // The cup stands on s0: `loc(cup) == s1` is false, but not with the cell open.
+  CHECK(decide(false, {wp::eq(loc(cup), s1)}) == S::Unsat);
+  CHECK(decide(true, {wp::eq(loc(cup), s1)}) == S::Sat);
+  // Through a hole-dependent lookup too: some ?o on s1 exists only if the cup may stand there.
+  CHECK(decide(false, {wp::eq(loc(o), s1)}) == S::Unsat);
+  CHECK(decide(true, {wp::eq(loc(o), s1)}) == S::Sat);
+  // A conflict that does not depend on the open cell stays a conflict.
+  CHECK(decide(true, {wp::eq(loc(o), s1), wp::eq(o, pan)}) == S::Unsat);
 }
