@@ -12,6 +12,24 @@ std::string Report::place(Span span) const {
 
 std::string Report::math(const Term& t) const { return print(t, format_); }
 
+// A displayed LaTeX formula: `\[ ... \]` never breaks a line, so a long claim ran off the page;
+// it is broken where the text printer breaks it (before the top-level `&&` and `==>`) and set as
+// a one-column array, which needs no package.
+std::string Report::display(const std::string& prefix, const Term& t) const {
+  std::string broken = printLines(t, Format::Latex, 0, 70);
+  std::string rows;
+  std::size_t start = 0;
+  while (start <= broken.size()) {
+    std::size_t end = broken.find('\n', start);
+    if (end == std::string::npos) end = broken.size();
+    std::string row = broken.substr(start, end - start);
+    row.erase(0, row.find_first_not_of(' '));
+    rows += rows.empty() ? prefix + row : " \\\\\n  \\quad {} " + row;  // `{}` gives the leading operator its spacing
+    start = end + 1;
+  }
+  return "\\[ \\begin{array}{l} " + rows + " \\end{array} \\]\n";
+}
+
 std::string Report::lines(const Term& t, std::size_t indent) const { return printLines(t, format_, indent); }
 
 std::string Report::words(const std::string& s) const {
@@ -47,7 +65,7 @@ void Report::formula(const std::string& title, const Term& wp, const std::vector
   for (const auto& h : holes(wp)) holeList += (holeList.empty() ? "" : ", ") + ("?" + h.name + ": " + printSort(h.sort));
   if (format_ == Format::Latex) {
     if (!title.empty()) out_ += "\\noindent " + words(title) + "\\par\n";
-    out_ += "\\[ \\mathrm{wp} = " + math(wp) + " \\]\n";
+    out_ += display("\\mathrm{wp} = ", wp);
     if (!holeList.empty()) out_ += "\\noindent Holes: \\texttt{" + words(holeList) + "}\\par\n";
     if (steps_) derivation(steps, "");
     return;
@@ -78,7 +96,7 @@ void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
   }
   if (format_ == Format::Latex) {
     out_ += "\\noindent\\texttt{" + words(o.name) + "}" + words(title.substr(o.name.size())) + "\n";
-    out_ += "\\[ " + math(o.formula) + " \\]\n";
+    out_ += display("", o.formula);
     if (!verdict.empty()) out_ += "\\noindent\\textit{" + words(verdict) + "}\\par\n";
     if (steps_) derivation(o.steps, "");
     return;
@@ -91,7 +109,7 @@ void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
 
 void Report::bare(const Term& wp, const std::vector<Step>& steps) {
   if (steps_) derivation(steps, "");
-  out_ += format_ == Format::Latex ? "\\[ " + math(wp) + " \\]\n" : lines(wp, 0) + "\n";
+  out_ += format_ == Format::Latex ? display("", wp) : lines(wp, 0) + "\n";
   first_ = false;
 }
 

@@ -36,6 +36,7 @@ class Report {
  private:
   std::string place(Span span) const;
   std::string math(const Term& t) const;
+  std::string display(const std::string& prefix, const Term& t) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
   std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
   void derivation(const std::vector<Step>& steps, const std::string& indent);
