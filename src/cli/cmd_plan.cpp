@@ -5,7 +5,6 @@
 // rejected the plan (a bug in tampc, never printed as a plan).
 #include <charconv>
 #include <type_traits>
-#include <fstream>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -35,20 +34,6 @@ bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
     return usage(fmt::format("`--{} {}` is not a non-negative integer", name, *text));
   out = value;
   return true;
-}
-
-int emit(const Args& args, const std::string& text) {
-  if (auto path = args.value("output")) {
-    std::ofstream file(*path, std::ios::binary);
-    file << text;
-    if (!file) {
-      std::cerr << "tampc: error: cannot write `" << *path << "` [E0601]\n";
-      return kExitBadInput;
-    }
-    return kExitOk;
-  }
-  std::cout << text;
-  return kExitOk;
 }
 
 }  // namespace
@@ -111,8 +96,7 @@ int runPlan(const Args& args) {
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) {
     std::string text = format == "json" ? runtime::writeNoPlanJson(outcome.noPlan, sources)
                                         : runtime::writeNoPlanText(outcome.noPlan, sources);
-    int written = emit(args, text);
-    if (written != kExitOk) return written;
+    if (!writeResult(args, text)) return kExitBadInput;
     return outcome.kind == runtime::PlanOutcome::Kind::NoPlan ? kExitNo : kExitUnknown;
   }
   runtime::CheckReport report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
@@ -122,9 +106,9 @@ int runPlan(const Args& args) {
     for (const auto& v : report.violations) std::cerr << "  " << v.describe() << "\n";
     return kExitInternal;
   }
-  int written = emit(args, format == "json" ? runtime::writePlanJson(outcome.plan, *world)
-                                            : runtime::writePlanText(outcome.plan, *world));
-  return written;
+  std::string text = format == "json" ? runtime::writePlanJson(outcome.plan, *world)
+                                      : runtime::writePlanText(outcome.plan, *world);
+  return writeResult(args, text) ? kExitOk : kExitBadInput;
 }
 
 }  // namespace tampc::cli

@@ -364,41 +364,48 @@ ast::Module parseModule(FileId file, const SourceManager& sources, Diagnostics& 
   return session.builder().buildFile(*tree);
 }
 
-std::optional<ast::Block> parseStatements(const std::string& origin, const std::string& text,
-                                          SourceManager& sources, Diagnostics& diags) {
+namespace {
+
+// The common path of the command-line fragments: register, check, parse with `rule`, and hand
+// the error-free tree to `build`, whose result is kept only if building reported nothing.
+template <typename Context, typename Build>
+auto parseFragment(const std::string& origin, const std::string& text, SourceManager& sources,
+                   Diagnostics& diags, Context* (TampParser::*rule)(), Build build)
+    -> std::optional<decltype(build(std::declval<AstBuilder&>(), std::declval<Context&>()))> {
   FileId file = registerFragment(origin, text, sources, diags);
   if (file == kNoFile) return std::nullopt;
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return std::nullopt;
-  auto* tree = session.parse(&TampParser::stmtsOnly);
+  Context* tree = session.parse(rule);
   if (!session.checkTree(tree) || !session.parsedCleanly()) return std::nullopt;
   std::size_t before = diags.errorCount();
-  ast::Block block = session.builder().buildStmtList(*tree->stmtList());
+  AstBuilder builder = session.builder();
+  auto result = build(builder, *tree);
   if (diags.errorCount() != before) return std::nullopt;
-  return block;
+  return result;
+}
+
+}  // namespace
+
+std::optional<ast::Block> parseStatements(const std::string& origin, const std::string& text,
+                                          SourceManager& sources, Diagnostics& diags) {
+  return parseFragment(origin, text, sources, diags, &TampParser::stmtsOnly,
+                       [](AstBuilder& b, TampParser::StmtsOnlyContext& c) { return b.buildStmtList(*c.stmtList()); });
 }
 
 ast::ExprPtr parseExpression(const std::string& origin, const std::string& text, SourceManager& sources,
                              Diagnostics& diags) {
-  FileId file = registerFragment(origin, text, sources, diags);
-  if (file == kNoFile) return nullptr;
-  ParseSession session(file, sources, diags);
-  if (!session.prepare()) return nullptr;
-  auto* tree = session.parse(&TampParser::exprOnly);
-  if (!session.checkTree(tree) || !session.parsedCleanly()) return nullptr;
-  return session.builder().buildExpr(*tree->expr());
+  auto expr = parseFragment(origin, text, sources, diags, &TampParser::exprOnly,
+                            [](AstBuilder& b, TampParser::ExprOnlyContext& c) { return b.buildExpr(*c.expr()); });
+  return expr ? std::move(*expr) : nullptr;
 }
 
 std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, const std::string& text,
                                                      SourceManager& sources, Diagnostics& diags) {
-  FileId file = registerFragment(origin, text, sources, diags);
-  if (file == kNoFile) return std::nullopt;
-  ParseSession session(file, sources, diags);
-  if (!session.prepare()) return std::nullopt;
-  auto* tree = session.parse(&TampParser::bindersOnly);
-  if (!session.checkTree(tree) || !session.parsedCleanly()) return std::nullopt;
-  if (tree->binders() == nullptr) return std::vector<ast::Binder>{};
-  return session.builder().buildBinders(*tree->binders());
+  return parseFragment(origin, text, sources, diags, &TampParser::bindersOnly,
+                       [](AstBuilder& b, TampParser::BindersOnlyContext& c) {
+                         return c.binders() ? b.buildBinders(*c.binders()) : std::vector<ast::Binder>{};
+                       });
 }
 
 }  // namespace tampc::frontend
