@@ -93,6 +93,12 @@ int runPlan(const Args& args) {
     return kExitBadInput;
   }
 
+  if (args.has("stats")) {
+    const auto& st = outcome.stats;
+    std::cerr << fmt::format("tampc: search: {} segments executed, {} queries ({} reached Z3), {} backtracks, "
+                             "{} nogoods learned, {:.3f} s\n",
+                             st.segments, st.queries, st.z3Queries, st.backtracks, st.learned, st.seconds);
+  }
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) {
     std::string text = format == "json" ? runtime::writeNoPlanJson(outcome.noPlan, sources)
                                         : runtime::writeNoPlanText(outcome.noPlan, sources);

@@ -444,46 +444,70 @@ void Planner::enterBlock(Cursor& cursor, const ProgramBlock& block, Renaming env
 }
 
 // A piece instance: its holes renamed for the position, cut around calls that have handlers.
+// In a cut piece each segment assigns the holes it introduces to their carriers, and the
+// segments and handlers after it read the carriers instead of the holes (unroll.h).
 void Planner::enterSteps(Cursor& cursor, const StepsNode& steps, const Frame& parent) {
   Renaming r = parent.env;
   std::string suffix = holeSuffix(positionKey(cursor));
-  for (const auto& h : introducedHoles(steps.piece->body))
-    if (!r.holes.count(h.name)) r.holes[h.name] = wp::hole(h.name + suffix, h.sort);
+  for (const auto& h : introducedHoles(steps.piece->body)) {
+    if (auto it = steps.reads.find(h.name); it != steps.reads.end())
+      r.holes[h.name] = wp::stateVar(it->second, wp::Sort{h.sort.base, true});
+    else if (!r.holes.count(h.name))
+      r.holes[h.name] = wp::hole(h.name + suffix, h.sort);
+  }
+  static const std::map<std::string, std::string> none;
+  auto carriersIt = program_.carriers.find(steps.index);
+  const auto& carriers = carriersIt != program_.carriers.end() ? carriersIt->second : none;
   gcl::Block body = rename(steps.piece->body, r);
   auto items = std::make_shared<std::vector<Item>>();
+  Renaming carried;  // renamed hole -> its carrier, for the holes earlier segments chose
   gcl::Block current;
   auto flush = [&] {
-    if (!current.empty()) items->push_back(Item{std::move(current), nullptr, {}});
+    if (current.empty()) return;
+    gcl::Block block = rename(current, carried);
+    auto introduced = introducedHoles(block);
+    for (const auto& [name, carrier] : carriers) {
+      const Term& chosen = r.holes.at(name);
+      bool here = std::any_of(introduced.begin(), introduced.end(),
+                              [&](const wp::NameSort& h) { return h.name == chosen.name(); });
+      if (!here || carried.holes.count(chosen.name())) continue;
+      Term state = wp::stateVar(carrier, wp::Sort{chosen.sort().base, true});
+      block.push_back({steps.piece->span, gcl::Assign{{state}, {chosen}}});
+      carried.holes[chosen.name()] = state;
+    }
+    items->push_back(Item{std::move(block), nullptr, {}});
     current.clear();
   };
   auto handlerFor = [&](const std::string& action, frontend::ast::HandlerWhen when) -> const HandlerProgram* {
+    if (steps.inHandler) return nullptr;
     for (const auto& h : program_.handlers)
       if (h.action == action && h.when == when) return &h;
     return nullptr;
   };
-  auto bindPatterns = [&](const HandlerProgram& h, const gcl::Call& call) {
+  auto handlerItem = [&](const HandlerProgram& h, const std::vector<Term>& args) {
     Renaming env = parent.env;
-    for (std::size_t i = 0; i < h.patterns.size() && i < call.args.size(); ++i) {
+    for (std::size_t i = 0; i < h.patterns.size() && i < args.size(); ++i) {
       const auto& p = h.patterns[i];
       if (p.wildcard) continue;
-      if (p.isHole) env.holes[p.name] = call.args[i];
-      else env.vars[p.name] = call.args[i];
+      Term arg = rename(args[i], carried);
+      if (p.isHole) env.holes[p.name] = arg;
+      else env.vars[p.name] = arg;
     }
-    return env;
+    return Item{{}, &h, std::move(env)};
   };
   for (auto& c : body) {
     const auto* call = std::get_if<gcl::Call>(&c.node);
     const HandlerProgram* before = call ? handlerFor(call->action, frontend::ast::HandlerWhen::Before) : nullptr;
     const HandlerProgram* after = call ? handlerFor(call->action, frontend::ast::HandlerWhen::After) : nullptr;
+    std::vector<Term> args = call ? call->args : std::vector<Term>{};
     if (before) {
       flush();
-      items->push_back(Item{{}, before, bindPatterns(*before, *call)});
+      items->push_back(handlerItem(*before, args));
     }
-    Renaming afterEnv = after ? bindPatterns(*after, *call) : Renaming{};
     current.push_back(std::move(c));
     if (after) {
       flush();
-      items->push_back(Item{{}, after, std::move(afterEnv)});
+      items->push_back(handlerItem(*after, args));
     }
   }
   flush();
@@ -604,9 +628,14 @@ std::optional<Segment> Planner::next(Cursor& cursor, const State& state, bool& u
         prologue.push_back({loop.span, gcl::HoleIntro{{{element.name(), loop.sort}}}});
         prologue.push_back({loop.span, gcl::Assert{gcl::AssertKind::Where, remaining, "the element of the loop"}});
         prologue.push_back({loop.span, gcl::Assign{{remaining}, {wp::falseTerm()}}});
-        cursor.prologue = std::move(prologue);
         Renaming env = top.env;
         env.vars[loop.var] = element;
+        if (!loop.carrier.empty()) {  // the body is cut: its later segments read the element from state
+          Term state = wp::stateVar(loop.carrier, wp::Sort{loop.sort.base, true});
+          prologue.push_back({loop.span, gcl::Assign{{state}, {element}}});
+          env.vars[loop.var] = state;
+        }
+        cursor.prologue = std::move(prologue);
         std::string where = fmt::format("iteration {} of `{}` ({})", top.iteration, loop.title, lineOf(loop.span, sources_));
         enterBlock(cursor, loop.body, std::move(env), where, top.iteration);
         break;
@@ -731,11 +760,41 @@ void Planner::computeInvariants(const State& initial) {
   }
 }
 
+// The world functions that map one entity sort to another (`base` of a slot, `region` of a
+// base), composed: each chain partitions the sort into the classes of values it maps alike.
+// Longest (coarsest) chains first.
+std::vector<std::vector<frontend::Builtin>> entityChains(wp::BaseSort sort) {
+  std::vector<std::vector<frontend::Builtin>> out;
+  for (const auto& info : frontend::allBuiltins()) {
+    if (info.params.size() != 1 || info.params[0] != sort) continue;
+    if (info.result == wp::BaseSort::Bool || info.result == wp::BaseSort::Int || info.result == wp::BaseSort::Path)
+      continue;
+    for (auto tail : entityChains(info.result)) {
+      tail.insert(tail.begin(), info.id);
+      out.push_back(std::move(tail));
+    }
+    out.push_back({info.id});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return out;
+}
+
+Value applyChain(const smt::WorldView& view, Value value, const std::vector<frontend::Builtin>& chain) {
+  for (auto fn : chain) {
+    if (value.tag != Value::Tag::Entity) return Value::undefined();
+    value = view.builtin(static_cast<int>(fn), std::span<const Value>(&value, 1));
+  }
+  return value;
+}
+
 // The conflict of a failed segment as a nogood over its start state: the cells the unsat core
 // reads, generalised. A cell is dropped when the core stays unsatisfiable whatever value (of its
 // invariant) the cell has -- checked by opening the cell as a hole, jointly with every cell
-// dropped before -- and an Int cell the core only bounds from above is kept as a lower bound.
-// What remains depends on history only through those cells, so the parent must avoid them.
+// dropped before. A cell that cannot be dropped may still matter only through a world function
+// of its value: `base(loc(o)) == b4` instead of `loc(o) == s43` when every slot of b4 conflicts
+// alike, so the nogood covers every earlier choice among those slots. An Int cell the core only
+// bounds from above is kept as a lower bound. What remains depends on history only through
+// those cells, so the parent must avoid them.
 std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::size_t>& core) {
   for (std::size_t id : core)
     if (labels_[id].kind == Label::Kind::Blocking) return std::nullopt;  // tied to one concrete state
@@ -751,16 +810,33 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   allReqs = coreReqs;
   for (const auto& r : own)
     if (std::find(core.begin(), core.end(), r.label) == core.end()) allReqs.push_back(r);
+  const auto& symbols = node.state.symbols();
+  // A cell opened as a hole: any value of its invariant, or (with a chain) any value the chain
+  // maps to the same entity as the cell's own value.
+  struct OpenCell {
+    Cell cell;
+    std::vector<frontend::Builtin> chain;
+  };
+  auto domainOf = [&](const OpenCell& open) {
+    const auto& sym = symbols[open.cell.symbol];
+    auto inv = invariant_.find(open.cell.symbol);
+    std::vector<Value> domain = inv != invariant_.end() ? inv->second : view_.entities(sym.result.base);
+    if (inv == invariant_.end() && sym.result.optional) domain.push_back(Value::none());
+    if (!open.chain.empty()) {
+      Value target = applyChain(view_, node.state.read(open.cell.symbol, open.cell.args), open.chain);
+      std::erase_if(domain, [&](Value v) { return applyChain(view_, v, open.chain) != target; });
+    }
+    return domain;
+  };
   constexpr std::size_t kEffort = 20000;
-  auto decide = [&](const smt::StateView& state, const std::vector<Cell>& open, const std::vector<Requirement>& reqs) {
+  auto decide = [&](const smt::StateView& state, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs) {
     GroundQuery q(view_, state);
     for (const auto& [name, value] : bindings_) q.bindVar(name, value);
     for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
     for (std::size_t i = 0; i < open.size(); ++i) {
-      const auto& sym = node.state.symbols()[open[i].symbol];
-      auto hole = q.addHole(fmt::format("#cell{}", i), sym.result);
-      if (auto inv = invariant_.find(open[i].symbol); inv != invariant_.end()) q.holes()[hole].domain = inv->second;
-      q.openCell(open[i].symbol, open[i].args, hole);
+      auto hole = q.addHole(fmt::format("#cell{}", i), symbols[open[i].cell.symbol].result);
+      q.holes()[hole].domain = domainOf(open[i]);
+      q.openCell(open[i].cell.symbol, open[i].cell.args, hole);
     }
     declareHoles(q, reqs, {});
     for (const auto& r : reqs) q.addConjunct(r.term, r.label);
@@ -768,21 +844,24 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     return smt::decideGround(q, all, kEffort).status == smt::GroundAnswer::Status::Unsat;
   };
-  const auto& symbols = node.state.symbols();
   auto openable = [&](const Cell& c) {
     return symbols[c.symbol].result.base != wp::BaseSort::Int;  // an Int cell has no finite domain
   };
-  std::vector<Cell> open;
+  std::vector<OpenCell> open;
   std::vector<Requirement> reqs;
+  std::set<Cell, CellLess> tried;
   // First the strongest generalisation: the whole segment with every finite cell open. When that
   // stays unsatisfiable the segment fails whatever happened before, up to Int cells; its
   // requirements are then minimised under the open cells (the minimal core of the concrete
   // state may lean on a cell, such as where an object stands, that a fuller core does not need).
   RecordingState whole(node.state);
   if (!decide(whole, {}, allReqs)) return std::nullopt;
+  std::vector<OpenCell> everything;
   for (const auto& cell : whole.reads())
-    if (openable(cell)) open.push_back(cell);
-  if (decide(node.state, open, allReqs)) {
+    if (openable(cell)) everything.push_back({cell, {}});
+  if (decide(node.state, everything, allReqs)) {
+    open = std::move(everything);
+    for (const auto& o : open) tried.insert(o.cell);
     reqs = allReqs;
     for (std::size_t k = reqs.size(); k-- > 0;) {
       std::vector<Requirement> trial = reqs;
@@ -790,35 +869,50 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
       if (decide(node.state, open, trial)) reqs = std::move(trial);
     }
   } else {
-    // Otherwise the core, with the cells it reads opened by symbol, then one by one.
-    open.clear();
     reqs = coreReqs;
+  }
+  auto tryOpen = [&](const std::vector<OpenCell>& more) {
+    std::vector<OpenCell> trial = open;
+    trial.insert(trial.end(), more.begin(), more.end());
+    if (!decide(node.state, trial, reqs)) return false;
+    open = std::move(trial);
+    return true;
+  };
+  // Then the cells the decision reads, all at once, else by symbol, else one by one; again for
+  // the cells that only an opened one brings in (loc(o) of every object an open element may be).
+  while (true) {
     RecordingState recording(node.state);
-    if (!decide(recording, {}, reqs)) return std::nullopt;
-    std::vector<Cell> candidates;
+    if (!decide(recording, open, reqs)) return std::nullopt;
+    std::vector<OpenCell> fresh;
     for (const auto& cell : recording.reads())
-      if (openable(cell)) candidates.push_back(cell);
-    auto tryOpen = [&](const std::vector<Cell>& more) {
-      std::vector<Cell> trial = open;
-      trial.insert(trial.end(), more.begin(), more.end());
-      if (!decide(node.state, trial, reqs)) return false;
-      open = std::move(trial);
-      return true;
-    };
-    if (!tryOpen(candidates)) {
-      for (std::size_t i = 0; i < candidates.size();) {
-        std::size_t j = i;
-        while (j < candidates.size() && candidates[j].symbol == candidates[i].symbol) ++j;
-        std::vector<Cell> group(candidates.begin() + static_cast<std::ptrdiff_t>(i),
-                                candidates.begin() + static_cast<std::ptrdiff_t>(j));
-        if (!tryOpen(group) && group.size() > 1)
-          for (const auto& c : group) tryOpen({c});
-        i = j;
+      if (openable(cell) && tried.insert(cell).second) fresh.push_back({cell, {}});
+    if (fresh.empty()) break;
+    if (tryOpen(fresh)) continue;
+    for (std::size_t i = 0; i < fresh.size();) {
+      std::size_t j = i;
+      while (j < fresh.size() && fresh[j].cell.symbol == fresh[i].cell.symbol) ++j;
+      std::vector<OpenCell> group(fresh.begin() + static_cast<std::ptrdiff_t>(i),
+                                  fresh.begin() + static_cast<std::ptrdiff_t>(j));
+      if (!tryOpen(group) && group.size() > 1)
+        for (const auto& c : group) tryOpen({c});
+      i = j;
+    }
+  }
+  // The cells still read, up to a world function of their value where that suffices.
+  {
+    RecordingState recording(node.state);
+    if (!decide(recording, open, reqs)) return std::nullopt;
+    for (const auto& cell : recording.reads()) {
+      if (node.state.read(cell.symbol, cell.args).tag != Value::Tag::Entity) continue;
+      for (auto& chain : entityChains(symbols[cell.symbol].result.base)) {
+        OpenCell relaxed{cell, std::move(chain)};
+        if (domainOf(relaxed).size() > 1 && tryOpen({relaxed})) break;
       }
     }
   }
-  // The nogood: every cell the final (unsatisfiable) decision reads; an Int state variable that
-  // every requirement only bounds from above becomes a lower bound.
+  // The nogood: every cell the final (unsatisfiable) decision reads, and the class of every
+  // cell opened up to a chain; an Int state variable that every requirement only bounds from
+  // above becomes a lower bound.
   RecordingState final(node.state);
   if (!decide(final, open, reqs)) return std::nullopt;
   std::vector<Cell> kept, atLeast;
@@ -830,10 +924,17 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
                  });
     (bound ? atLeast : kept).push_back(cell);
   }
-  std::vector<std::size_t> used;
-  for (const auto& r : reqs) used.push_back(r.label);
+  // The requirement to name: one that bounds an Int kept as a lower bound when there is one
+  // (the travel ran out: the bound is the cause, not the route that would exceed it), else the
+  // latest written one.
+  std::vector<std::size_t> used, bounding;
+  for (const auto& r : reqs) {
+    used.push_back(r.label);
+    if (std::any_of(atLeast.begin(), atLeast.end(), [&](const Cell& c) { return readsSymbol(r.term, symbols[c.symbol].name); }))
+      bounding.push_back(r.label);
+  }
   Nogood nogood;
-  nogood.label = bestLabel(used).value_or(used.front());
+  nogood.label = bestLabel(bounding).value_or(bestLabel(used).value_or(used.front()));
   std::vector<Term> conditions;
   auto cellTerm = [&](const Cell& c) {
     const auto& sym = symbols[c.symbol];
@@ -844,6 +945,17 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   };
   for (const auto& c : kept)
     conditions.push_back(wp::eq(cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
+  for (const auto& o : open) {
+    if (o.chain.empty()) continue;
+    Term mapped = cellTerm(o.cell);
+    for (auto fn : o.chain) {
+      const auto& info = frontend::builtinInfo(fn);
+      mapped = wp::app(wp::SymbolKind::Builtin, std::string(info.name), {mapped}, wp::Sort{info.result, false},
+                       static_cast<int>(fn));
+    }
+    Value target = applyChain(view_, node.state.read(o.cell.symbol, o.cell.args), o.chain);
+    conditions.push_back(wp::eq(mapped, valueTerm(target, wp::Sort{target.sort, false})));
+  }
   for (const auto& c : atLeast)
     conditions.push_back(wp::compare(wp::Kind::Ge, cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
   nogood.term = wp::mkAnd(std::move(conditions));
@@ -1053,7 +1165,9 @@ PlanOutcome Planner::run(const State& initial) {
   enterBlock(cursor, program_.body, {}, "", std::nullopt);
   State state = initial;
   bool finalDone = program_.final.isTrue();
+  auto started = std::chrono::steady_clock::now();
   auto finish = [&](PlanOutcome::Kind kind) {
+    stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     outcome.kind = kind;
     outcome.stats = stats_;
     return outcome;
@@ -1113,6 +1227,7 @@ PlanOutcome Planner::run(const State& initial) {
       // parent's choice is blocked: plain chronological backtracking.
       std::optional<Nogood> nogood;
       if (options_.learn && !node.segment.structural) nogood = analyze(node, result.core);
+      if (getenv("TRACE")) fprintf(stderr, "FAIL %s depth %zu nogood %s\n", node.segment.key.c_str(), stack.size(), nogood ? wp::print(nogood->term).c_str() : "-");
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
       // Conflict-directed backjumping: a parent that cannot write any cell of the nogood fails
       // with the same nogood (its position leads to the failed one whatever it chooses, since

@@ -51,6 +51,7 @@ struct PlanStats {
   std::size_t learned = 0;     // nogoods learned as requirements of earlier segments
   std::size_t queries = 0;
   std::size_t z3Queries = 0;
+  double seconds = 0;          // wall-clock time of the search
 };
 
 struct PlanOutcome {

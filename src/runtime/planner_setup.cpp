@@ -196,9 +196,8 @@ std::optional<PreparedOutline> prepareOutline(ast::Unit& unit, ast::Decl& outlin
     diags.error(DiagKind::PlanUnboundParameter, outline.nameSpan, "{}", error);
     return std::nullopt;
   }
-  for (std::size_t i = 0; i < program->remainingSymbols.size(); ++i)
-    initial->add(StateSymbol{program->remainingSymbols[i], {program->remainingSorts[i]}, wp::boolSort()},
-                 *prepared.view, Value::boolean(false));
+  for (const auto& symbol : program->synthetic)
+    initial->add(symbol, *prepared.view, symbol.result.base == wp::BaseSort::Bool ? Value::boolean(false) : Value::none());
   prepared.initial = std::move(*initial);
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
   prepared.program = std::move(*program);

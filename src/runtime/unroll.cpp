@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <functional>
+#include <set>
 
 #include "wp/print.h"
 #include "wp/subst.h"
@@ -52,8 +54,13 @@ bool readsState(const Term& t) {
 struct Builder {
   OutlineProgram& program;
   frontend::Diagnostics& diags;
+  std::set<std::string> handled = {};  // actions with a handler
   std::size_t pieceIndex = 0;
+  std::size_t loops = 0;  // foreach loops so far, which number their synthetic state
   bool failed = false;
+  // Per enclosing hole scope (the outline or handler body, each loop body): the holes first
+  // used there, with the piece that uses them first.
+  std::vector<std::map<std::string, std::size_t>> scopes = {{}};
 
   const wp::OutlinePiece* nextPiece() {
     if (pieceIndex >= program.lowered.pieces.size()) {
@@ -63,14 +70,47 @@ struct Builder {
     return &program.lowered.pieces[pieceIndex++];
   }
 
-  // Mirrors wp::lowerUnit's cut of a block into pieces: a run of statements between loops is
-  // one piece, and a `while exists` body's first run always is one (it holds the condition).
-  // At the top level, `require final` after a final loop gets a piece of its own, which the
-  // planner does not need (it asserts `require final` itself).
-  void walk(ast::Block& block, bool hasPrefix, ProgramBlock& out, bool top = false) {
+  std::string carrierOf(std::size_t piece, const wp::NameSort& hole) {
+    auto& carriers = program.carriers[piece];
+    auto [it, added] = carriers.emplace(hole.name, fmt::format("#carry{}.{}", piece, hole.name));
+    if (added) program.synthetic.push_back(StateSymbol{it->second, {}, wp::Sort{hole.sort.base, true}});
+    return it->second;
+  }
+
+  // A piece is cut when one of its calls has a handler (calls inside handlers are never cut);
+  // every hole of a cut piece is carried, since any later segment of it may use it.
+  StepsNode steps(bool inHandler) {
+    StepsNode node{nextPiece(), pieceIndex - 1, inHandler, {}};
+    if (!node.piece) return node;
+    bool cut = !inHandler && std::any_of(node.piece->body.begin(), node.piece->body.end(), [&](const gcl::Command& c) {
+      const auto* call = std::get_if<gcl::Call>(&c.node);
+      return call && handled.count(call->action);
+    });
+    for (const auto& h : introducedHoles(node.piece->body)) {
+      std::optional<std::size_t> earlier;
+      for (const auto& scope : scopes)
+        if (auto it = scope.find(h.name); it != scope.end()) earlier = it->second;
+      if (earlier && *earlier != node.index) {
+        node.reads[h.name] = carrierOf(*earlier, h);
+        continue;
+      }
+      scopes.back()[h.name] = node.index;
+      if (cut) carrierOf(node.index, h);
+    }
+    return node;
+  }
+
+  // Whether a loop body runs as one segment: a single piece that no handler cuts.
+  bool oneSegment(const ProgramBlock& block) const {
+    if (block.size() != 1) return block.empty();
+    const auto* steps = std::get_if<StepsNode>(&block.front().node);
+    return steps && !program.carriers.count(steps->index);
+  }
+
+  void walk(ast::Block& block, bool hasPrefix, ProgramBlock& out, bool inHandler, bool top = false) {
     bool pending = hasPrefix;
     auto flush = [&] {
-      if (pending) out.push_back(ProgramNode{StepsNode{nextPiece()}});
+      if (pending) out.push_back(ProgramNode{steps(inHandler)});
       pending = false;
     };
     for (auto& s : block) {
@@ -81,13 +121,19 @@ struct Builder {
         node.sort = f->var.sort.sort;
         node.where = f->where ? lowerExpression(f->where, diags) : wp::trueTerm();
         node.staticSet = !readsState(node.where);
-        node.remaining = fmt::format("#remaining{}", program.remainingSymbols.size() + 1);
+        std::size_t number = ++loops;
+        node.remaining = fmt::format("#remaining{}", number);
         node.title = fmt::format("foreach {} in {}{}", f->var.name, ast::sortName(node.sort),
                                  f->where ? " where " + wp::print(node.where) : "");
         node.span = s->span;
-        program.remainingSymbols.push_back(node.remaining);
-        program.remainingSorts.push_back(node.sort);
-        walk(f->body, false, node.body);
+        program.synthetic.push_back(StateSymbol{node.remaining, {node.sort}, wp::boolSort()});
+        scopes.emplace_back();
+        walk(f->body, false, node.body, inHandler);
+        scopes.pop_back();
+        if (!oneSegment(node.body)) {
+          node.carrier = fmt::format("#element{}", number);
+          program.synthetic.push_back(StateSymbol{node.carrier, {}, wp::Sort{node.sort.base, true}});
+        }
         out.push_back(ProgramNode{std::move(node)});
       } else if (auto* w = std::get_if<ast::WhileExists>(&s->node)) {
         flush();
@@ -100,7 +146,9 @@ struct Builder {
         std::string binders;
         for (const auto& h : node.holes) binders += (binders.empty() ? "?" : ", ?") + h.name;
         node.title = fmt::format("while exists {}. {}", binders, wp::print(node.condition));
-        walk(w->body, true, node.body);
+        scopes.emplace_back();
+        walk(w->body, true, node.body, inHandler);
+        scopes.pop_back();
       } else {
         pending = true;
       }
@@ -110,15 +158,15 @@ struct Builder {
   }
 };
 
-Term renameTerm(const Term& t, const Renaming& r) {
+}  // namespace
+
+Term rename(const Term& t, const Renaming& r) {
   if (t.isNull()) return t;
   wp::Substitution s;
   for (const auto& [name, term] : r.vars) s.bindVar(name, term);
   for (const auto& [name, term] : r.holes) s.bindHole(name, term);
   return s.apply(t);
 }
-
-}  // namespace
 
 std::optional<OutlineProgram> buildProgram(ast::Unit& unit, ast::Decl& outline, frontend::Diagnostics& diags) {
   auto& decl = std::get<ast::OutlineDecl>(outline.node);
@@ -138,11 +186,13 @@ std::optional<OutlineProgram> buildProgram(ast::Unit& unit, ast::Decl& outline, 
     }
   program.final = wp::mkAnd(std::move(finals));
   Builder builder{program, diags};
-  builder.walk(decl.body, false, program.body, true);
+  for (const auto& h : decl.handlers) builder.handled.insert(h.action);
+  builder.walk(decl.body, false, program.body, false, true);
   for (auto& h : decl.handlers) {
     HandlerProgram handler{h.when, h.action, {}, {}};
     for (const auto& p : h.patterns) handler.patterns.push_back(p);
-    builder.walk(h.body, false, handler.body);
+    builder.scopes = {{}};  // a handler sees the outline's holes only through its patterns
+    builder.walk(h.body, false, handler.body, true);
     program.handlers.push_back(std::move(handler));
   }
   if (builder.failed || builder.pieceIndex != program.lowered.pieces.size())
@@ -160,16 +210,16 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
           using T = std::decay_t<decltype(n)>;
           if constexpr (std::is_same_v<T, gcl::Assign>) {
             gcl::Assign a;
-            for (const auto& t : n.targets) a.targets.push_back(renameTerm(t, r));
-            for (const auto& v : n.values) a.values.push_back(renameTerm(v, r));
+            for (const auto& t : n.targets) a.targets.push_back(rename(t, r));
+            for (const auto& v : n.values) a.values.push_back(rename(v, r));
             copy.node = std::move(a);
           } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
             Renaming inner = r;  // the binders shadow
             for (const auto& b : n.binders) inner.vars.erase(b.name);
-            copy.node = gcl::ForallUpdate{n.binders, renameTerm(n.guard, inner), renameTerm(n.target, inner),
-                                          renameTerm(n.value, inner)};
+            copy.node = gcl::ForallUpdate{n.binders, rename(n.guard, inner), rename(n.target, inner),
+                                          rename(n.value, inner)};
           } else if constexpr (std::is_same_v<T, gcl::Assert>) {
-            copy.node = gcl::Assert{n.kind, renameTerm(n.condition, r), n.origin};
+            copy.node = gcl::Assert{n.kind, rename(n.condition, r), n.origin};
           } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
             gcl::HoleIntro h;
             for (const auto& ns : n.holes) {
@@ -181,18 +231,18 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
             copy.node = std::move(h);
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
             gcl::Call call{n.action, {}, rename(n.body, r)};
-            for (const auto& a : n.args) call.args.push_back(renameTerm(a, r));
+            for (const auto& a : n.args) call.args.push_back(rename(a, r));
             copy.node = std::move(call);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             gcl::If i;
-            for (const auto& b : n.branches) i.branches.push_back({renameTerm(b.guard, r), rename(b.body, r), b.span});
+            for (const auto& b : n.branches) i.branches.push_back({rename(b.guard, r), rename(b.body, r), b.span});
             copy.node = std::move(i);
           } else if constexpr (std::is_same_v<T, gcl::Do>) {
             gcl::Do d = n;
             d.branches.clear();
-            for (const auto& b : n.branches) d.branches.push_back({renameTerm(b.guard, r), rename(b.body, r), b.span});
-            d.invariant = renameTerm(n.invariant, r);
-            d.bound = renameTerm(n.bound, r);
+            for (const auto& b : n.branches) d.branches.push_back({rename(b.guard, r), rename(b.body, r), b.span});
+            d.invariant = rename(n.invariant, r);
+            d.bound = rename(n.bound, r);
             copy.node = std::move(d);
           } else {
             copy.node = n;
@@ -206,14 +256,40 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
 
 std::vector<wp::NameSort> introducedHoles(const gcl::Block& block) {
   std::vector<wp::NameSort> out;
+  auto add = [&](const wp::NameSort& ns) {
+    if (std::find_if(out.begin(), out.end(), [&](const wp::NameSort& o) { return o.name == ns.name; }) == out.end())
+      out.push_back(ns);
+  };
+  auto addTerm = [&](const Term& t) {
+    if (!t.isNull())
+      for (const auto& ns : wp::holes(t)) add(ns);
+  };
   for (const auto& c : block) {
-    if (const auto* h = std::get_if<gcl::HoleIntro>(&c.node)) {
-      for (const auto& ns : h->holes)
-        if (std::find(out.begin(), out.end(), ns) == out.end()) out.push_back(ns);
-    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
-      for (const auto& ns : introducedHoles(call->body))
-        if (std::find(out.begin(), out.end(), ns) == out.end()) out.push_back(ns);
-    }
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
+            for (const auto& ns : n.holes) add(ns);
+          } else if constexpr (std::is_same_v<T, gcl::Call>) {
+            for (const auto& a : n.args) addTerm(a);
+            for (const auto& ns : introducedHoles(n.body)) add(ns);
+          } else if constexpr (std::is_same_v<T, gcl::Assign>) {
+            for (const auto& t : n.targets) addTerm(t);
+            for (const auto& v : n.values) addTerm(v);
+          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+            addTerm(n.guard);
+            addTerm(n.target);
+            addTerm(n.value);
+          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+            addTerm(n.condition);
+          } else if constexpr (std::is_same_v<T, gcl::If> || std::is_same_v<T, gcl::Do>) {
+            for (const auto& b : n.branches) {
+              addTerm(b.guard);
+              for (const auto& ns : introducedHoles(b.body)) add(ns);
+            }
+          }
+        },
+        c.node);
   }
   return out;
 }

@@ -14,6 +14,12 @@
 //     regresses through wp like everything else.
 //   - `while exists ?h. C { B }`: each iteration is a segment that starts with the holes and
 //     `assert C`; the loop ends when C has no solution.
+//   - A hole chosen in one segment of a cut piece and used in a later one (`?slot` of
+//     `findPlace` used by `place` after a `before pickup` handler), and the element of a loop
+//     whose body is cut, are *carried*: the choosing segment assigns the hole to a synthetic
+//     state variable, which the later segments read. Being state, a carried choice regresses
+//     through wp like everything else, so a later segment's conflict is learned by the segment
+//     that made the choice.
 // Every segment instance renames its holes `?h` to `?h#k` (k unique per instance), so holes of
 // different iterations never meet when the planner regresses one segment's failure into another.
 #include <cstddef>
@@ -26,6 +32,7 @@
 
 #include "frontend/ast.h"
 #include "frontend/diagnostics.h"
+#include "runtime/state.h"
 #include "wp/gcl.h"
 #include "wp/lower.h"
 
@@ -36,6 +43,11 @@ using ProgramBlock = std::vector<ProgramNode>;
 
 struct StepsNode {
   const wp::OutlinePiece* piece = nullptr;
+  std::size_t index = 0;   // of the piece, for OutlineProgram::carriers
+  bool inHandler = false;  // its calls trigger no handlers
+  // The holes of earlier pieces this one uses (`?s` chosen before a loop, used inside it), with
+  // the carrier it reads them from.
+  std::map<std::string, std::string> reads;
 };
 struct ForeachNode {
   std::string var;
@@ -43,6 +55,7 @@ struct ForeachNode {
   wp::Term where;       // true when the loop has none
   bool staticSet = true;  // the set depends on no state, so its size is fixed
   std::string remaining;  // the synthetic state symbol
+  std::string carrier;    // the element's synthetic state variable when the body is cut, else ""
   std::string title;      // `foreach o in Object where waiting0(o)`
   frontend::Span span;
   ProgramBlock body;
@@ -73,8 +86,10 @@ struct OutlineProgram {
   std::vector<HandlerProgram> handlers;
   wp::Term final;                 // conjunction of `require final`
   frontend::Span finalSpan;
-  std::vector<std::string> remainingSymbols;  // one per foreach, with the loop's sort
-  std::vector<wp::Sort> remainingSorts;
+  std::vector<StateSymbol> synthetic;  // the `#remaining` sets and the carriers; start false/none
+  // By piece index: the holes the piece chooses that later segments read, with their carriers
+  // (every hole of a piece that handlers cut; holes of earlier pieces that later ones use).
+  std::map<std::size_t, std::map<std::string, std::string>> carriers;
 };
 
 // Builds the program of `outline` (a decl of the checked `unit`). The unit is taken by
@@ -89,8 +104,10 @@ struct Renaming {
   std::map<std::string, wp::Term> holes;
 };
 wp::gcl::Block rename(const wp::gcl::Block& block, const Renaming& renaming);
+wp::Term rename(const wp::Term& term, const Renaming& renaming);
 
-// The holes a block introduces (HoleIntro), in order, including those of inlined calls.
+// The holes a block mentions, in order of first mention, including those of inlined calls (a
+// hole is declared by its first use: an `out` argument, an input argument, a `where`).
 std::vector<wp::NameSort> introducedHoles(const wp::gcl::Block& block);
 
 }  // namespace tampc::runtime

@@ -162,11 +162,16 @@ Value GroundQuery::evaluate(const wp::Term& t) {
 }
 
 GId GroundQuery::constant(Value value) {
-  GNode n;
-  n.kind = GKind::Const;
-  n.value = value;
-  nodes_.push_back(std::move(n));
-  return static_cast<GId>(nodes_.size() - 1);
+  // Interned: grounding folds most of a formula into constants, one per evaluated subterm, and
+  // equal values need one node.
+  auto [it, added] = constants_.emplace(value, static_cast<GId>(nodes_.size()));
+  if (added) {
+    GNode n;
+    n.kind = GKind::Const;
+    n.value = value;
+    nodes_.push_back(std::move(n));
+  }
+  return it->second;
 }
 
 GId GroundQuery::holeRef(std::uint32_t hole) {

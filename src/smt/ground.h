@@ -200,6 +200,12 @@ class GroundQuery {
   std::vector<LookupFn> lookups_;
   std::unordered_map<std::string, std::size_t> stateIds_;  // cache of state.symbolId
   std::vector<Conjunct> conjuncts_;
+  struct ValueHash {
+    std::size_t operator()(const Value& v) const {
+      return std::hash<std::int64_t>{}(v.v) * 31 + static_cast<std::size_t>(v.tag) * 7 + static_cast<std::size_t>(v.sort);
+    }
+  };
+  std::unordered_map<Value, GId, ValueHash> constants_;
   struct OpenCell {
     std::size_t symbol = 0;
     std::vector<Value> args;

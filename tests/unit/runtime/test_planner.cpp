@@ -39,7 +39,7 @@ struct Run {
   }
 };
 
-const std::string kConfigs = "/work/shared/thesis-configs/";
+const std::string kConfigs = std::string(TAMPC_SOURCE_ROOT) + "/examples/thesis/";
 
 }  // namespace
 
