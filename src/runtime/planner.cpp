@@ -126,6 +126,47 @@ struct CellLess {
   }
 };
 
+// A cell opened as a hole in conflict analysis: any value of its invariant, or (with a chain of
+// world functions) any value the chain maps to the same entity as the cell's own value.
+struct OpenCell {
+  Cell cell;
+  std::vector<frontend::Builtin> chain;
+};
+
+// One condition of a nogood on a state cell: equal to a value, mapped by a chain of world
+// functions to an entity (`region(base(loc(o))) == r2`), or, for an Int that the requirements
+// only bound from above, at least a value.
+struct Literal {
+  enum class Kind { Equals, MapsTo, AtLeast };
+  Kind kind = Kind::Equals;
+  Cell cell;
+  std::vector<frontend::Builtin> chain;  // MapsTo
+  Value value;                           // the cell's value, or the chain's image
+};
+
+// The sort of a literal's value: the cell's, or the chain's result.
+wp::Sort literalSort(const Literal& l, const StateSymbol& sym) {
+  if (l.kind == Literal::Kind::MapsTo) return wp::Sort{frontend::builtinInfo(l.chain.back()).result, false};
+  return sym.result;
+}
+
+// The literal as a formula, with the cell's arguments and the value given as terms.
+Term literalTerm(const Literal& l, const StateSymbol& sym, std::vector<Term> args, const Term& value) {
+  Term cell = wp::app(wp::SymbolKind::State, sym.name, std::move(args), sym.result);
+  switch (l.kind) {
+    case Literal::Kind::Equals: return wp::eq(cell, value);
+    case Literal::Kind::AtLeast: return wp::compare(wp::Kind::Ge, cell, value);
+    case Literal::Kind::MapsTo:
+      for (auto fn : l.chain) {
+        const auto& info = frontend::builtinInfo(fn);
+        cell = wp::app(wp::SymbolKind::Builtin, std::string(info.name), {cell}, wp::Sort{info.result, false},
+                       static_cast<int>(fn));
+      }
+      return wp::eq(cell, value);
+  }
+  return wp::trueTerm();
+}
+
 // The state as a conflict reads it: every cell the grounder and the decision procedure look at
 // is recorded, so the conflict is known to depend on those cells only.
 class RecordingState : public smt::StateView {
@@ -270,6 +311,7 @@ struct Segment {
   std::optional<std::uint64_t> iteration;
   bool structural = false;    // reached through a decision that read the state
   bool final = false;         // carries `require final`
+  const ForeachNode* loop = nullptr;  // the innermost foreach around it
 };
 
 struct Item {
@@ -382,6 +424,11 @@ class Planner {
 
   // --- conflicts ---
   std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
+  std::optional<Term> symmetricNogood(const Node& node, const std::vector<Requirement>& reqs,
+                                      const std::vector<Literal>& literals, std::size_t label);
+  std::vector<Value> openDomain(const Node& node, const OpenCell& open) const;
+  bool refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
+               const std::vector<Requirement>& reqs);
   Term valueTerm(Value value, wp::Sort sort);
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
@@ -605,6 +652,8 @@ std::optional<Segment> Planner::next(Cursor& cursor, const State& state, bool& u
         s.block.insert(s.block.end(), item.block.begin(), item.block.end());
         s.holes = introducedHoles(s.block);
         s.structural = structural;
+        for (auto f = cursor.frames.rbegin(); f != cursor.frames.rend() && !s.loop; ++f)
+          if (f->kind == Frame::Kind::Foreach) s.loop = f->foreach;
         return s;
       }
       case Frame::Kind::Foreach: {
@@ -787,6 +836,35 @@ Value applyChain(const smt::WorldView& view, Value value, const std::vector<fron
   return value;
 }
 
+std::vector<Value> Planner::openDomain(const Node& node, const OpenCell& open) const {
+  const auto& sym = node.state.symbols()[open.cell.symbol];
+  auto inv = invariant_.find(open.cell.symbol);
+  std::vector<Value> domain = inv != invariant_.end() ? inv->second : view_.entities(sym.result.base);
+  if (inv == invariant_.end() && sym.result.optional) domain.push_back(Value::none());
+  if (!open.chain.empty()) {
+    Value target = applyChain(view_, node.state.read(open.cell.symbol, open.cell.args), open.chain);
+    std::erase_if(domain, [&](Value v) { return applyChain(view_, v, open.chain) != target; });
+  }
+  return domain;
+}
+
+bool Planner::refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
+                      const std::vector<Requirement>& reqs) {
+  constexpr std::size_t kEffort = 20000;         // assignments before Z3 is asked
+  constexpr unsigned kZ3Resources = 20000000;    // then Z3's budget (a few seconds at most)
+  GroundQuery q(view_, state);
+  for (const auto& [name, value] : bindings_) q.bindVar(name, value);
+  for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    auto hole = q.addHole(fmt::format("#cell{}", i), node.state.symbols()[open[i].cell.symbol].result);
+    q.holes()[hole].domain = openDomain(node, open[i]);
+    q.openCell(open[i].cell.symbol, open[i].cell.args, hole);
+  }
+  declareHoles(q, reqs, {});
+  for (const auto& r : reqs) q.addConjunct(r.term, r.label);
+  return solver_.check(q, kEffort, kZ3Resources) == smt::Status::Unsat;
+}
+
 // The conflict of a failed segment as a nogood over its start state: the cells the unsat core
 // reads, generalised. A cell is dropped when the core stays unsatisfiable whatever value (of its
 // invariant) the cell has -- checked by opening the cell as a hole, jointly with every cell
@@ -811,41 +889,40 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   for (const auto& r : own)
     if (std::find(core.begin(), core.end(), r.label) == core.end()) allReqs.push_back(r);
   const auto& symbols = node.state.symbols();
-  // A cell opened as a hole: any value of its invariant, or (with a chain) any value the chain
-  // maps to the same entity as the cell's own value.
-  struct OpenCell {
-    Cell cell;
-    std::vector<frontend::Builtin> chain;
-  };
-  auto domainOf = [&](const OpenCell& open) {
-    const auto& sym = symbols[open.cell.symbol];
-    auto inv = invariant_.find(open.cell.symbol);
-    std::vector<Value> domain = inv != invariant_.end() ? inv->second : view_.entities(sym.result.base);
-    if (inv == invariant_.end() && sym.result.optional) domain.push_back(Value::none());
-    if (!open.chain.empty()) {
-      Value target = applyChain(view_, node.state.read(open.cell.symbol, open.cell.args), open.chain);
-      std::erase_if(domain, [&](Value v) { return applyChain(view_, v, open.chain) != target; });
-    }
-    return domain;
-  };
-  constexpr std::size_t kEffort = 20000;
+  auto domainOf = [&](const OpenCell& open) { return openDomain(node, open); };
   auto decide = [&](const smt::StateView& state, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs) {
-    GroundQuery q(view_, state);
-    for (const auto& [name, value] : bindings_) q.bindVar(name, value);
-    for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
-    for (std::size_t i = 0; i < open.size(); ++i) {
-      auto hole = q.addHole(fmt::format("#cell{}", i), symbols[open[i].cell.symbol].result);
-      q.holes()[hole].domain = domainOf(open[i]);
-      q.openCell(open[i].cell.symbol, open[i].cell.args, hole);
-    }
-    declareHoles(q, reqs, {});
-    for (const auto& r : reqs) q.addConjunct(r.term, r.label);
-    std::vector<std::size_t> all(q.conjuncts().size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    return smt::decideGround(q, all, kEffort).status == smt::GroundAnswer::Status::Unsat;
+    return refutes(node, state, open, reqs);
   };
   auto openable = [&](const Cell& c) {
     return symbols[c.symbol].result.base != wp::BaseSort::Int;  // an Int cell has no finite domain
+  };
+  // Literals for the cells a decision read: each equal to its value, except an Int state
+  // variable that every requirement only bounds from above, which becomes a lower bound.
+  auto toLiterals = [&](const std::set<Cell, CellLess>& reads, const std::vector<Requirement>& reqs,
+                        std::set<std::size_t>& bounds) {
+    std::vector<Literal> out;
+    for (const auto& cell : reads) {
+      const auto& sym = symbols[cell.symbol];
+      bool isInt = sym.result.base == wp::BaseSort::Int && !sym.result.optional;
+      bool bound = isInt && sym.args.empty() && std::all_of(reqs.begin(), reqs.end(), [&](const Requirement& r) {
+                     return antiMonotone(r.term, sym.name);
+                   });
+      if (bound) bounds.insert(cell.symbol);
+      out.push_back({bound ? Literal::Kind::AtLeast : Literal::Kind::Equals, cell, {}, node.state.read(cell.symbol, cell.args)});
+    }
+    return out;
+  };
+  // The requirement to name: one that bounds an Int kept as a lower bound when there is one
+  // (the travel ran out: the bound is the cause, not the route that would exceed it), else the
+  // latest written one.
+  auto labelFor = [&](const std::vector<Requirement>& reqs, const std::set<std::size_t>& bounds) {
+    std::vector<std::size_t> used, bounding;
+    for (const auto& r : reqs) {
+      used.push_back(r.label);
+      if (std::any_of(bounds.begin(), bounds.end(), [&](std::size_t id) { return readsSymbol(r.term, symbols[id].name); }))
+        bounding.push_back(r.label);
+    }
+    return bestLabel(bounding).value_or(bestLabel(used).value_or(used.front()));
   };
   std::vector<OpenCell> open;
   std::vector<Requirement> reqs;
@@ -859,7 +936,8 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   std::vector<OpenCell> everything;
   for (const auto& cell : whole.reads())
     if (openable(cell)) everything.push_back({cell, {}});
-  if (decide(node.state, everything, allReqs)) {
+  bool failsAnywhere = decide(node.state, everything, allReqs);
+  if (failsAnywhere) {
     open = std::move(everything);
     for (const auto& o : open) tried.insert(o.cell);
     reqs = allReqs;
@@ -868,9 +946,28 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
       trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
       if (decide(node.state, open, trial)) reqs = std::move(trial);
     }
-  } else {
-    reqs = coreReqs;
   }
+  // Else, in a loop iteration, the nogood over the elements as a set: when it holds, the
+  // cell-by-cell generalisation below (many decisions) is not needed.
+  if (!failsAnywhere && node.segment.loop) {
+    RecordingState concrete(node.state);
+    if (!decide(concrete, {}, coreReqs)) return std::nullopt;
+    std::set<std::size_t> bounds;
+    auto literals = toLiterals(concrete.reads(), coreReqs, bounds);
+    std::size_t label = labelFor(coreReqs, bounds);
+    // Checked against the core and what was learned here (the conflicts of later iterations):
+    // the segment's other requirements, over every cell open, would only make the check harder.
+    std::vector<Requirement> checked = coreReqs;
+    if (auto it = learned_.find(node.segment.key); it != learned_.end())
+      for (const auto& r : it->second)
+        if (std::find(core.begin(), core.end(), r.label) == core.end()) checked.push_back(r);
+    if (auto symmetric = symmetricNogood(node, checked, literals, label)) {
+      Nogood nogood{std::move(*symmetric), {node.segment.loop->remaining}, label};
+      for (const auto& l : literals) nogood.symbols.insert(symbols[l.cell.symbol].name);
+      return nogood;
+    }
+  }
+  if (!failsAnywhere) reqs = coreReqs;
   auto tryOpen = [&](const std::vector<OpenCell>& more) {
     std::vector<OpenCell> trial = open;
     trial.insert(trial.end(), more.begin(), more.end());
@@ -915,51 +1012,128 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   // above becomes a lower bound.
   RecordingState final(node.state);
   if (!decide(final, open, reqs)) return std::nullopt;
-  std::vector<Cell> kept, atLeast;
-  for (const auto& cell : final.reads()) {
-    const auto& sym = symbols[cell.symbol];
-    bool isInt = sym.result.base == wp::BaseSort::Int && !sym.result.optional;
-    bool bound = isInt && sym.args.empty() && std::all_of(reqs.begin(), reqs.end(), [&](const Requirement& r) {
-                   return antiMonotone(r.term, sym.name);
-                 });
-    (bound ? atLeast : kept).push_back(cell);
-  }
-  // The requirement to name: one that bounds an Int kept as a lower bound when there is one
-  // (the travel ran out: the bound is the cause, not the route that would exceed it), else the
-  // latest written one.
-  std::vector<std::size_t> used, bounding;
-  for (const auto& r : reqs) {
-    used.push_back(r.label);
-    if (std::any_of(atLeast.begin(), atLeast.end(), [&](const Cell& c) { return readsSymbol(r.term, symbols[c.symbol].name); }))
-      bounding.push_back(r.label);
-  }
+  std::set<std::size_t> boundSymbols;
+  std::vector<Literal> literals = toLiterals(final.reads(), reqs, boundSymbols);
+  for (const auto& o : open)
+    if (!o.chain.empty())
+      literals.push_back({Literal::Kind::MapsTo, o.cell, o.chain,
+                          applyChain(view_, node.state.read(o.cell.symbol, o.cell.args), o.chain)});
   Nogood nogood;
-  nogood.label = bestLabel(bounding).value_or(bestLabel(used).value_or(used.front()));
+  nogood.label = labelFor(reqs, boundSymbols);
+  for (const auto& l : literals) nogood.symbols.insert(symbols[l.cell.symbol].name);
   std::vector<Term> conditions;
-  auto cellTerm = [&](const Cell& c) {
-    const auto& sym = symbols[c.symbol];
+  for (const auto& l : literals) {
+    const auto& sym = symbols[l.cell.symbol];
     std::vector<Term> args;
-    for (std::size_t i = 0; i < c.args.size(); ++i) args.push_back(valueTerm(c.args[i], sym.args[i]));
-    nogood.symbols.insert(sym.name);
-    return wp::app(wp::SymbolKind::State, sym.name, std::move(args), sym.result);
-  };
-  for (const auto& c : kept)
-    conditions.push_back(wp::eq(cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
-  for (const auto& o : open) {
-    if (o.chain.empty()) continue;
-    Term mapped = cellTerm(o.cell);
-    for (auto fn : o.chain) {
-      const auto& info = frontend::builtinInfo(fn);
-      mapped = wp::app(wp::SymbolKind::Builtin, std::string(info.name), {mapped}, wp::Sort{info.result, false},
-                       static_cast<int>(fn));
-    }
-    Value target = applyChain(view_, node.state.read(o.cell.symbol, o.cell.args), o.chain);
-    conditions.push_back(wp::eq(mapped, valueTerm(target, wp::Sort{target.sort, false})));
+    for (std::size_t i = 0; i < l.cell.args.size(); ++i) args.push_back(valueTerm(l.cell.args[i], sym.args[i]));
+    conditions.push_back(literalTerm(l, sym, std::move(args), valueTerm(l.value, literalSort(l, sym))));
   }
-  for (const auto& c : atLeast)
-    conditions.push_back(wp::compare(wp::Kind::Ge, cellTerm(c), valueTerm(node.state.read(c.symbol, c.args), symbols[c.symbol].result)));
   nogood.term = wp::mkAnd(std::move(conditions));
   return nogood;
+}
+
+// A nogood over the elements of the innermost foreach as a set, not as particular entities:
+// G && forall x. #remaining(x) ==> P(x), where G is the conflict's literals on cells of no
+// element, and P what every remaining element has in common on the element-indexed state the
+// conflict reads (its value, or the coarsest class of a world-function chain they share, such
+// as `region(base(loc(x))) == machine`). Proposed from the state, then verified: the position's
+// requirements (its own and those learned there) must be unsatisfiable on every state where it holds (every element-indexed cell
+// open, constrained only by the formula). So the storing loop's conflict "travel 95, robot at
+// the storage, every remaining object in the machine" covers every order of storing, where the
+// per-cell nogood pins which objects are stored and the search meets each subset again.
+std::optional<Term> Planner::symmetricNogood(const Node& node, const std::vector<Requirement>& reqs,
+                                             const std::vector<Literal>& literals, std::size_t label) {
+  const ForeachNode* loop = node.segment.loop;
+  if (!loop) return std::nullopt;
+  const wp::BaseSort element = loop->sort.base;
+  const auto& symbols = node.state.symbols();
+  auto remainingId = node.state.symbolId(loop->remaining);
+  if (!remainingId) return std::nullopt;
+  auto overElement = [&](std::size_t symbol) {
+    return symbols[symbol].args.size() == 1 && symbols[symbol].args[0].base == element;
+  };
+  // Requirements that tell elements apart by a world function (`size(o)` in the thesis's packing
+  // order) make such a formula fail its check; do not spend the check on them.
+  for (const auto& r : reqs) {
+    bool distinguishes = false;
+    wp::walk(r.term, [&](const Term& t) {
+      if (t.kind() == wp::Kind::App && t.symbol() != wp::SymbolKind::State)
+        for (const auto& a : t.args()) distinguishes = distinguishes || a.sort().base == element;
+      return !distinguishes;
+    });
+    if (distinguishes) return std::nullopt;
+  }
+  std::vector<Value> remaining;
+  for (const auto& e : view_.entities(element))
+    if (node.state.read(*remainingId, std::span<const Value>(&e, 1)).isTrue()) remaining.push_back(e);
+  // G, and the element-indexed symbols the conflict reads.
+  std::vector<Term> conditions;
+  std::set<std::size_t> indexed;
+  bool mentionsElement = false;
+  for (const auto& l : literals) {
+    const auto& sym = symbols[l.cell.symbol];
+    if (overElement(l.cell.symbol)) {
+      indexed.insert(l.cell.symbol);
+      continue;
+    }
+    for (const auto& a : l.cell.args) mentionsElement = mentionsElement || (a.tag == Value::Tag::Entity && a.sort == element);
+    std::vector<Term> args;
+    for (std::size_t i = 0; i < l.cell.args.size(); ++i) args.push_back(valueTerm(l.cell.args[i], sym.args[i]));
+    conditions.push_back(literalTerm(l, sym, std::move(args), valueTerm(l.value, literalSort(l, sym))));
+  }
+  indexed.erase(*remainingId);
+  if (mentionsElement || indexed.empty() || remaining.empty()) return std::nullopt;
+  // P: per symbol, the value all remaining elements share, else the coarsest shared class.
+  Term x = wp::var("#element", wp::Sort{element, false});
+  std::vector<Term> shared;
+  for (std::size_t id : indexed) {
+    const auto& sym = symbols[id];
+    std::vector<Value> values;
+    for (const auto& e : remaining) values.push_back(node.state.read(id, std::span<const Value>(&e, 1)));
+    auto agree = [&](const std::vector<frontend::Builtin>& chain) {
+      Value first = applyChain(view_, values.front(), chain);
+      return first.defined() && std::all_of(values.begin(), values.end(), [&](Value v) { return applyChain(view_, v, chain) == first; });
+    };
+    std::optional<Literal> common;
+    if (std::all_of(values.begin(), values.end(), [&](Value v) { return v == values.front(); }))
+      common = Literal{Literal::Kind::Equals, {}, {}, values.front()};
+    else if (values.front().tag == Value::Tag::Entity)
+      for (const auto& chain : entityChains(values.front().sort))
+        if (agree(chain)) {
+          common = Literal{Literal::Kind::MapsTo, {}, chain, applyChain(view_, values.front(), chain)};
+          break;
+        }
+    if (common) shared.push_back(literalTerm(*common, sym, {x}, valueTerm(common->value, literalSort(*common, sym))));
+  }
+  Term isRemaining = wp::app(wp::SymbolKind::State, loop->remaining, {x}, wp::boolSort());
+  Term each = wp::implies(isRemaining, wp::mkAnd(shared));
+  // Verify: the requirements with the formula, one conjunct per element, and every cell the
+  // decision reads open, until no new cell is read.
+  std::vector<Requirement> check = reqs;
+  for (const auto& l : literals)  // a lower bound stays sound only over requirements it bounds
+    if (l.kind == Literal::Kind::AtLeast &&
+        !std::all_of(check.begin(), check.end(), [&](const Requirement& r) { return antiMonotone(r.term, symbols[l.cell.symbol].name); }))
+      return std::nullopt;
+  for (const auto& c : conditions) check.push_back(Requirement{c, label});
+  for (const auto& e : view_.entities(element))
+    check.push_back(Requirement{wp::substituteVar(each, "#element", valueTerm(e, wp::Sort{element, false})), label});
+  std::vector<OpenCell> open;
+  std::set<Cell, CellLess> opened;
+  for (int round = 0; round < 8; ++round) {
+    RecordingState recording(node.state);
+    if (!refutes(node, recording, open, check)) return std::nullopt;
+    bool more = false;
+    for (const auto& cell : recording.reads())
+      if (symbols[cell.symbol].result.base != wp::BaseSort::Int && opened.insert(cell).second) {
+        open.push_back({cell, {}});
+        more = true;
+      }
+    if (!more) {
+      conditions.push_back(wp::forall({wp::Binder{"#element", wp::Sort{element, false}}}, each));
+      return wp::mkAnd(std::move(conditions));
+    }
+  }
+  return std::nullopt;
 }
 
 void Planner::declareHoles(GroundQuery& q, const std::vector<Requirement>& reqs,
@@ -1227,7 +1401,6 @@ PlanOutcome Planner::run(const State& initial) {
       // parent's choice is blocked: plain chronological backtracking.
       std::optional<Nogood> nogood;
       if (options_.learn && !node.segment.structural) nogood = analyze(node, result.core);
-      if (getenv("TRACE")) fprintf(stderr, "FAIL %s depth %zu nogood %s\n", node.segment.key.c_str(), stack.size(), nogood ? wp::print(nogood->term).c_str() : "-");
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
       // Conflict-directed backjumping: a parent that cannot write any cell of the nogood fails
       // with the same nogood (its position leads to the failed one whatever it chooses, since

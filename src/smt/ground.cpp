@@ -245,6 +245,13 @@ Value GroundQuery::lookup(std::uint32_t table, std::span<const Value> args) cons
   return apply(lookups_[table], args);
 }
 
+std::optional<std::uint32_t> GroundQuery::openCellHole(std::uint32_t table, std::span<const Value> args) const {
+  if (!lookups_[table].state) return std::nullopt;
+  const OpenCell* open = openCell(lookups_[table].symbol, args);
+  if (!open) return std::nullopt;
+  return open->hole;
+}
+
 bool GroundQuery::inDomain(std::uint32_t hole, Value value) const {
   if (!value.defined()) return false;
   const auto& info = holes_[hole];

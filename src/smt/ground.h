@@ -169,6 +169,8 @@ class GroundQuery {
   std::optional<Value> eval(GId id, const std::vector<std::optional<Value>>& assignment) const;
   // Evaluates a Lookup with concrete arguments.
   Value lookup(std::uint32_t table, std::span<const Value> args) const;
+  // The hole of the open cell a Lookup of `table` reads at `args`, if that cell is open.
+  std::optional<std::uint32_t> openCellHole(std::uint32_t table, std::span<const Value> args) const;
   // Whether `value` lies in the (current) domain of hole `hole`.
   bool inDomain(std::uint32_t hole, Value value) const;
 

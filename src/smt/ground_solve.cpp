@@ -247,7 +247,9 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   std::vector<std::size_t> multi;
   std::vector<bool> needed(holes.size(), false);
   std::vector<bool> applied(w.roots.size(), false);
-  for (bool progress = true; progress;) {
+  // The first pass folds even when no domain narrowed: a part over one open cell whose every
+  // value agrees (`region(base(loc(o)))` over the slots of one region) is decided already.
+  for (bool progress = true, first = true; progress; first = false) {
     progress = false;
     multi.clear();
     for (std::size_t i = 0; i < w.roots.size(); ++i) {
@@ -286,7 +288,8 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
       }
       multi.push_back(i);
     }
-    if (progress) {
+    if (progress || (first && query.hasOpenCells())) {
+      progress = true;
       std::unordered_map<GId, GId> done;
       for (std::size_t i : multi) w.roots[i] = foldOverDomains(w, w.roots[i], done);
     }

@@ -12,7 +12,9 @@
 // conjunct becomes the disjunction, over the assignments of its own holes that make it true, of
 // the conjunction of those equalities (a finite table, computed by evaluation). So Z3 sees
 // quantifier-free Boolean combinations of small-range integer equalities: exactly the part of
-// the query grounding could not decide.
+// the query grounding could not decide. A conjunct whose table would exceed `tableLimit` rows
+// (one over many holes, such as a learned requirement over open cells) is encoded node by node
+// instead, each Lookup a choice among the argument tuples its holes can produce.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -38,8 +40,10 @@ struct SolveResult {
 struct SolverOptions {
   unsigned timeoutMs = 0;               // per Z3 query; 0 = none
   std::size_t effortLimit = 200000;     // assignments tried without Z3 before asking Z3
-  std::size_t tableLimit = 1u << 16;    // largest assignment table of one conjunct for Z3
+  std::size_t tableLimit = 256;         // largest assignment table of one conjunct for Z3
+  std::size_t valueLimit = 1u << 16;    // node by node: most argument tuples of one Lookup
   bool alwaysZ3 = false;                // propagate, but leave every search to Z3 (tests compare)
+  bool alwaysStructural = false;        // with alwaysZ3: encode every conjunct node by node, no tables
 };
 
 struct SolverStats {
@@ -56,11 +60,16 @@ class Solver {
 
   // Decides the conjunction of every conjunct of `query`.
   SolveResult solve(GroundQuery& query);
+  // Only whether it is satisfiable, without model or core; the finite search tries at most
+  // `effortLimit` assignments before it asks Z3, and Z3 spends at most `resourceLimit` of its
+  // resource units (deterministic, unlike a timeout) before it answers Unknown. For conflict
+  // analysis, which asks many such questions and may take Unknown for "no".
+  Status check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit);
   const SolverStats& stats() const { return stats_; }
 
  private:
   class Z3Session;
-  SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual);
+  SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit = 0);
 
   SolverOptions options_;
   SolverStats stats_;

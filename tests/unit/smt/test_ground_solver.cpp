@@ -125,9 +125,10 @@ TEST_CASE("the finite search and Z3 agree on two-hole queries") {
   Fixture f;
   smt::WorldView view(f.w, f.routes);
   LocState state(f.w);
-  smt::SolverOptions z3Only;
+  smt::SolverOptions z3Only, structural;
   z3Only.alwaysZ3 = true;
-  smt::Solver bySearch, byZ3(z3Only);
+  structural.alwaysZ3 = structural.alwaysStructural = true;
+  smt::Solver bySearch, byZ3(z3Only), byStructure(structural);
   wp::Term a = wp::hole("a", sort(BaseSort::Slot));
   wp::Term b = wp::hole("b", sort(BaseSort::Slot));
   auto blocks = [&](wp::Term x, wp::Term y) { return builtin(frontend::Builtin::Blocks, {x, y}, wp::boolSort()); };
@@ -140,24 +141,27 @@ TEST_CASE("the finite search and Z3 agree on two-hole queries") {
       {wp::mkOr(blocks(a, b), blocks(b, a)), wp::mkNot(blocks(a, b))},
   };
   for (const auto& conjuncts : cases) {
-    smt::GroundQuery q1(view, state), q2(view, state);
-    for (auto* q : {&q1, &q2}) {
+    smt::GroundQuery q1(view, state), q2(view, state), q3(view, state);
+    for (auto* q : {&q1, &q2, &q3}) {
       q->addHole("a", sort(BaseSort::Slot));
       q->addHole("b", sort(BaseSort::Slot));
       for (std::size_t i = 0; i < conjuncts.size(); ++i) q->addConjunct(conjuncts[i], i);
     }
     auto r1 = bySearch.solve(q1);
     auto r2 = byZ3.solve(q2);
+    auto r3 = byStructure.solve(q3);
     CHECK(r1.status == r2.status);
+    CHECK(r1.status == r3.status);
     if (r1.status == smt::Status::Sat) {
       // Each model satisfies every conjunct.
-      for (auto* r : {&r1, &r2}) {
+      for (auto* r : {&r1, &r2, &r3}) {
         std::vector<std::optional<Value>> assignment(r->model.begin(), r->model.end());
         for (const auto& c : q1.conjuncts()) CHECK(q1.eval(c.root, assignment)->isTrue());
       }
     }
   }
   CHECK(byZ3.stats().z3Queries > 0);
+  CHECK(byStructure.stats().z3Queries > 0);
 }
 
 TEST_CASE("an open state cell is an unknown: a conflict over it holds whatever its value") {
@@ -177,7 +181,14 @@ TEST_CASE("an open state cell is an unknown: a conflict over it holds whatever i
     for (std::size_t i = 0; i < conjuncts.size(); ++i) q.addConjunct(conjuncts[i], i);
     std::vector<std::size_t> all(conjuncts.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    return smt::decideGround(q, all, 10000).status;
+    auto status = smt::decideGround(q, all, 10000).status;
+    // Z3's node-by-node encoding of the open cells agrees.
+    smt::SolverOptions structural;
+    structural.alwaysZ3 = structural.alwaysStructural = true;
+    smt::Solver z3(structural);
+    auto byZ3 = z3.solve(q).status;
+    CHECK(byZ3 == (status == smt::GroundAnswer::Status::Sat ? smt::Status::Sat : smt::Status::Unsat));
+    return status;
   };
   using S = smt::GroundAnswer::Status;
   wp::Term o = wp::hole("o", sort(BaseSort::Object));
