@@ -11,8 +11,15 @@
 // *nogood* over the segment's start state: the state cells the core reads, generalised by
 // opening cells as holes (a cell is dropped when the core stays unsatisfiable whatever value
 // its invariant allows: any value of its sort, or for a Base that only moves along routes, the
-// bases reachable from its start), with an Int state variable that the requirements only bound
-// from above kept as a lower bound (`traveled >= 90`). Parents that cannot write any cell of the
+// bases reachable from its start; a cell that must stay may still be needed only up to a world
+// function of its value, `base(loc(o)) == b4`), with an Int state variable that the
+// requirements only bound from above kept as a lower bound (`traveled >= 90`). In a foreach
+// iteration the nogood is first tried over the loop's elements as a set, `forall x.
+// #remaining(x) ==> P(x)` with P what the remaining elements share, and kept when the
+// position's requirements are unsatisfiable on every state it describes: then one conflict
+// covers every order of the elements, not one subset. These checks are decided by the finite
+// search and, past its effort, by Z3 under a deterministic resource limit (an undecided check
+// only makes the nogood weaker, never wrong). Parents that cannot write any cell of the
 // nogood are jumped over (conflict-directed backjumping); when none can, no plan exists. The
 // first parent that can learns ¬wp(its effects, nogood) as a requirement of its position, which
 // excludes every choice that leads into the same conflict. Where that is not sound (the failed

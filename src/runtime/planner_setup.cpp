@@ -130,7 +130,7 @@ void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Va
 
 }  // namespace
 
-std::optional<PreparedOutline> prepareOutline(ast::Unit& unit, ast::Decl& outline, const world::World& world,
+std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
                                               const PlanRequest& request, frontend::Diagnostics& diags) {
   const auto& decl = std::get<ast::OutlineDecl>(outline.node);
   std::map<std::string, std::string> given;

@@ -44,7 +44,7 @@ struct PreparedOutline {
 frontend::ast::Decl* findOutline(frontend::ast::Unit& unit, frontend::Diagnostics& diags);
 
 // Returns nothing after reporting errors (E0501, E0502, and grounding problems).
-std::optional<PreparedOutline> prepareOutline(frontend::ast::Unit& unit, frontend::ast::Decl& outline,
+std::optional<PreparedOutline> prepareOutline(const frontend::ast::Unit& unit, const frontend::ast::Decl& outline,
                                               const world::World& world, const PlanRequest& request,
                                               frontend::Diagnostics& diags);
 

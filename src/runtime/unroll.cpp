@@ -17,31 +17,6 @@ namespace gcl = wp::gcl;
 
 namespace {
 
-// Adapter: wp/lower.h lowers whole declarations only, but the runtime needs the terms of a
-// `foreach` condition and of `require final`, which no piece carries when the outline ends with
-// a loop. The expression is moved into a one-declaration unit as a program's `requires`,
-// lowered there (its names keep their checked references, which point into the real unit) and
-// moved back. Asked of the wp helper: a public `lowerExpression`.
-Term lowerExpression(ast::ExprPtr& slot, frontend::Diagnostics& diags) {
-  ast::Unit scratch;
-  scratch.modules.emplace_back();
-  auto decl = std::make_unique<ast::Decl>();
-  decl->name = "expression";
-  ast::ProgramDecl program;
-  program.preconditions.push_back(std::move(slot));
-  decl->node = std::move(program);
-  scratch.modules.back().decls.push_back(std::move(decl));
-  Term result;
-  try {
-    result = wp::lowerUnit(scratch, diags).programs.at(0).spec.pre;
-  } catch (...) {
-    slot = std::move(std::get<ast::ProgramDecl>(scratch.modules.back().decls[0]->node).preconditions[0]);
-    throw;
-  }
-  slot = std::move(std::get<ast::ProgramDecl>(scratch.modules.back().decls[0]->node).preconditions[0]);
-  return result;
-}
-
 bool readsState(const Term& t) {
   bool found = false;
   wp::walk(t, [&](const Term& s) {
@@ -107,19 +82,19 @@ struct Builder {
     return steps && !program.carriers.count(steps->index);
   }
 
-  void walk(ast::Block& block, bool hasPrefix, ProgramBlock& out, bool inHandler, bool top = false) {
+  void walk(const ast::Block& block, bool hasPrefix, ProgramBlock& out, bool inHandler, bool top = false) {
     bool pending = hasPrefix;
     auto flush = [&] {
       if (pending) out.push_back(ProgramNode{steps(inHandler)});
       pending = false;
     };
-    for (auto& s : block) {
-      if (auto* f = std::get_if<ast::Foreach>(&s->node)) {
+    for (const auto& s : block) {
+      if (const auto* f = std::get_if<ast::Foreach>(&s->node)) {
         flush();
         ForeachNode node;
         node.var = f->var.name;
         node.sort = f->var.sort.sort;
-        node.where = f->where ? lowerExpression(f->where, diags) : wp::trueTerm();
+        node.where = f->where ? wp::lowerExpression(*f->where, diags) : wp::trueTerm();
         node.staticSet = !readsState(node.where);
         std::size_t number = ++loops;
         node.remaining = fmt::format("#remaining{}", number);
@@ -135,14 +110,14 @@ struct Builder {
           program.synthetic.push_back(StateSymbol{node.carrier, {}, wp::Sort{node.sort.base, true}});
         }
         out.push_back(ProgramNode{std::move(node)});
-      } else if (auto* w = std::get_if<ast::WhileExists>(&s->node)) {
+      } else if (const auto* w = std::get_if<ast::WhileExists>(&s->node)) {
         flush();
         // Built in place: moving a filled WhileNode into the variant trips GCC 12's
         // -Wmaybe-uninitialized (a false positive in <variant>).
         auto& node = std::get<WhileNode>(out.emplace_back(ProgramNode{WhileNode{}}).node);
         node.span = s->span;
         for (const auto& h : w->holes) node.holes.push_back({h.name, h.sort.sort});
-        node.condition = lowerExpression(w->condition, diags);
+        node.condition = wp::lowerExpression(*w->condition, diags);
         std::string binders;
         for (const auto& h : node.holes) binders += (binders.empty() ? "?" : ", ?") + h.name;
         node.title = fmt::format("while exists {}. {}", binders, wp::print(node.condition));
@@ -168,8 +143,8 @@ Term rename(const Term& t, const Renaming& r) {
   return s.apply(t);
 }
 
-std::optional<OutlineProgram> buildProgram(ast::Unit& unit, ast::Decl& outline, frontend::Diagnostics& diags) {
-  auto& decl = std::get<ast::OutlineDecl>(outline.node);
+std::optional<OutlineProgram> buildProgram(const ast::Unit& unit, const ast::Decl& outline, frontend::Diagnostics& diags) {
+  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
   OutlineProgram program;
   program.name = outline.name;
   for (const auto& p : decl.params) program.params.push_back(ast::Param{p.name, p.isOut, p.isHole, p.sort, p.span});
@@ -179,16 +154,16 @@ std::optional<OutlineProgram> buildProgram(ast::Unit& unit, ast::Decl& outline, 
   for (auto& o : lowered.outlines)
     if (o.name == outline.name) program.lowered = std::move(o);
   std::vector<Term> finals;
-  for (auto& r : decl.requirements)
+  for (const auto& r : decl.requirements)
     if (r.kind == ast::RequireKind::Final) {
-      finals.push_back(lowerExpression(r.condition, diags));
+      finals.push_back(wp::lowerExpression(*r.condition, diags));
       if (!program.finalSpan.valid()) program.finalSpan = r.span;
     }
   program.final = wp::mkAnd(std::move(finals));
   Builder builder{program, diags};
   for (const auto& h : decl.handlers) builder.handled.insert(h.action);
   builder.walk(decl.body, false, program.body, false, true);
-  for (auto& h : decl.handlers) {
+  for (const auto& h : decl.handlers) {
     HandlerProgram handler{h.when, h.action, {}, {}};
     for (const auto& p : h.patterns) handler.patterns.push_back(p);
     builder.scopes = {{}};  // a handler sees the outline's holes only through its patterns

@@ -92,10 +92,9 @@ struct OutlineProgram {
   std::map<std::size_t, std::map<std::string, std::string>> carriers;
 };
 
-// Builds the program of `outline` (a decl of the checked `unit`). The unit is taken by
-// non-const reference only for the expression adapter (see unroll.cpp); it is left unchanged.
-// Returns nothing after reporting errors.
-std::optional<OutlineProgram> buildProgram(frontend::ast::Unit& unit, frontend::ast::Decl& outline,
+// Builds the program of `outline` (a decl of the checked `unit`). Returns nothing after
+// reporting errors.
+std::optional<OutlineProgram> buildProgram(const frontend::ast::Unit& unit, const frontend::ast::Decl& outline,
                                            frontend::Diagnostics& diags);
 
 // Replaces variables and holes in every term of a block (the instance renaming).

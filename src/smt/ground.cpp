@@ -261,18 +261,6 @@ bool GroundQuery::inDomain(std::uint32_t hole, Value value) const {
 
 namespace {
 
-std::optional<std::int64_t> arith(Kind kind, std::int64_t a, std::int64_t b) {
-  std::int64_t r = 0;
-  bool overflow = false;
-  switch (kind) {
-    case Kind::Add: overflow = __builtin_add_overflow(a, b, &r); break;
-    case Kind::Sub: overflow = __builtin_sub_overflow(a, b, &r); break;
-    case Kind::Mul: overflow = __builtin_mul_overflow(a, b, &r); break;
-    default: return std::nullopt;
-  }
-  if (overflow) return std::nullopt;
-  return r;
-}
 
 }  // namespace
 
@@ -479,7 +467,7 @@ std::optional<Value> GroundQuery::eval(GId id, const std::vector<std::optional<V
       auto b = eval(n.args[1], assignment);
       if (!a || !b) return std::nullopt;
       if (a->tag != Value::Tag::Int || b->tag != Value::Tag::Int) return Value::undefined();
-      auto r = arith(n.kind == GKind::Add ? Kind::Add : n.kind == GKind::Sub ? Kind::Sub : Kind::Mul, a->v, b->v);
+      auto r = wp::checkedArith(n.kind == GKind::Add ? Kind::Add : n.kind == GKind::Sub ? Kind::Sub : Kind::Mul, a->v, b->v);
       return r ? Value::integer(*r) : Value::undefined();  // overflow: no value, so every atom over it is false
     }
     case GKind::Neg: {

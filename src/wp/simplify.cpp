@@ -82,18 +82,6 @@ Term simplifyJunction(bool isAnd, const std::vector<Term>& input) {
   return isAnd ? mkAnd(std::move(args)) : mkOr(std::move(args));
 }
 
-std::optional<std::int64_t> fold(Kind k, std::int64_t a, std::int64_t b) {
-  std::int64_t r = 0;
-  bool overflow = false;
-  switch (k) {
-    case Kind::Add: overflow = __builtin_add_overflow(a, b, &r); break;
-    case Kind::Sub: overflow = __builtin_sub_overflow(a, b, &r); break;
-    default: overflow = __builtin_mul_overflow(a, b, &r); break;
-  }
-  if (overflow) return std::nullopt;
-  return r;
-}
-
 // n-ary + or * over simplified arguments: flatten, fold the literals into one, drop the unit.
 Term simplifyArith(Kind kind, const std::vector<Term>& input) {
   std::int64_t unit = kind == Kind::Add ? 0 : 1;
@@ -106,7 +94,7 @@ Term simplifyArith(Kind kind, const std::vector<Term>& input) {
   std::vector<Term> rest;
   for (const auto& a : flat) {
     if (a.kind() == Kind::IntConst) {
-      if (auto r = fold(kind, constant, a.intValue())) {
+      if (auto r = checkedArith(kind, constant, a.intValue())) {
         constant = *r;
         continue;
       }
@@ -254,7 +242,7 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Mul: return simplifyArith(t.kind(), args);
     case Kind::Sub: {
       if (args[0].kind() == Kind::IntConst && args[1].kind() == Kind::IntConst)
-        if (auto r = fold(Kind::Sub, args[0].intValue(), args[1].intValue())) return intConst(*r);
+        if (auto r = checkedArith(Kind::Sub, args[0].intValue(), args[1].intValue())) return intConst(*r);
       if (args[0] == args[1]) return intConst(0);
       if (args[1].kind() == Kind::IntConst && args[1].intValue() == 0) return args[0];
       return withArgs(t, std::move(args));
