@@ -26,6 +26,11 @@ namespace {
 // planner blocks choices instead.
 constexpr std::size_t kMaxLearnedPerPosition = 64;
 
+// Z3 resource units (about 5 per microsecond here, so a few seconds at most) for one decision
+// of conflict analysis. Less makes the nogoods of the thesis's unsat cases too weak to end the
+// search (at 1M, thesis.tp on 10 objects under 100 runs past 300 s instead of 28 s).
+constexpr unsigned kAnalysisBudget = 20000000;
+
 // ---------------------------------------------------------------------------------------------
 // Requirements and their labels
 
@@ -427,8 +432,11 @@ class Planner {
   std::optional<Term> symmetricNogood(const Node& node, const std::vector<Requirement>& reqs,
                                       const std::vector<Literal>& literals, std::size_t label);
   std::vector<Value> openDomain(const Node& node, const OpenCell& open) const;
+  // Whether `reqs` are unsatisfiable on `state` with the `open` cells free; Z3, where the finite
+  // search gives up, spends at most `z3Resources` of its resource units (deterministic, unlike a
+  // timeout; running out only makes a nogood weaker).
   bool refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
-               const std::vector<Requirement>& reqs);
+               const std::vector<Requirement>& reqs, unsigned z3Resources);
   Term valueTerm(Value value, wp::Sort sort);
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
@@ -849,9 +857,8 @@ std::vector<Value> Planner::openDomain(const Node& node, const OpenCell& open) c
 }
 
 bool Planner::refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
-                      const std::vector<Requirement>& reqs) {
-  constexpr std::size_t kEffort = 20000;         // assignments before Z3 is asked
-  constexpr unsigned kZ3Resources = 20000000;    // then Z3's budget (a few seconds at most)
+                      const std::vector<Requirement>& reqs, unsigned z3Resources) {
+  constexpr std::size_t kEffort = 20000;  // assignments before Z3 is asked
   GroundQuery q(view_, state);
   for (const auto& [name, value] : bindings_) q.bindVar(name, value);
   for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
@@ -862,7 +869,7 @@ bool Planner::refutes(const Node& node, const smt::StateView& state, const std::
   }
   declareHoles(q, reqs, {});
   for (const auto& r : reqs) q.addConjunct(r.term, r.label);
-  return solver_.check(q, kEffort, kZ3Resources) == smt::Status::Unsat;
+  return solver_.check(q, kEffort, z3Resources) == smt::Status::Unsat;
 }
 
 // The conflict of a failed segment as a nogood over its start state: the cells the unsat core
@@ -891,7 +898,7 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   const auto& symbols = node.state.symbols();
   auto domainOf = [&](const OpenCell& open) { return openDomain(node, open); };
   auto decide = [&](const smt::StateView& state, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs) {
-    return refutes(node, state, open, reqs);
+    return refutes(node, state, open, reqs, kAnalysisBudget);
   };
   auto openable = [&](const Cell& c) {
     return symbols[c.symbol].result.base != wp::BaseSort::Int;  // an Int cell has no finite domain
@@ -1083,57 +1090,70 @@ std::optional<Term> Planner::symmetricNogood(const Node& node, const std::vector
   }
   indexed.erase(*remainingId);
   if (mentionsElement || indexed.empty() || remaining.empty()) return std::nullopt;
-  // P: per symbol, the value all remaining elements share, else the coarsest shared class.
-  Term x = wp::var("#element", wp::Sort{element, false});
-  std::vector<Term> shared;
-  for (std::size_t id : indexed) {
-    const auto& sym = symbols[id];
-    std::vector<Value> values;
-    for (const auto& e : remaining) values.push_back(node.state.read(id, std::span<const Value>(&e, 1)));
-    auto agree = [&](const std::vector<frontend::Builtin>& chain) {
-      Value first = applyChain(view_, values.front(), chain);
-      return first.defined() && std::all_of(values.begin(), values.end(), [&](Value v) { return applyChain(view_, v, chain) == first; });
-    };
-    std::optional<Literal> common;
-    if (std::all_of(values.begin(), values.end(), [&](Value v) { return v == values.front(); }))
-      common = Literal{Literal::Kind::Equals, {}, {}, values.front()};
-    else if (values.front().tag == Value::Tag::Entity)
-      for (const auto& chain : entityChains(values.front().sort))
-        if (agree(chain)) {
-          common = Literal{Literal::Kind::MapsTo, {}, chain, applyChain(view_, values.front(), chain)};
-          break;
-        }
-    if (common) shared.push_back(literalTerm(*common, sym, {x}, valueTerm(common->value, literalSort(*common, sym))));
-  }
-  Term isRemaining = wp::app(wp::SymbolKind::State, loop->remaining, {x}, wp::boolSort());
-  Term each = wp::implies(isRemaining, wp::mkAnd(shared));
-  // Verify: the requirements with the formula, one conjunct per element, and every cell the
-  // decision reads open, until no new cell is read.
-  std::vector<Requirement> check = reqs;
+  std::vector<Requirement> base = reqs;
   for (const auto& l : literals)  // a lower bound stays sound only over requirements it bounds
     if (l.kind == Literal::Kind::AtLeast &&
-        !std::all_of(check.begin(), check.end(), [&](const Requirement& r) { return antiMonotone(r.term, symbols[l.cell.symbol].name); }))
+        !std::all_of(base.begin(), base.end(), [&](const Requirement& r) { return antiMonotone(r.term, symbols[l.cell.symbol].name); }))
       return std::nullopt;
-  for (const auto& c : conditions) check.push_back(Requirement{c, label});
-  for (const auto& e : view_.entities(element))
-    check.push_back(Requirement{wp::substituteVar(each, "#element", valueTerm(e, wp::Sort{element, false})), label});
-  std::vector<OpenCell> open;
-  std::set<Cell, CellLess> opened;
-  for (int round = 0; round < 8; ++round) {
-    RecordingState recording(node.state);
-    if (!refutes(node, recording, open, check)) return std::nullopt;
-    bool more = false;
-    for (const auto& cell : recording.reads())
-      if (symbols[cell.symbol].result.base != wp::BaseSort::Int && opened.insert(cell).second) {
-        open.push_back({cell, {}});
-        more = true;
-      }
-    if (!more) {
-      conditions.push_back(wp::forall({wp::Binder{"#element", wp::Sort{element, false}}}, each));
-      return wp::mkAnd(std::move(conditions));
+  for (const auto& c : conditions) base.push_back(Requirement{c, label});
+  // P: per symbol, the coarsest class of a world-function chain that every remaining element's
+  // value falls in (`region(base(loc(x)))`), tried first since it covers the most states; then
+  // the value they all have, where they have one.
+  Term x = wp::var("#element", wp::Sort{element, false});
+  auto pattern = [&](bool coarse) {
+    std::vector<Term> shared;
+    for (std::size_t id : indexed) {
+      const auto& sym = symbols[id];
+      std::vector<Value> values;
+      for (const auto& e : remaining) values.push_back(node.state.read(id, std::span<const Value>(&e, 1)));
+      auto agree = [&](const std::vector<frontend::Builtin>& chain) {
+        Value first = applyChain(view_, values.front(), chain);
+        return first.defined() && std::all_of(values.begin(), values.end(), [&](Value v) { return applyChain(view_, v, chain) == first; });
+      };
+      std::optional<Literal> common;
+      if (coarse && values.front().tag == Value::Tag::Entity)
+        for (const auto& chain : entityChains(values.front().sort))
+          if (agree(chain)) {
+            common = Literal{Literal::Kind::MapsTo, {}, chain, applyChain(view_, values.front(), chain)};
+            break;
+          }
+      if (!common && std::all_of(values.begin(), values.end(), [&](Value v) { return v == values.front(); }))
+        common = Literal{Literal::Kind::Equals, {}, {}, values.front()};
+      if (common) shared.push_back(literalTerm(*common, sym, {x}, valueTerm(common->value, literalSort(*common, sym))));
     }
+    return wp::implies(wp::app(wp::SymbolKind::State, loop->remaining, {x}, wp::boolSort()), wp::mkAnd(shared));
+  };
+  // Verify: the requirements with the formula, one conjunct per element, and every cell the
+  // decision reads open, until no new cell is read.
+  auto holds = [&](const Term& each) {
+    std::vector<Requirement> check = base;
+    for (const auto& e : view_.entities(element))
+      check.push_back(Requirement{wp::substituteVar(each, "#element", valueTerm(e, wp::Sort{element, false})), label});
+    std::vector<OpenCell> open;
+    std::set<Cell, CellLess> opened;
+    for (int round = 0; round < 8; ++round) {
+      RecordingState recording(node.state);
+      if (!refutes(node, recording, open, check, kAnalysisBudget)) return false;
+      bool more = false;
+      for (const auto& cell : recording.reads())
+        if (symbols[cell.symbol].result.base != wp::BaseSort::Int && opened.insert(cell).second) {
+          open.push_back({cell, {}});
+          more = true;
+        }
+      if (!more) return true;
+    }
+    return false;
+  };
+  std::optional<Term> chosen;
+  Term coarse = pattern(true);
+  if (holds(coarse)) {
+    chosen = coarse;
+  } else if (Term exact = pattern(false); !(exact == coarse) && holds(exact)) {
+    chosen = exact;
   }
-  return std::nullopt;
+  if (!chosen) return std::nullopt;
+  conditions.push_back(wp::forall({wp::Binder{"#element", wp::Sort{element, false}}}, *chosen));
+  return wp::mkAnd(std::move(conditions));
 }
 
 void Planner::declareHoles(GroundQuery& q, const std::vector<Requirement>& reqs,

@@ -88,3 +88,15 @@ TEST_CASE("a bound that the paths exceed: no plan, naming the bound") {
   REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
   CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
 }
+
+TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not one each") {
+  // thesis.tp fixes the packing order and every slot of a region sits at one base, so every plan
+  // of the worked example travels 49 and none is below 49. The storing loop's conflicts are
+  // nogoods over the remaining objects as a set (`forall x. #remaining(x) ==> ...`), so the
+  // search fails once per iteration instead of once per order of storing the five objects
+  // (2824 backtracks with per-object nogoods).
+  Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt", kConfigs + "Scena_SAT_primer_iz_rada.txt", 49);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
+  CHECK(run.outcome.stats.backtracks <= 12);
+}
