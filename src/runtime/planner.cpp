@@ -120,14 +120,10 @@ struct Cell {
   std::vector<Value> args;
 };
 
-bool valueLess(const Value& a, const Value& b) {
-  return std::tie(a.tag, a.sort, a.v) < std::tie(b.tag, b.sort, b.v);
-}
-
 struct CellLess {
   bool operator()(const Cell& a, const Cell& b) const {
     if (a.symbol != b.symbol) return a.symbol < b.symbol;
-    return std::lexicographical_compare(a.args.begin(), a.args.end(), b.args.begin(), b.args.end(), valueLess);
+    return std::lexicographical_compare(a.args.begin(), a.args.end(), b.args.begin(), b.args.end(), smt::valueLess);
   }
 };
 
@@ -504,7 +500,7 @@ void Planner::enterBlock(Cursor& cursor, const ProgramBlock& block, Renaming env
 void Planner::enterSteps(Cursor& cursor, const StepsNode& steps, const Frame& parent) {
   Renaming r = parent.env;
   std::string suffix = holeSuffix(positionKey(cursor));
-  for (const auto& h : introducedHoles(steps.piece->body)) {
+  for (const auto& h : steps.holes) {
     if (auto it = steps.reads.find(h.name); it != steps.reads.end())
       r.holes[h.name] = wp::stateVar(it->second, wp::Sort{h.sort.base, true});
     else if (!r.holes.count(h.name))
@@ -520,7 +516,7 @@ void Planner::enterSteps(Cursor& cursor, const StepsNode& steps, const Frame& pa
   auto flush = [&] {
     if (current.empty()) return;
     gcl::Block block = rename(current, carried);
-    auto introduced = introducedHoles(block);
+    auto introduced = carriers.empty() ? std::vector<wp::NameSort>{} : introducedHoles(block);
     for (const auto& [name, carrier] : carriers) {
       const Term& chosen = r.holes.at(name);
       bool here = std::any_of(introduced.begin(), introduced.end(),

@@ -55,13 +55,14 @@ struct Builder {
   // A piece is cut when one of its calls has a handler (calls inside handlers are never cut);
   // every hole of a cut piece is carried, since any later segment of it may use it.
   StepsNode steps(bool inHandler) {
-    StepsNode node{nextPiece(), pieceIndex - 1, inHandler, {}};
+    StepsNode node{nextPiece(), pieceIndex - 1, inHandler, {}, {}};
     if (!node.piece) return node;
+    node.holes = introducedHoles(node.piece->body);
     bool cut = !inHandler && std::any_of(node.piece->body.begin(), node.piece->body.end(), [&](const gcl::Command& c) {
       const auto* call = std::get_if<gcl::Call>(&c.node);
       return call && handled.count(call->action);
     });
-    for (const auto& h : introducedHoles(node.piece->body)) {
+    for (const auto& h : node.holes) {
       std::optional<std::size_t> earlier;
       for (const auto& scope : scopes)
         if (auto it = scope.find(h.name); it != scope.end()) earlier = it->second;

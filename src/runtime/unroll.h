@@ -45,6 +45,7 @@ struct StepsNode {
   const wp::OutlinePiece* piece = nullptr;
   std::size_t index = 0;   // of the piece, for OutlineProgram::carriers
   bool inHandler = false;  // its calls trigger no handlers
+  std::vector<wp::NameSort> holes;  // introducedHoles(piece->body), once for every instance
   // The holes of earlier pieces this one uses (`?s` chosen before a loop, used inside it), with
   // the carrier it reads them from.
   std::map<std::string, std::string> reads;

@@ -245,6 +245,10 @@ Value GroundQuery::lookup(std::uint32_t table, std::span<const Value> args) cons
   return apply(lookups_[table], args);
 }
 
+bool valueLess(const Value& a, const Value& b) {
+  return std::tie(a.tag, a.sort, a.v) < std::tie(b.tag, b.sort, b.v);
+}
+
 std::optional<std::uint32_t> GroundQuery::openCellHole(std::uint32_t table, std::span<const Value> args) const {
   if (!lookups_[table].state) return std::nullopt;
   const OpenCell* open = openCell(lookups_[table].symbol, args);

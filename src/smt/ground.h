@@ -220,5 +220,7 @@ class GroundQuery {
 
 // Comparison of two values by the language's rules: an atom over an undefined value is false.
 std::optional<bool> valuesEqual(Value a, Value b);  // nothing when either is undefined
+// A total order on values (for sets and maps keyed by values), not the language's `<`.
+bool valueLess(const Value& a, const Value& b);
 
 }  // namespace tampc::smt

@@ -393,9 +393,7 @@ class StructuralEncoder {
   std::unordered_map<GId, std::vector<Value>> values_;
   struct TupleLess {
     bool operator()(const std::vector<Value>& a, const std::vector<Value>& b) const {
-      return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), [](const Value& x, const Value& y) {
-        return std::tie(x.tag, x.sort, x.v) < std::tie(y.tag, y.sort, y.v);
-      });
+      return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), valueLess);
     }
   };
   std::map<std::string, std::set<std::vector<Value>, TupleLess>> defined_;
