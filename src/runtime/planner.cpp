@@ -31,6 +31,10 @@ constexpr std::size_t kMaxLearnedPerPosition = 64;
 // search (at 1M, thesis.tp on 10 objects under 100 runs past 300 s instead of 28 s).
 constexpr unsigned kAnalysisBudget = 20000000;
 
+// The same for the check before the search (Planner::failsEverywhere), which meets mostly
+// satisfiable segments: a route that does not exist is found by the finite search alone.
+constexpr unsigned kPreflightBudget = 200000;
+
 // ---------------------------------------------------------------------------------------------
 // Requirements and their labels
 
@@ -300,6 +304,77 @@ bool movesAlongRoutes(const gcl::Block& block, const std::string& name, std::vec
   return true;
 }
 
+// Whether every write of `block` to a state function with an argument of the loop's element sort
+// is at the element itself (`loc(?o#3) := ...`), apart from the loop's own `#remaining` set:
+// then an iteration changes no other element's cells, so an element's cells stay as they are
+// until its own iteration, and those of an element done stay so for the rest of the loop.
+// Collects the symbols written.
+bool writesOnlyAtElement(const gcl::Block& block, const Term& element, const std::string& remaining,
+                         std::set<std::string>& written) {
+  auto atElement = [&](const Term& target) {
+    return std::all_of(target.args().begin(), target.args().end(),
+                       [&](const Term& a) { return a.sort().base != element.sort().base || a == element; });
+  };
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
+      for (const auto& t : a->targets) {
+        if (t.name() == remaining) continue;
+        if (!atElement(t)) return false;
+        written.insert(t.name());
+      }
+    } else if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node)) {
+      if (u->target.name() == remaining) continue;
+      if (!atElement(u->target)) return false;
+      written.insert(u->target.name());
+    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
+      if (!writesOnlyAtElement(call->body, element, remaining, written)) return false;
+    } else if (const auto* i = std::get_if<gcl::If>(&c.node)) {
+      for (const auto& b : i->branches)
+        if (!writesOnlyAtElement(b.body, element, remaining, written)) return false;
+    } else if (std::holds_alternative<gcl::Do>(c.node)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Whether `reqs` tell elements of the sort `element` apart by a world function applied to one
+// (the thesis's `size(o2) <= size(o)`), other than to the one named `except`.
+bool appliesWorldFunctionTo(const std::vector<Requirement>& reqs, wp::BaseSort element, const std::string& except) {
+  for (const auto& r : reqs) {
+    bool applies = false;
+    wp::walk(r.term, [&](const Term& t) {
+      if (t.kind() == wp::Kind::App && t.symbol() != wp::SymbolKind::State)
+        for (const auto& a : t.args())
+          applies = applies || (a.sort().base == element && !(a.kind() == wp::Kind::Var && a.name() == except));
+      return !applies;
+    });
+    if (applies) return true;
+  }
+  return false;
+}
+
+// `element` when `reqs` treat its entities alike but the one named `except`: they name no other
+// and apply no world function to one. Permuting the entities then maps a refutation of `reqs` to
+// a refutation on the permuted state, so a nogood need not name them (Planner::nogoodFrom).
+std::optional<wp::BaseSort> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSort element, const std::string& except) {
+  if (appliesWorldFunctionTo(reqs, element, except)) return std::nullopt;
+  for (const auto& r : reqs)
+    for (const auto& v : wp::freeVars(r.term))
+      if (v.sort.base == element && v.name != except) return std::nullopt;
+  return element;
+}
+
+// The element hole of a foreach iteration's first segment: the `?x` of its
+// `#remaining(?x) := false`; none in a later segment of a cut body.
+std::optional<Term> iterationElement(const gcl::Block& block, const std::string& remaining) {
+  for (const auto& c : block)
+    if (const auto* a = std::get_if<gcl::Assign>(&c.node))
+      for (const auto& t : a->targets)
+        if (t.name() == remaining && t.arity() == 1 && t.arg(0).kind() == wp::Kind::Hole) return t.arg(0);
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The cursor over the program
 
@@ -427,6 +502,19 @@ class Planner {
   std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
   std::optional<Term> symmetricNogood(const Node& node, const std::vector<Requirement>& reqs,
                                       const std::vector<Literal>& literals, std::size_t label);
+  std::optional<Nogood> stuckElementNogood(const Node& node);
+  bool openable(const Node& node, const Cell& cell) const;
+  std::vector<Literal> literalsOf(const Node& node, const std::set<Cell, CellLess>& reads,
+                                  const std::vector<Requirement>& reqs, std::set<std::size_t>& bounds) const;
+  std::size_t labelOf(const Node& node, const std::vector<Requirement>& reqs, const std::set<std::size_t>& bounds) const;
+  bool openWhileRefuted(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
+                        std::set<Cell, CellLess>& tried);
+  void minimiseRequirements(const Node& node, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
+                            unsigned z3Resources = kAnalysisBudget);
+  Nogood nogoodFrom(const Node& node, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs,
+                    const std::set<Cell, CellLess>& reads, std::optional<wp::BaseSort> alike = std::nullopt);
+  std::optional<Term> anonymousElements(const Node& node, const std::vector<Literal>& literals,
+                                        const std::vector<Term>& conditions, wp::BaseSort element);
   std::vector<Value> openDomain(const Node& node, const OpenCell& open) const;
   // Whether `reqs` are unsatisfiable on `state` with the `open` cells free; Z3, where the finite
   // search gives up, spends at most `z3Resources` of its resource units (deterministic, unlike a
@@ -436,6 +524,8 @@ class Planner {
   Term valueTerm(Value value, wp::Sort sort);
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
+  std::optional<NoPlan> failsEverywhere(const State& initial);
+  std::optional<NoPlan> refutedEverywhere(const Node& node, std::vector<Requirement> reqs);
 
   bool timedOut() const { return deadline_ && std::chrono::steady_clock::now() > *deadline_; }
   NoPlan noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind kind, std::string reason = {});
@@ -891,102 +981,135 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
   allReqs = coreReqs;
   for (const auto& r : own)
     if (std::find(core.begin(), core.end(), r.label) == core.end()) allReqs.push_back(r);
-  const auto& symbols = node.state.symbols();
-  auto domainOf = [&](const OpenCell& open) { return openDomain(node, open); };
-  auto decide = [&](const smt::StateView& state, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs) {
-    return refutes(node, state, open, reqs, kAnalysisBudget);
-  };
-  auto openable = [&](const Cell& c) {
-    return symbols[c.symbol].result.base != wp::BaseSort::Int;  // an Int cell has no finite domain
-  };
-  // Literals for the cells a decision read: each equal to its value, except an Int state
-  // variable that every requirement only bounds from above, which becomes a lower bound.
-  auto toLiterals = [&](const std::set<Cell, CellLess>& reads, const std::vector<Requirement>& reqs,
-                        std::set<std::size_t>& bounds) {
-    std::vector<Literal> out;
-    for (const auto& cell : reads) {
-      const auto& sym = symbols[cell.symbol];
-      bool isInt = sym.result.base == wp::BaseSort::Int && !sym.result.optional;
-      bool bound = isInt && sym.args.empty() && std::all_of(reqs.begin(), reqs.end(), [&](const Requirement& r) {
-                     return antiMonotone(r.term, sym.name);
-                   });
-      if (bound) bounds.insert(cell.symbol);
-      out.push_back({bound ? Literal::Kind::AtLeast : Literal::Kind::Equals, cell, {}, node.state.read(cell.symbol, cell.args)});
-    }
-    return out;
-  };
-  // The requirement to name: one that bounds an Int kept as a lower bound when there is one
-  // (the travel ran out: the bound is the cause, not the route that would exceed it), else the
-  // latest written one.
-  auto labelFor = [&](const std::vector<Requirement>& reqs, const std::set<std::size_t>& bounds) {
-    std::vector<std::size_t> used, bounding;
-    for (const auto& r : reqs) {
-      used.push_back(r.label);
-      if (std::any_of(bounds.begin(), bounds.end(), [&](std::size_t id) { return readsSymbol(r.term, symbols[id].name); }))
-        bounding.push_back(r.label);
-    }
-    return bestLabel(bounding).value_or(bestLabel(used).value_or(used.front()));
-  };
-  std::vector<OpenCell> open;
-  std::vector<Requirement> reqs;
-  std::set<Cell, CellLess> tried;
   // First the strongest generalisation: the whole segment with every finite cell open. When that
   // stays unsatisfiable the segment fails whatever happened before, up to Int cells; its
   // requirements are then minimised under the open cells (the minimal core of the concrete
   // state may lean on a cell, such as where an object stands, that a fuller core does not need).
   RecordingState whole(node.state);
-  if (!decide(whole, {}, allReqs)) return std::nullopt;
-  std::vector<OpenCell> everything;
+  if (!refutes(node, whole, {}, allReqs, kAnalysisBudget)) return std::nullopt;
+  std::vector<OpenCell> open;
+  std::set<Cell, CellLess> tried;
   for (const auto& cell : whole.reads())
-    if (openable(cell)) everything.push_back({cell, {}});
-  bool failsAnywhere = decide(node.state, everything, allReqs);
-  if (failsAnywhere) {
-    open = std::move(everything);
+    if (openable(node, cell)) open.push_back({cell, {}});
+  std::vector<Requirement> reqs = allReqs;
+  if (refutes(node, node.state, open, reqs, kAnalysisBudget)) {
     for (const auto& o : open) tried.insert(o.cell);
-    reqs = allReqs;
-    for (std::size_t k = reqs.size(); k-- > 0;) {
-      std::vector<Requirement> trial = reqs;
-      trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
-      if (decide(node.state, open, trial)) reqs = std::move(trial);
+    minimiseRequirements(node, open, reqs);
+  } else {
+    open.clear();
+    reqs = coreReqs;
+    if (node.segment.loop) {
+      // In a loop iteration, an element still to come that can never be done: the conflict lies
+      // with it, not with the choice at hand.
+      if (auto stuck = stuckElementNogood(node)) return stuck;
+      // Else the nogood over the elements as a set: when it holds, the cell-by-cell
+      // generalisation below (many decisions) is not needed.
+      RecordingState concrete(node.state);
+      if (!refutes(node, concrete, {}, coreReqs, kAnalysisBudget)) return std::nullopt;
+      std::set<std::size_t> bounds;
+      auto literals = literalsOf(node, concrete.reads(), coreReqs, bounds);
+      std::size_t label = labelOf(node, coreReqs, bounds);
+      // Checked against the core and what was learned here (the conflicts of later iterations):
+      // the segment's other requirements, over every cell open, would only make the check harder.
+      std::vector<Requirement> checked = coreReqs;
+      if (auto it = learned_.find(node.segment.key); it != learned_.end())
+        for (const auto& r : it->second)
+          if (std::find(core.begin(), core.end(), r.label) == core.end()) checked.push_back(r);
+      if (auto symmetric = symmetricNogood(node, checked, literals, label)) {
+        Nogood nogood{std::move(*symmetric), {node.segment.loop->remaining}, label};
+        for (const auto& l : literals) nogood.symbols.insert(node.state.symbols()[l.cell.symbol].name);
+        return nogood;
+      }
     }
   }
-  // Else, in a loop iteration, the nogood over the elements as a set: when it holds, the
-  // cell-by-cell generalisation below (many decisions) is not needed.
-  if (!failsAnywhere && node.segment.loop) {
-    RecordingState concrete(node.state);
-    if (!decide(concrete, {}, coreReqs)) return std::nullopt;
-    std::set<std::size_t> bounds;
-    auto literals = toLiterals(concrete.reads(), coreReqs, bounds);
-    std::size_t label = labelFor(coreReqs, bounds);
-    // Checked against the core and what was learned here (the conflicts of later iterations):
-    // the segment's other requirements, over every cell open, would only make the check harder.
-    std::vector<Requirement> checked = coreReqs;
-    if (auto it = learned_.find(node.segment.key); it != learned_.end())
-      for (const auto& r : it->second)
-        if (std::find(core.begin(), core.end(), r.label) == core.end()) checked.push_back(r);
-    if (auto symmetric = symmetricNogood(node, checked, literals, label)) {
-      Nogood nogood{std::move(*symmetric), {node.segment.loop->remaining}, label};
-      for (const auto& l : literals) nogood.symbols.insert(symbols[l.cell.symbol].name);
-      return nogood;
+  // Then the cells the decision reads; then those still read, up to a world function of their
+  // value where that suffices.
+  if (!openWhileRefuted(node, reqs, open, tried)) return std::nullopt;
+  RecordingState recording(node.state);
+  if (!refutes(node, recording, open, reqs, kAnalysisBudget)) return std::nullopt;
+  for (const auto& cell : recording.reads()) {
+    if (node.state.read(cell.symbol, cell.args).tag != Value::Tag::Entity) continue;
+    for (auto& chain : entityChains(node.state.symbols()[cell.symbol].result.base)) {
+      std::vector<OpenCell> trial = open;
+      trial.push_back({cell, std::move(chain)});
+      if (openDomain(node, trial.back()).size() > 1 && refutes(node, node.state, trial, reqs, kAnalysisBudget)) {
+        open = std::move(trial);
+        break;
+      }
     }
   }
-  if (!failsAnywhere) reqs = coreReqs;
+  RecordingState final(node.state);
+  if (!refutes(node, final, open, reqs, kAnalysisBudget)) return std::nullopt;
+  return nogoodFrom(node, open, reqs, final.reads(),
+                    node.segment.loop ? alikeSort(reqs, node.segment.loop->sort.base, "") : std::nullopt);
+}
+
+bool Planner::openable(const Node& node, const Cell& cell) const {
+  return node.state.symbols()[cell.symbol].result.base != wp::BaseSort::Int;  // an Int has no finite domain
+}
+
+// Literals for the cells a decision read: each equal to its value, except an Int state
+// variable that every requirement only bounds from above, which becomes a lower bound.
+std::vector<Literal> Planner::literalsOf(const Node& node, const std::set<Cell, CellLess>& reads,
+                                         const std::vector<Requirement>& reqs, std::set<std::size_t>& bounds) const {
+  const auto& symbols = node.state.symbols();
+  std::vector<Literal> out;
+  for (const auto& cell : reads) {
+    const auto& sym = symbols[cell.symbol];
+    bool isInt = sym.result.base == wp::BaseSort::Int && !sym.result.optional;
+    bool bound = isInt && sym.args.empty() && std::all_of(reqs.begin(), reqs.end(), [&](const Requirement& r) {
+                   return antiMonotone(r.term, sym.name);
+                 });
+    if (bound) bounds.insert(cell.symbol);
+    out.push_back({bound ? Literal::Kind::AtLeast : Literal::Kind::Equals, cell, {}, node.state.read(cell.symbol, cell.args)});
+  }
+  return out;
+}
+
+// The requirement to name: one that bounds an Int kept as a lower bound when there is one (the
+// travel ran out: the bound is the cause, not the route that would exceed it), else the latest
+// written one.
+std::size_t Planner::labelOf(const Node& node, const std::vector<Requirement>& reqs,
+                             const std::set<std::size_t>& bounds) const {
+  std::vector<std::size_t> used, bounding;
+  for (const auto& r : reqs) {
+    used.push_back(r.label);
+    if (std::any_of(bounds.begin(), bounds.end(), [&](std::size_t id) { return readsSymbol(r.term, node.state.symbols()[id].name); }))
+      bounding.push_back(r.label);
+  }
+  return bestLabel(bounding).value_or(bestLabel(used).value_or(used.front()));
+}
+
+// Drops every requirement the refutation does not need, last first.
+void Planner::minimiseRequirements(const Node& node, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
+                                   unsigned z3Resources) {
+  for (std::size_t k = reqs.size(); k-- > 0;) {
+    std::vector<Requirement> trial = reqs;
+    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
+    if (refutes(node, node.state, open, trial, z3Resources)) reqs = std::move(trial);
+  }
+}
+
+// Opens the cells the refutation of `reqs` reads, as many as keep it a refutation: all new ones
+// at once, else by symbol, else one by one; again for the cells that only an opened one brings in
+// (loc(o) of every object an open element may be), until none is new. False when `reqs` are not
+// refuted with `open` to begin with.
+bool Planner::openWhileRefuted(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
+                               std::set<Cell, CellLess>& tried) {
   auto tryOpen = [&](const std::vector<OpenCell>& more) {
     std::vector<OpenCell> trial = open;
     trial.insert(trial.end(), more.begin(), more.end());
-    if (!decide(node.state, trial, reqs)) return false;
+    if (!refutes(node, node.state, trial, reqs, kAnalysisBudget)) return false;
     open = std::move(trial);
     return true;
   };
-  // Then the cells the decision reads, all at once, else by symbol, else one by one; again for
-  // the cells that only an opened one brings in (loc(o) of every object an open element may be).
   while (true) {
     RecordingState recording(node.state);
-    if (!decide(recording, open, reqs)) return std::nullopt;
+    if (!refutes(node, recording, open, reqs, kAnalysisBudget)) return false;
     std::vector<OpenCell> fresh;
     for (const auto& cell : recording.reads())
-      if (openable(cell) && tried.insert(cell).second) fresh.push_back({cell, {}});
-    if (fresh.empty()) break;
+      if (openable(node, cell) && tried.insert(cell).second) fresh.push_back({cell, {}});
+    if (fresh.empty()) return true;
     if (tryOpen(fresh)) continue;
     for (std::size_t i = 0; i < fresh.size();) {
       std::size_t j = i;
@@ -998,41 +1121,194 @@ std::optional<Nogood> Planner::analyze(const Node& node, const std::vector<std::
       i = j;
     }
   }
-  // The cells still read, up to a world function of their value where that suffices.
-  {
-    RecordingState recording(node.state);
-    if (!decide(recording, open, reqs)) return std::nullopt;
-    for (const auto& cell : recording.reads()) {
-      if (node.state.read(cell.symbol, cell.args).tag != Value::Tag::Entity) continue;
-      for (auto& chain : entityChains(symbols[cell.symbol].result.base)) {
-        OpenCell relaxed{cell, std::move(chain)};
-        if (domainOf(relaxed).size() > 1 && tryOpen({relaxed})) break;
-      }
-    }
-  }
-  // The nogood: every cell the final (unsatisfiable) decision reads, and the class of every
-  // cell opened up to a chain; an Int state variable that every requirement only bounds from
-  // above becomes a lower bound.
-  RecordingState final(node.state);
-  if (!decide(final, open, reqs)) return std::nullopt;
+}
+
+// The nogood of a refutation: every cell it reads that is not open, and the class of every cell
+// opened up to a chain; an Int state variable that every requirement only bounds from above
+// becomes a lower bound. With `alike`, a sort whose elements the refutation holds for under any
+// permutation, each element's literals become `exists y. ...` where that is sound (anonymous).
+Nogood Planner::nogoodFrom(const Node& node, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs,
+                           const std::set<Cell, CellLess>& reads, std::optional<wp::BaseSort> alike) {
+  const auto& symbols = node.state.symbols();
+  std::set<Cell, CellLess> kept = reads;
+  for (const auto& o : open) kept.erase(o.cell);
   std::set<std::size_t> boundSymbols;
-  std::vector<Literal> literals = toLiterals(final.reads(), reqs, boundSymbols);
+  std::vector<Literal> literals = literalsOf(node, kept, reqs, boundSymbols);
   for (const auto& o : open)
     if (!o.chain.empty())
       literals.push_back({Literal::Kind::MapsTo, o.cell, o.chain,
                           applyChain(view_, node.state.read(o.cell.symbol, o.cell.args), o.chain)});
   Nogood nogood;
-  nogood.label = labelFor(reqs, boundSymbols);
-  for (const auto& l : literals) nogood.symbols.insert(symbols[l.cell.symbol].name);
+  nogood.label = labelOf(node, reqs, boundSymbols);
   std::vector<Term> conditions;
   for (const auto& l : literals) {
     const auto& sym = symbols[l.cell.symbol];
+    nogood.symbols.insert(sym.name);
     std::vector<Term> args;
     for (std::size_t i = 0; i < l.cell.args.size(); ++i) args.push_back(valueTerm(l.cell.args[i], sym.args[i]));
     conditions.push_back(literalTerm(l, sym, std::move(args), valueTerm(l.value, literalSort(l, sym))));
   }
+  if (alike)
+    if (auto anonymous = anonymousElements(node, literals, conditions, *alike)) {
+      nogood.term = std::move(*anonymous);
+      return nogood;
+    }
   nogood.term = wp::mkAnd(std::move(conditions));
   return nogood;
+}
+
+// The literals (and their `conditions`) with each element of `element` they name replaced by an
+// existential: `loc(#Object3) == #Slot12 && !#remaining(#Object3)` becomes
+// `exists y. loc(y) == #Slot12 && !#remaining(y)`. One existential per element, without saying
+// that they differ, so it is done only where no element can satisfy two of them (they give one
+// cell different values); and only where each literal names at most one element. An element
+// named only as one of the loop's remaining ones says no more than that some remain: when the
+// loop's set is fixed, every state at this position has as many remaining as this one, so up to
+// that many such elements are dropped.
+std::optional<Term> Planner::anonymousElements(const Node& node, const std::vector<Literal>& literals,
+                                               const std::vector<Term>& conditions, wp::BaseSort element) {
+  std::vector<Term> global;
+  std::map<Value, std::vector<std::size_t>, decltype(&smt::valueLess)> groups(&smt::valueLess);
+  for (std::size_t i = 0; i < literals.size(); ++i) {
+    std::vector<Value> named;
+    for (const auto& a : literals[i].cell.args)
+      if (a.tag == Value::Tag::Entity && a.sort == element && std::find(named.begin(), named.end(), a) == named.end())
+        named.push_back(a);
+    if (literals[i].value.tag == Value::Tag::Entity && literals[i].value.sort == element &&
+        std::find(named.begin(), named.end(), literals[i].value) == named.end())
+      named.push_back(literals[i].value);
+    if (named.size() > 1) return std::nullopt;
+    if (named.empty()) global.push_back(conditions[i]);
+    else groups[named.front()].push_back(i);
+  }
+  if (const ForeachNode* loop = node.segment.loop; loop && loop->staticSet && loop->sort.base == element) {
+    auto remainingId = node.state.symbolId(loop->remaining);
+    std::size_t remainingNow = 0;
+    for (const auto& e : view_.entities(element))
+      remainingNow += remainingId && node.state.read(*remainingId, std::span<const Value>(&e, 1)).isTrue();
+    std::vector<Value> onlyRemaining;
+    for (const auto& [e, members] : groups)
+      if (members.size() == 1 && literals[members[0]].kind == Literal::Kind::Equals &&
+          literals[members[0]].cell.symbol == remainingId && literals[members[0]].value.isTrue())
+        onlyRemaining.push_back(e);
+    if (onlyRemaining.size() <= remainingNow)
+      for (const auto& e : onlyRemaining) groups.erase(e);
+  }
+  if (groups.empty() && global.empty()) return std::nullopt;
+  // Two elements' literals exclude each other when they set one cell shape (symbol, the element
+  // at the same place, the same other arguments) to different values.
+  auto shape = [&](const Literal& l, Value e) {
+    std::vector<Value> args = l.cell.args;
+    for (auto& a : args)
+      if (a == e) a = Value::none();
+    return std::pair{l.cell.symbol, args};
+  };
+  auto exclude = [&](Value a, const std::vector<std::size_t>& la, Value b, const std::vector<std::size_t>& lb) {
+    for (std::size_t i : la)
+      for (std::size_t j : lb)
+        if (literals[i].kind == Literal::Kind::Equals && literals[j].kind == Literal::Kind::Equals &&
+            shape(literals[i], a) == shape(literals[j], b) && literals[i].value != literals[j].value)
+          return true;
+    return false;
+  };
+  for (auto a = groups.begin(); a != groups.end(); ++a)
+    for (auto b = std::next(a); b != groups.end(); ++b)
+      if (!exclude(a->first, a->second, b->first, b->second)) return std::nullopt;
+  const wp::Sort sort{element, false};
+  for (const auto& [e, members] : groups) {
+    std::vector<Term> body;
+    std::string constant = valueTerm(e, sort).name();
+    for (std::size_t i : members) body.push_back(wp::substituteVar(conditions[i], constant, wp::var("#y", sort)));
+    global.push_back(wp::exists({wp::Binder{"#y", sort}}, wp::mkAnd(std::move(body))));
+  }
+  return wp::mkAnd(std::move(global));
+}
+
+// A remaining element x of the loop whose own iteration must fail whenever it comes, so the
+// iteration at hand fails with it: the body with x as its element is refuted with open every
+// cell a later iteration may write (of the symbols the body writes: the global ones and those of
+// other remaining elements) and kept only x's own cells, those of elements done, and the state
+// the body does not write. Sound where the body writes element-indexed state only at its element
+// (writesOnlyAtElement): the kept cells then stay as they are until x's iteration. Requirements
+// on an Int the body writes (the travel) are left out, since it changes in between, and so is
+// `require final`, which only the last iteration carries. In Domen_UNSAT_19mesta, storing an
+// object on s33 blocks machine slot s40 for good: the object still on s40 is stuck, whatever
+// order the other objects go in.
+std::optional<Nogood> Planner::stuckElementNogood(const Node& node) {
+  constexpr std::size_t kMaxOpenCells = 4096;
+  const ForeachNode& loop = *node.segment.loop;
+  if (!loop.carrier.empty()) return std::nullopt;
+  auto element = iterationElement(node.segment.block, loop.remaining);
+  std::set<std::string> written;
+  if (!element || !writesOnlyAtElement(node.segment.block, *element, loop.remaining, written)) return std::nullopt;
+  written.insert(loop.remaining);
+  const auto& symbols = node.state.symbols();
+  auto remainingId = node.state.symbolId(loop.remaining);
+  if (!remainingId) return std::nullopt;
+  auto isRemaining = [&](Value e) { return node.state.read(*remainingId, std::span<const Value>(&e, 1)).isTrue(); };
+  std::vector<Value> candidates;
+  for (const auto& e : view_.entities(loop.sort.base))
+    if (isRemaining(e)) candidates.push_back(e);
+  std::vector<Requirement> body;
+  for (const auto& r : node.base) {
+    if (labels_[r.label].kind == Label::Kind::Final) continue;
+    bool changingInt = std::any_of(written.begin(), written.end(), [&](const std::string& name) {
+      auto id = node.state.symbolId(name);
+      return id && symbols[*id].result.base == wp::BaseSort::Int && readsSymbol(r.term, name);
+    });
+    if (!changingInt) body.push_back(r);
+  }
+  if (candidates.empty() || body.empty()) return std::nullopt;
+  for (const auto& x : candidates) {
+    // The cells later iterations may change before x's own: every cell of a written symbol,
+    // except those at x or at an element done.
+    std::vector<OpenCell> open;
+    for (const auto& name : written) {
+      auto id = node.state.symbolId(name);
+      if (!id || symbols[*id].result.base == wp::BaseSort::Int) continue;
+      std::vector<std::vector<Value>> tuples{{}};
+      for (const auto& argSort : symbols[*id].args) {
+        std::vector<std::vector<Value>> longer;
+        for (const auto& t : tuples)
+          for (const auto& v : view_.entities(argSort.base)) {
+            if (argSort.base == loop.sort.base && (v == x || !isRemaining(v))) continue;
+            longer.push_back(t);
+            longer.back().push_back(v);
+          }
+        tuples = std::move(longer);
+        if (open.size() + tuples.size() > kMaxOpenCells) return std::nullopt;
+      }
+      for (auto& t : tuples) open.push_back({Cell{*id, std::move(t)}, {}});
+    }
+    Renaming fixed;
+    fixed.holes[element->name()] = valueTerm(x, loop.sort);
+    std::vector<Requirement> reqs;
+    for (const auto& r : body) reqs.push_back(Requirement{rename(r.term, fixed), r.label});
+    if (!refutes(node, node.state, open, reqs, kAnalysisBudget)) continue;
+    std::set<Cell, CellLess> tried;
+    for (const auto& o : open) tried.insert(o.cell);
+    minimiseRequirements(node, open, reqs);
+    if (!openWhileRefuted(node, reqs, open, tried)) return std::nullopt;
+    RecordingState final(node.state);
+    if (!refutes(node, final, open, reqs, kAnalysisBudget)) return std::nullopt;
+    // A kept cell of a written symbol stays as it is only while x remains, or once its element
+    // is done.
+    std::set<Cell, CellLess> opened, reads = final.reads();
+    for (const auto& o : open) opened.insert(o.cell);
+    reads.insert(Cell{*remainingId, {x}});
+    for (const auto& cell : final.reads())
+      if (!opened.count(cell) && written.count(symbols[cell.symbol].name))
+        for (std::size_t i = 0; i < cell.args.size(); ++i)
+          if (symbols[cell.symbol].args[i].base == loop.sort.base) reads.insert(Cell{*remainingId, {cell.args[i]}});
+    Nogood nogood = nogoodFrom(node, open, reqs, reads, alikeSort(reqs, loop.sort.base, valueTerm(x, loop.sort).name()));
+    // The requirement fails in the iteration that takes x, whichever that is.
+    Label later = labels_[nogood.label];
+    later.where = fmt::format("a later iteration of `{}` ({})", loop.title, lineOf(loop.span, sources_));
+    later.iteration.reset();
+    nogood.label = addLabel(std::move(later));
+    return nogood;
+  }
+  return std::nullopt;
 }
 
 // A nogood over the elements of the innermost foreach as a set, not as particular entities:
@@ -1057,15 +1333,7 @@ std::optional<Term> Planner::symmetricNogood(const Node& node, const std::vector
   };
   // Requirements that tell elements apart by a world function (`size(o)` in the thesis's packing
   // order) make such a formula fail its check; do not spend the check on them.
-  for (const auto& r : reqs) {
-    bool distinguishes = false;
-    wp::walk(r.term, [&](const Term& t) {
-      if (t.kind() == wp::Kind::App && t.symbol() != wp::SymbolKind::State)
-        for (const auto& a : t.args()) distinguishes = distinguishes || a.sort().base == element;
-      return !distinguishes;
-    });
-    if (distinguishes) return std::nullopt;
-  }
+  if (appliesWorldFunctionTo(reqs, element, "")) return std::nullopt;
   std::vector<Value> remaining;
   for (const auto& e : view_.entities(element))
     if (node.state.read(*remainingId, std::span<const Value>(&e, 1)).isTrue()) remaining.push_back(e);
@@ -1344,6 +1612,107 @@ NoPlan Planner::noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind ki
   return out;
 }
 
+// Whether `reqs` fail on every state: refuted with every finite cell they read open, again for
+// the cells an opened one brings in. Then the reason for "no plan", from the requirements the
+// refutation needs.
+std::optional<NoPlan> Planner::refutedEverywhere(const Node& node, std::vector<Requirement> reqs) {
+  constexpr int kRounds = 8;
+  std::vector<OpenCell> open;
+  std::set<Cell, CellLess> opened;
+  for (int round = 0; round < kRounds; ++round) {
+    RecordingState recording(node.state);
+    if (!refutes(node, recording, open, reqs, kPreflightBudget)) return std::nullopt;
+    bool fresh = false;
+    for (const auto& cell : recording.reads()) {
+      if (opened.count(cell)) continue;
+      if (!openable(node, cell)) return std::nullopt;  // an Int the requirements read is fixed here
+      opened.insert(cell);
+      open.push_back({cell, {}});
+      fresh = true;
+    }
+    if (fresh) continue;
+    minimiseRequirements(node, open, reqs, kPreflightBudget);
+    std::vector<std::size_t> labels;
+    for (const auto& r : reqs) labels.push_back(r.label);
+    return noPlanFrom(labels, NoPlan::Kind::Unsat);
+  }
+  return std::nullopt;
+}
+
+// A segment the outline must reach whose requirements fail on every state (every finite cell
+// open; requirements on Int state left out, since it changes) ends the search at once. A route
+// that does not exist, such as to an isolated storage, is found so without search, however the
+// segments before it could be done. The walk stops where the segments to come depend on the
+// state (a `while`, a set that changes). Each loop body is checked once, at its first
+// iteration, and so is the segment with `require final`.
+std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
+  Cursor cursor;
+  enterBlock(cursor, program_.body, {}, "", std::nullopt);
+  std::set<std::string> shapes;
+  bool unknown = false;
+  while (auto segment = next(cursor, initial, unknown)) {
+    if (segment->structural) break;
+    // The position without its iteration numbers: `b3.f17.b1.i0.` is `b3.f.b1.i0.`.
+    std::string shape;
+    for (std::size_t i = 0; i < segment->key.size(); ++i) {
+      shape += segment->key[i];
+      if (segment->key[i] == 'f' || segment->key[i] == 'w')
+        while (i + 1 < segment->key.size() && std::isdigit(static_cast<unsigned char>(segment->key[i + 1]))) ++i;
+    }
+    if (isLast(cursor) && !program_.final.isTrue()) {
+      segment->block.push_back({program_.finalSpan, gcl::Assert{gcl::AssertKind::Always, program_.final, "`require final`"}});
+      shape += "final";
+    }
+    if (!shapes.insert(shape).second) continue;
+    gcl::Block prefix;
+    collectAsserts(segment->block, prefix, segment->sites, "");
+    Node node;
+    node.state = initial;
+    node.segment = std::move(*segment);
+    // Requirements on Int state are left out: it changes, and an Int cell cannot be opened.
+    std::vector<Requirement> reqs;
+    for (auto& r : requirementsOf(node.segment)) {
+      bool readsInt = false;
+      wp::walk(r.term, [&](const Term& t) {
+        readsInt = readsInt || (t.kind() == wp::Kind::App && t.symbol() == wp::SymbolKind::State &&
+                                t.sort().base == wp::BaseSort::Int);
+        return !readsInt;
+      });
+      if (!readsInt) reqs.push_back(std::move(r));
+    }
+    // A loop body is checked for each element the loop must take, with the requirements on that
+    // element's cells and on state no element indexes (a slot being free reads every object, and
+    // so would make the search too large to decide): the finite search then decides without Z3.
+    const ForeachNode* loop = node.segment.loop;
+    auto element = loop ? iterationElement(node.segment.block, loop->remaining) : std::nullopt;
+    if (!element || !loop->staticSet) {
+      if (auto none = refutedEverywhere(node, reqs)) return none;
+      continue;
+    }
+    GroundQuery where = makeQuery(initial);
+    for (const auto& x : view_.entities(loop->sort.base)) {
+      where.bindVar(loop->var, x);
+      if (!where.evaluate(loop->where).isTrue()) continue;
+      Term constant = valueTerm(x, loop->sort);
+      Renaming fixed;
+      fixed.holes[element->name()] = constant;
+      std::vector<Requirement> own;
+      for (const auto& r : reqs) {
+        Term t = rename(r.term, fixed);
+        bool others = false;
+        wp::walk(t, [&](const Term& sub) {
+          if (sub.kind() == wp::Kind::App && sub.symbol() == wp::SymbolKind::State)
+            for (const auto& a : sub.args()) others = others || (a.sort().base == loop->sort.base && a != constant);
+          return !others;
+        });
+        if (!others) own.push_back(Requirement{std::move(t), r.label});
+      }
+      if (auto none = refutedEverywhere(node, own)) return none;
+    }
+  }
+  return std::nullopt;
+}
+
 PlanOutcome Planner::run(const State& initial) {
   PlanOutcome outcome;
   Plan plan;
@@ -1362,6 +1731,7 @@ PlanOutcome Planner::run(const State& initial) {
     outcome.stats = stats_;
     return outcome;
   };
+  bool checkedEverywhere = false;
 
   // Makes the node for the next segment; false at the end of the outline.
   auto prepare = [&](Node& node, bool& unknown) -> bool {
@@ -1412,6 +1782,15 @@ PlanOutcome Planner::run(const State& initial) {
     smt::SolveResult result = solveNode(node);
     // Backtrack until some segment has a choice again.
     while (result.status == smt::Status::Unsat) {
+      // At the first conflict (a plan found without one needs no such check), whether some
+      // segment fails on every state, so no search can help.
+      if (!checkedEverywhere) {
+        checkedEverywhere = true;
+        if (auto impossible = failsEverywhere(initial)) {
+          outcome.noPlan = std::move(*impossible);
+          return finish(PlanOutcome::Kind::NoPlan);
+        }
+      }
       // The conflict as a nogood over the failed segment's start state; without one (the core
       // holds a blocking clause, or the segment was reached by a state-dependent decision) the
       // parent's choice is blocked: plain chronological backtracking.

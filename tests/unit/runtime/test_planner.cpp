@@ -100,3 +100,37 @@ TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not
   CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
   CHECK(run.outcome.stats.backtracks <= 12);
 }
+
+TEST_CASE("an isolated storage under pack_process_store: no plan at the first conflict") {
+  // Packing 20 objects without the thesis heuristics runs into conflicts; the first of them
+  // checks every segment the outline must reach on every state, and the storing loop's route
+  // to the isolated storage fails there, so the search ends without re-packing.
+  Run run("outlines/pack_process_store.tp", kConfigs + "Domen_UNSAT_nema_putanje_do_skladista.txt",
+          kConfigs + "Scena_SAT_20predmeta.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement.find("route(") != std::string::npos);
+  CHECK(run.outcome.stats.backtracks == 0);
+}
+
+TEST_CASE("a storage slot that blocks a machine slot: the object still there is stuck, whatever the order") {
+  // Domen_UNSAT_19mesta: s29 and s33 (storage) block s40 (machine), and all 20 storage slots are
+  // needed. Once either is filled while an object is still on s40, that object can never be
+  // picked up; the conflict names the slots, not the objects, so one nogood covers every order.
+  Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_19mesta.txt", kConfigs + "Scena_SAT_20predmeta.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(run.outcome.plan.totalLength() == 249);
+  auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
+  CHECK(report.valid());
+  CHECK(run.outcome.stats.backtracks <= 20);
+}
+
+TEST_CASE("mutually blocking machine slots under pack_process_store: occupied slots, not objects") {
+  // Five objects, five machine slots, two of them blocking each other: the conflicts say which
+  // slots are taken (`exists y. loc(y) == s13 && ...`), so the orders of the objects are not
+  // searched one by one (this took 17 s with per-object nogoods).
+  Run run("outlines/pack_process_store.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt",
+          kConfigs + "Scena_UNSAT.txt", 300);
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement.find("free(?slot)") != std::string::npos);
+  CHECK(run.outcome.stats.backtracks <= 40);
+}
