@@ -14,7 +14,7 @@ add_custom_command(
 # The generated code is not ours: compile it on its own, without our warning flags.
 add_library(tampc_grammar STATIC ${TAMPC_GENERATED_DIR}/TampLexer.cpp ${TAMPC_GENERATED_DIR}/TampParser.cpp)
 target_include_directories(tampc_grammar SYSTEM PUBLIC ${TAMPC_GENERATED_DIR} ${ANTLR4_INCLUDE_DIR})
-target_link_libraries(tampc_grammar PUBLIC antlr4_shared)
+target_link_libraries(tampc_grammar PUBLIC antlr4_static)
 target_compile_options(tampc_grammar PRIVATE -w)
 # antlr4 4.7.2 writes its token names as u8"..." literals, which are char8_t (not char) in C++20;
 # the generated sources are therefore compiled as C++17. Their headers are C++20-clean.

@@ -1303,7 +1303,8 @@ std::optional<Nogood> Planner::stuckElementNogood(const Node& node) {
     Nogood nogood = nogoodFrom(node, open, reqs, reads, alikeSort(reqs, loop.sort.base, valueTerm(x, loop.sort).name()));
     // The requirement fails in the iteration that takes x, whichever that is.
     Label later = labels_[nogood.label];
-    later.where = fmt::format("a later iteration of `{}` ({})", loop.title, lineOf(loop.span, sources_));
+    later.where = fmt::format("the iteration of `{}` ({}) that takes {}", loop.title, lineOf(loop.span, sources_),
+                              view_.name(x));
     later.iteration.reset();
     nogood.label = addLabel(std::move(later));
     return nogood;

@@ -117,8 +117,13 @@ struct GroundQuery::Env {
 };
 
 GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(state) {
-  true_ = constant(Value::boolean(true));
-  false_ = constant(Value::boolean(false));
+  for (bool b : {true, false}) {
+    GNode n;
+    n.kind = GKind::Const;
+    n.value = Value::boolean(b);
+    (b ? true_ : false_) = static_cast<GId>(nodes_.size());
+    nodes_.push_back(std::move(n));
+  }
 }
 
 std::uint32_t GroundQuery::addHole(const std::string& name, Sort sort) {
@@ -163,7 +168,21 @@ Value GroundQuery::evaluate(const wp::Term& t) {
 
 GId GroundQuery::constant(Value value) {
   // Interned: grounding folds most of a formula into constants, one per evaluated subterm, and
-  // equal values need one node.
+  // equal values need one node. Truth values, the most frequent, skip the hash.
+  if (value.tag == Value::Tag::Bool) return value.isTrue() ? true_ : false_;
+  if (value.tag == Value::Tag::Entity) {  // dense indices: a table per sort
+    auto& table = entityConstants_[static_cast<std::size_t>(value.sort)];
+    if (value.index() >= table.size()) table.resize(value.index() + 1, kNoNode);
+    GId& slot = table[value.index()];
+    if (slot == kNoNode) {
+      GNode n;
+      n.kind = GKind::Const;
+      n.value = value;
+      slot = static_cast<GId>(nodes_.size());
+      nodes_.push_back(std::move(n));
+    }
+    return slot;
+  }
   auto [it, added] = constants_.emplace(value, static_cast<GId>(nodes_.size()));
   if (added) {
     GNode n;
@@ -175,12 +194,15 @@ GId GroundQuery::constant(Value value) {
 }
 
 GId GroundQuery::holeRef(std::uint32_t hole) {
+  // Interned like constants: one node per hole.
+  if (hole >= holeRefs_.size()) holeRefs_.resize(hole + 1, kNoNode);
+  if (holeRefs_[hole] != kNoNode) return holeRefs_[hole];
   GNode n;
   n.kind = GKind::Hole;
   n.a = hole;
   n.holes = {hole};
   nodes_.push_back(std::move(n));
-  return static_cast<GId>(nodes_.size() - 1);
+  return holeRefs_[hole] = static_cast<GId>(nodes_.size() - 1);
 }
 
 GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
@@ -208,6 +230,11 @@ GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
   n.args = std::move(args);
   for (GId arg : n.args) {
     const auto& hs = nodes_[arg].holes;
+    if (hs.empty()) continue;
+    if (n.holes.empty()) {
+      n.holes = hs;
+      continue;
+    }
     std::vector<std::uint32_t> merged;
     std::set_union(n.holes.begin(), n.holes.end(), hs.begin(), hs.end(), std::back_inserter(merged));
     n.holes = std::move(merged);

@@ -15,6 +15,7 @@
 // predicates and defined functions are inlined. An uninterpreted user function is reported as
 // unsupported. Guarantees: the result mentions only holes, values, Boolean and Int operators,
 // `Lookup` and `InDomain`; each node lists the holes it depends on.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -216,6 +217,9 @@ class GroundQuery {
   std::vector<OpenCell> openCells_;
   const OpenCell* openCell(std::size_t symbol, std::span<const Value> args) const;
   GId true_ = 0, false_ = 0;
+  static constexpr GId kNoNode = ~GId{0};
+  std::vector<GId> holeRefs_;  // by hole: its node, or kNoNode before the first reference
+  std::array<std::vector<GId>, static_cast<std::size_t>(BaseSort::Error) + 1> entityConstants_;  // by sort and index, like holeRefs_
 };
 
 // Comparison of two values by the language's rules: an atom over an undefined value is false.
