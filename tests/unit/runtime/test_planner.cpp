@@ -41,15 +41,26 @@ struct Run {
 
 const std::string kConfigs = std::string(TAMPC_SOURCE_ROOT) + "/examples/thesis/";
 
+// A plan was found and the independent checker accepts it.
+void requireCheckedPlan(const Run& run) {
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+  auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
+  CHECK(report.valid());
+}
+
+// No plan, and the reason names a requirement containing `text`.
+void requireNoPlanNaming(const Run& run, const std::string& text) {
+  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  CHECK(run.outcome.noPlan.requirement.find(text) != std::string::npos);
+}
+
 }  // namespace
 
 TEST_CASE("thesis outline: the worked example and a Table 6.1 pair give the thesis totals") {
   for (auto [scene, total] : {std::pair{"Scena_SAT_5predmeta", 63}, std::pair{"Scena_SAT_20predmeta", 249}}) {
     Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_10blokiranja.txt", kConfigs + scene + std::string(".txt"), 300);
-    REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+    requireCheckedPlan(run);
     CHECK(run.outcome.plan.totalLength() == total);
-    auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
-    CHECK(report.valid());
   }
 }
 
@@ -66,21 +77,18 @@ TEST_CASE("pack_process_store: mutually blocking slots are fine when only one is
   // block each other one way; pack_process_store must still find a plan).
   Run run("outlines/pack_process_store.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt",
           kConfigs + "Scena_SAT_primer_iz_rada.txt", 300);
-  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
-  auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
-  CHECK(report.valid());
+  requireCheckedPlan(run);
 }
 
 TEST_CASE("an isolated storage is no plan without search, naming the route requirement") {
-  // Packing succeeds; the first storing iteration fails for every state the robot can reach
-  // (the storage's base lies outside its part of the graph), so its conflict is a nogood that no
-  // earlier choice can change and the search ends there instead of re-packing 20 objects.
+  // Packing succeeds; the first storing iteration is the first conflict, and it fails for every
+  // state the robot can reach (the storage's base lies outside its part of the graph), so the
+  // search ends there instead of re-packing 20 objects.
   Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_nema_putanje_do_skladista.txt",
           kConfigs + "Scena_SAT_20predmeta.txt", 300);
-  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
-  CHECK(run.outcome.noPlan.requirement.find("route(") != std::string::npos);
+  requireNoPlanNaming(run, "route(");
   CHECK(run.outcome.noPlan.iteration == 1);
-  CHECK(run.outcome.stats.backtracks <= 25);  // one jump per packing iteration at most
+  CHECK(run.outcome.stats.backtracks == 0);
 }
 
 TEST_CASE("a bound that the paths exceed: no plan, naming the bound") {
@@ -107,8 +115,7 @@ TEST_CASE("an isolated storage under pack_process_store: no plan at the first co
   // to the isolated storage fails there, so the search ends without re-packing.
   Run run("outlines/pack_process_store.tp", kConfigs + "Domen_UNSAT_nema_putanje_do_skladista.txt",
           kConfigs + "Scena_SAT_20predmeta.txt", 300);
-  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
-  CHECK(run.outcome.noPlan.requirement.find("route(") != std::string::npos);
+  requireNoPlanNaming(run, "route(");
   CHECK(run.outcome.stats.backtracks == 0);
 }
 
@@ -117,10 +124,8 @@ TEST_CASE("a storage slot that blocks a machine slot: the object still there is 
   // needed. Once either is filled while an object is still on s40, that object can never be
   // picked up; the conflict names the slots, not the objects, so one nogood covers every order.
   Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_19mesta.txt", kConfigs + "Scena_SAT_20predmeta.txt", 300);
-  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::Found);
+  requireCheckedPlan(run);
   CHECK(run.outcome.plan.totalLength() == 249);
-  auto report = runtime::checkPlan(run.outcome.plan, *run.world, runtime::checkOptionsFor(*run.prepared));
-  CHECK(report.valid());
   CHECK(run.outcome.stats.backtracks <= 20);
 }
 
@@ -130,7 +135,6 @@ TEST_CASE("mutually blocking machine slots under pack_process_store: occupied sl
   // searched one by one (this took 17 s with per-object nogoods).
   Run run("outlines/pack_process_store.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt",
           kConfigs + "Scena_UNSAT.txt", 300);
-  REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
-  CHECK(run.outcome.noPlan.requirement.find("free(?slot)") != std::string::npos);
+  requireNoPlanNaming(run, "free(?slot)");
   CHECK(run.outcome.stats.backtracks <= 40);
 }
