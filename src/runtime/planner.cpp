@@ -31,7 +31,7 @@ constexpr std::size_t kMaxLearnedPerPosition = 64;
 // search (at 1M, thesis.tp on 10 objects under 100 runs past 300 s instead of 28 s).
 constexpr unsigned kAnalysisBudget = 20000000;
 
-// The same for the check before the search (Planner::failsEverywhere), which meets mostly
+// The same for the check at the first conflict (Planner::failsEverywhere), which meets mostly
 // satisfiable segments: a route that does not exist is found by the finite search alone.
 constexpr unsigned kPreflightBudget = 200000;
 
@@ -51,6 +51,13 @@ struct Label {
 struct Requirement {
   Term term;  // over the state at the start of its segment; holes existential
   std::size_t label = 0;
+};
+
+// A sort whose entities a refutation treats alike, so that a nogood need not name them; but
+// `fixed`, which it names and must go on naming (a world function applies to it).
+struct Alike {
+  wp::BaseSort sort;
+  std::optional<smt::Value> fixed;
 };
 
 // The conjuncts of a block: for each assert C, wp(prefix, C), where the prefix is the commands
@@ -357,12 +364,12 @@ bool appliesWorldFunctionTo(const std::vector<Requirement>& reqs, wp::BaseSort e
 // `element` when `reqs` treat its entities alike but the one named `except`: they name no other
 // and apply no world function to one. Permuting the entities then maps a refutation of `reqs` to
 // a refutation on the permuted state, so a nogood need not name them (Planner::nogoodFrom).
-std::optional<wp::BaseSort> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSort element, const std::string& except) {
+std::optional<Alike> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSort element, const std::string& except) {
   if (appliesWorldFunctionTo(reqs, element, except)) return std::nullopt;
   for (const auto& r : reqs)
     for (const auto& v : wp::freeVars(r.term))
       if (v.sort.base == element && v.name != except) return std::nullopt;
-  return element;
+  return Alike{element, std::nullopt};
 }
 
 // The element hole of a foreach iteration's first segment: the `?x` of its
@@ -512,9 +519,9 @@ class Planner {
   void minimiseRequirements(const Node& node, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                             unsigned z3Resources = kAnalysisBudget);
   Nogood nogoodFrom(const Node& node, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs,
-                    const std::set<Cell, CellLess>& reads, std::optional<wp::BaseSort> alike = std::nullopt);
+                    const std::set<Cell, CellLess>& reads, std::optional<Alike> alike = std::nullopt);
   std::optional<Term> anonymousElements(const Node& node, const std::vector<Literal>& literals,
-                                        const std::vector<Term>& conditions, wp::BaseSort element);
+                                        const std::vector<Term>& conditions, const Alike& alike);
   std::vector<Value> openDomain(const Node& node, const OpenCell& open) const;
   // Whether `reqs` are unsatisfiable on `state` with the `open` cells free; Z3, where the finite
   // search gives up, spends at most `z3Resources` of its resource units (deterministic, unlike a
@@ -1125,10 +1132,10 @@ bool Planner::openWhileRefuted(const Node& node, const std::vector<Requirement>&
 
 // The nogood of a refutation: every cell it reads that is not open, and the class of every cell
 // opened up to a chain; an Int state variable that every requirement only bounds from above
-// becomes a lower bound. With `alike`, a sort whose elements the refutation holds for under any
+// becomes a lower bound. With `alike`, a sort whose entities the refutation holds for under any
 // permutation, each element's literals become `exists y. ...` where that is sound (anonymous).
 Nogood Planner::nogoodFrom(const Node& node, const std::vector<OpenCell>& open, const std::vector<Requirement>& reqs,
-                           const std::set<Cell, CellLess>& reads, std::optional<wp::BaseSort> alike) {
+                           const std::set<Cell, CellLess>& reads, std::optional<Alike> alike) {
   const auto& symbols = node.state.symbols();
   std::set<Cell, CellLess> kept = reads;
   for (const auto& o : open) kept.erase(o.cell);
@@ -1166,7 +1173,8 @@ Nogood Planner::nogoodFrom(const Node& node, const std::vector<OpenCell>& open, 
 // loop's set is fixed, every state at this position has as many remaining as this one, so up to
 // that many such elements are dropped.
 std::optional<Term> Planner::anonymousElements(const Node& node, const std::vector<Literal>& literals,
-                                               const std::vector<Term>& conditions, wp::BaseSort element) {
+                                               const std::vector<Term>& conditions, const Alike& alike) {
+  const wp::BaseSort element = alike.sort;
   std::vector<Term> global;
   std::map<Value, std::vector<std::size_t>, decltype(&smt::valueLess)> groups(&smt::valueLess);
   for (std::size_t i = 0; i < literals.size(); ++i) {
@@ -1188,7 +1196,7 @@ std::optional<Term> Planner::anonymousElements(const Node& node, const std::vect
       remainingNow += remainingId && node.state.read(*remainingId, std::span<const Value>(&e, 1)).isTrue();
     std::vector<Value> onlyRemaining;
     for (const auto& [e, members] : groups)
-      if (members.size() == 1 && literals[members[0]].kind == Literal::Kind::Equals &&
+      if (!(alike.fixed && e == *alike.fixed) && members.size() == 1 && literals[members[0]].kind == Literal::Kind::Equals &&
           literals[members[0]].cell.symbol == remainingId && literals[members[0]].value.isTrue())
         onlyRemaining.push_back(e);
     if (onlyRemaining.size() <= remainingNow)
@@ -1216,6 +1224,10 @@ std::optional<Term> Planner::anonymousElements(const Node& node, const std::vect
       if (!exclude(a->first, a->second, b->first, b->second)) return std::nullopt;
   const wp::Sort sort{element, false};
   for (const auto& [e, members] : groups) {
+    if (alike.fixed && e == *alike.fixed) {
+      for (std::size_t i : members) global.push_back(conditions[i]);
+      continue;
+    }
     std::vector<Term> body;
     std::string constant = valueTerm(e, sort).name();
     for (std::size_t i : members) body.push_back(wp::substituteVar(conditions[i], constant, wp::var("#y", sort)));
@@ -1300,7 +1312,11 @@ std::optional<Nogood> Planner::stuckElementNogood(const Node& node) {
       if (!opened.count(cell) && written.count(symbols[cell.symbol].name))
         for (std::size_t i = 0; i < cell.args.size(); ++i)
           if (symbols[cell.symbol].args[i].base == loop.sort.base) reads.insert(Cell{*remainingId, {cell.args[i]}});
-    Nogood nogood = nogoodFrom(node, open, reqs, reads, alikeSort(reqs, loop.sort.base, valueTerm(x, loop.sort).name()));
+    // The other elements are alike where the requirements name none and apply no world function
+    // to one; x itself only where no world function applies to it either (`size(x) > 3`).
+    auto alike = alikeSort(reqs, loop.sort.base, valueTerm(x, loop.sort).name());
+    if (alike && appliesWorldFunctionTo(reqs, loop.sort.base, "")) alike->fixed = x;
+    Nogood nogood = nogoodFrom(node, open, reqs, reads, alike);
     // The requirement fails in the iteration that takes x, whichever that is.
     Label later = labels_[nogood.label];
     later.where = fmt::format("the iteration of `{}` ({}) that takes {}", loop.title, lineOf(loop.span, sources_),
