@@ -1333,10 +1333,11 @@ std::optional<Nogood> Planner::stuckElementNogood(const Node& node) {
 // element, and P what every remaining element has in common on the element-indexed state the
 // conflict reads (its value, or the coarsest class of a world-function chain they share, such
 // as `region(base(loc(x))) == machine`). Proposed from the state, then verified: the position's
-// requirements (its own and those learned there) must be unsatisfiable on every state where it holds (every element-indexed cell
-// open, constrained only by the formula). So the storing loop's conflict "travel 95, robot at
-// the storage, every remaining object in the machine" covers every order of storing, where the
-// per-cell nogood pins which objects are stored and the search meets each subset again.
+// requirements (its own and those learned there) must be unsatisfiable on every state where it
+// holds (every element-indexed cell open, constrained only by the formula). So the storing
+// loop's conflict "travel 95, robot at the storage, every remaining object in the machine"
+// covers every order of storing, where the per-cell nogood pins which objects are stored and the
+// search meets each subset again.
 std::optional<Term> Planner::symmetricNogood(const Node& node, const std::vector<Requirement>& reqs,
                                              const std::vector<Literal>& literals, std::size_t label) {
   const ForeachNode* loop = node.segment.loop;
