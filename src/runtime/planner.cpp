@@ -533,6 +533,8 @@ class Planner {
   void computeInvariants(const State& initial);
   std::optional<NoPlan> failsEverywhere(const State& initial);
   std::optional<NoPlan> refutedEverywhere(const Node& node, std::vector<Requirement> reqs);
+  bool refutedWithReadsOpen(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
+                            bool intsFixed, unsigned z3Resources);
 
   bool timedOut() const { return deadline_ && std::chrono::steady_clock::now() > *deadline_; }
   NoPlan noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind kind, std::string reason = {});
@@ -1412,19 +1414,7 @@ std::optional<Term> Planner::symmetricNogood(const Node& node, const std::vector
     for (const auto& e : view_.entities(element))
       check.push_back(Requirement{wp::substituteVar(each, "#element", valueTerm(e, wp::Sort{element, false})), label});
     std::vector<OpenCell> open;
-    std::set<Cell, CellLess> opened;
-    for (int round = 0; round < 8; ++round) {
-      RecordingState recording(node.state);
-      if (!refutes(node, recording, open, check, kAnalysisBudget)) return false;
-      bool more = false;
-      for (const auto& cell : recording.reads())
-        if (symbols[cell.symbol].result.base != wp::BaseSort::Int && opened.insert(cell).second) {
-          open.push_back({cell, {}});
-          more = true;
-        }
-      if (!more) return true;
-    }
-    return false;
+    return refutedWithReadsOpen(node, check, open, true, kAnalysisBudget);
   };
   std::optional<Term> chosen;
   Term coarse = pattern(true);
@@ -1634,27 +1624,40 @@ NoPlan Planner::noPlanFrom(const std::vector<std::size_t>& core, NoPlan::Kind ki
 // the cells an opened one brings in. Then the reason for "no plan", from the requirements the
 // refutation needs.
 std::optional<NoPlan> Planner::refutedEverywhere(const Node& node, std::vector<Requirement> reqs) {
-  constexpr int kRounds = 8;
   std::vector<OpenCell> open;
+  if (!refutedWithReadsOpen(node, reqs, open, false, kPreflightBudget)) return std::nullopt;
+  minimiseRequirements(node, open, reqs, kPreflightBudget);
+  std::vector<std::size_t> labels;
+  for (const auto& r : reqs) labels.push_back(r.label);
+  return noPlanFrom(labels, NoPlan::Kind::Unsat);
+}
+
+// Whether `reqs` are refuted with every finite cell they read open, opened round by round as an
+// opened cell brings in more (loc(o) of every object an open element may be). An Int cell has
+// no finite domain to open: with `intsFixed` it keeps its value (the caller's nogood says so),
+// else a read of one means no. `open` ends with the cells opened.
+bool Planner::refutedWithReadsOpen(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
+                                   bool intsFixed, unsigned z3Resources) {
+  constexpr int kRounds = 8;
   std::set<Cell, CellLess> opened;
+  for (const auto& o : open) opened.insert(o.cell);
   for (int round = 0; round < kRounds; ++round) {
     RecordingState recording(node.state);
-    if (!refutes(node, recording, open, reqs, kPreflightBudget)) return std::nullopt;
+    if (!refutes(node, recording, open, reqs, z3Resources)) return false;
     bool fresh = false;
     for (const auto& cell : recording.reads()) {
       if (opened.count(cell)) continue;
-      if (!openable(node, cell)) return std::nullopt;  // an Int the requirements read is fixed here
+      if (!openable(node, cell)) {
+        if (!intsFixed) return false;
+        continue;
+      }
       opened.insert(cell);
       open.push_back({cell, {}});
       fresh = true;
     }
-    if (fresh) continue;
-    minimiseRequirements(node, open, reqs, kPreflightBudget);
-    std::vector<std::size_t> labels;
-    for (const auto& r : reqs) labels.push_back(r.label);
-    return noPlanFrom(labels, NoPlan::Kind::Unsat);
+    if (!fresh) return true;
   }
-  return std::nullopt;
+  return false;
 }
 
 // A segment the outline must reach whose requirements fail on every state (every finite cell
