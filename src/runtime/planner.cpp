@@ -498,6 +498,7 @@ class Planner {
   GroundQuery makeQuery(const State& state) const;
   void declareHoles(GroundQuery& q, const std::vector<Requirement>& reqs, const std::vector<wp::NameSort>& own) const;
   smt::SolveResult solveNode(Node& node);
+  void preferLeastBlockingSlots(GroundQuery& q, const Node& node) const;
   std::vector<Requirement> requirementsOf(const Segment& segment);
   std::size_t addLabel(Label label);
 
@@ -1455,12 +1456,35 @@ std::vector<Requirement> Planner::requirementsOf(const Segment& segment) {
   return out;
 }
 
+// A value order, so a heuristic only: the search stays complete. A slot hole tries first the
+// slots that block the fewest slots nobody stands on. Without it an outline with no slot rule
+// (pack_process_store) fills the machine's blocking slots first, and then needs the slots they
+// block: each such conflict is one set of occupied slots, and there are too many sets to learn
+// them one by one. This is the thesis's slot rule (section 5.2.1) as a preference.
+void Planner::preferLeastBlockingSlots(GroundQuery& q, const Node& node) const {
+  const auto& domain = view_.world().domain;
+  std::vector<std::size_t> blockedFree;  // per slot
+  for (const auto& h : node.segment.holes) {
+    if (h.sort.base != wp::BaseSort::Slot) continue;
+    if (blockedFree.empty()) {
+      std::vector<bool> occupied = node.state.held(wp::BaseSort::Slot, domain.slots().size());
+      blockedFree.assign(domain.slots().size(), 0);
+      for (const auto& b : domain.blockings())
+        if (!occupied[b.blocked.index]) ++blockedFree[b.blocker.index];
+    }
+    auto key = [&](const Value& v) { return v.tag == Value::Tag::Entity ? blockedFree[v.index()] : 0; };
+    auto& values = q.holes()[*q.findHole(h.name)].domain;
+    std::stable_sort(values.begin(), values.end(), [&](const Value& a, const Value& b) { return key(a) < key(b); });
+  }
+}
+
 smt::SolveResult Planner::solveNode(Node& node) {
   GroundQuery q = makeQuery(node.state);
   std::vector<Requirement> all = node.base;
   auto learnedIt = learned_.find(node.segment.key);
   if (learnedIt != learned_.end()) all.insert(all.end(), learnedIt->second.begin(), learnedIt->second.end());
   declareHoles(q, all, node.segment.holes);
+  preferLeastBlockingSlots(q, node);
   for (const auto& r : all) q.addConjunct(r.term, r.label);
   // Blocking clauses: one earlier choice of this segment's own holes each.
   for (const auto& choice : node.blocked) {

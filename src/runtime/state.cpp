@@ -98,4 +98,11 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
   return state;
 }
 
+std::vector<bool> State::held(smt::BaseSort sort, std::size_t entityCount) const {
+  std::vector<bool> out(entityCount, false);
+  for (const Value& v : cells_)
+    if (v.tag == Value::Tag::Entity && v.sort == sort && v.index() < entityCount) out[v.index()] = true;
+  return out;
+}
+
 }  // namespace tampc::runtime

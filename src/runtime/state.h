@@ -41,6 +41,8 @@ class State : public smt::StateView {
   std::optional<std::size_t> symbolId(const std::string& name) const override;
   void write(std::size_t symbol, std::span<const Value> args, Value value);
   void fill(std::size_t symbol, Value value);  // every cell
+  // Per entity of `sort`: whether some cell holds it (the slots objects stand on).
+  std::vector<bool> held(smt::BaseSort sort, std::size_t entityCount) const;
 
   bool operator==(const State& other) const { return cells_ == other.cells_; }
 

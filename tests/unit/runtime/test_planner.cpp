@@ -22,7 +22,8 @@ struct Run {
   std::optional<runtime::PreparedOutline> prepared;
   runtime::PlanOutcome outcome;
 
-  Run(const std::string& outline, const std::string& domain, const std::string& scene, std::int64_t maxLength) {
+  Run(const std::string& outline, const std::string& domain, const std::string& scene, std::int64_t maxLength,
+      const runtime::PlanOptions& options = {}) {
     std::string root = TAMPC_SOURCE_ROOT;
     unit = frontend::loadUnit(root + "/" + outline, sources, diags, {{}, root});
     REQUIRE(unit);
@@ -35,7 +36,7 @@ struct Run {
     prepared = runtime::prepareOutline(*unit, *decl, *world, request, diags);
     REQUIRE(prepared);
     outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                       runtime::PlanOptions{}, sources);
+                                       options, sources);
   }
 };
 
@@ -78,6 +79,19 @@ TEST_CASE("pack_process_store: mutually blocking slots are fine when only one is
   Run run("outlines/pack_process_store.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt",
           kConfigs + "Scena_SAT_primer_iz_rada.txt", 300);
   requireCheckedPlan(run);
+}
+
+TEST_CASE("pack_process_store on 20 objects and blocking machine slots: the slot order avoids every conflict") {
+  // No slot rule: a slot hole tries first the slots that block no free slot, so packing never
+  // strands an object behind another. In entity order the search met a conflict per set of
+  // occupied machine slots and timed out; with the order it needs no backtrack at all.
+  runtime::PlanOptions noBacktracks;
+  noBacktracks.maxBacktracks = 0;
+  for (const char* domain : {"Domen_SAT_10blokiranja", "Domen_SAT_30blokiranja", "Domen_UNSAT_19mesta"}) {
+    Run run("outlines/pack_process_store.tp", kConfigs + domain + ".txt", kConfigs + "Scena_SAT_20predmeta.txt", 300,
+            noBacktracks);
+    requireCheckedPlan(run);
+  }
 }
 
 TEST_CASE("an isolated storage is no plan without search, naming the route requirement") {
