@@ -21,6 +21,7 @@ struct Span {
   std::uint32_t end = 0;
 
   bool valid() const { return file != kNoFile; }
+  bool operator==(const Span&) const = default;
   // The smallest span covering both (same file); used to give compound nodes their extent.
   static Span cover(Span a, Span b);
 };

@@ -145,6 +145,13 @@ struct OpenCell {
   std::vector<frontend::Builtin> chain;
 };
 
+// A cell opened with the values it may take listed.
+struct CellDomain {
+  Cell cell;
+  wp::Sort sort;
+  std::vector<Value> values;
+};
+
 // One condition of a nogood on a state cell: equal to a value, mapped by a chain of world
 // functions to an entity (`region(base(loc(o))) == r2`), or, for an Int that the requirements
 // only bound from above, at least a value.
@@ -382,6 +389,70 @@ std::optional<Term> iterationElement(const gcl::Block& block, const std::string&
   return std::nullopt;
 }
 
+// Whether `t` reads an Int state cell. Such a cell cannot be opened (it has no finite domain), so
+// checks that hold for every state leave out the requirements that read one.
+bool readsIntState(const Term& t) {
+  bool found = false;
+  wp::walk(t, [&](const Term& s) {
+    found = found || (s.kind() == wp::Kind::App && s.symbol() == wp::SymbolKind::State && s.sort().base == wp::BaseSort::Int);
+    return !found;
+  });
+  return found;
+}
+
+// Whether `t` reads a state cell of an element of `sort` other than `element` (a slot being free
+// reads where every object stands).
+bool readsOtherElements(const Term& t, wp::BaseSort sort, const Term& element) {
+  bool others = false;
+  wp::walk(t, [&](const Term& sub) {
+    if (sub.kind() == wp::Kind::App && sub.symbol() == wp::SymbolKind::State)
+      for (const auto& a : sub.args()) others = others || (a.sort().base == sort && a != element);
+    return !others;
+  });
+  return others;
+}
+
+// The cells a block assigns (`loc(?o#3)`, `robot`, in order of first write) and the symbols it
+// updates for every argument at once.
+void writeTargets(const gcl::Block& block, std::vector<Term>& assigned, std::set<std::string>& updated) {
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
+      for (const auto& t : a->targets)
+        if (std::find(assigned.begin(), assigned.end(), t) == assigned.end()) assigned.push_back(t);
+    } else if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node)) {
+      updated.insert(u->target.name());
+    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
+      writeTargets(call->body, assigned, updated);
+    } else if (const auto* i = std::get_if<gcl::If>(&c.node)) {
+      for (const auto& b : i->branches) writeTargets(b.body, assigned, updated);
+    }
+  }
+}
+
+// The `require always` conditions a block asserts, with where they are written.
+void alwaysConditions(const gcl::Block& block, std::vector<std::pair<Term, frontend::Span>>& out) {
+  for (const auto& c : block) {
+    if (const auto* a = std::get_if<gcl::Assert>(&c.node); a && a->kind == gcl::AssertKind::Always) {
+      bool known = std::any_of(out.begin(), out.end(), [&](const auto& o) { return o.second == c.span; });
+      if (!known) out.emplace_back(a->condition, c.span);
+    } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
+      alwaysConditions(call->body, out);
+    } else if (const auto* i = std::get_if<gcl::If>(&c.node)) {
+      for (const auto& b : i->branches) alwaysConditions(b.body, out);
+    }
+  }
+}
+
+// The Int state variable a travel bound measures (`traveled`), the `require always` conditions
+// that bound it from above, and the state it is measured on: the variable at 0, every cell the
+// bound knows at its value (the others are open, with the values they may have).
+struct TravelBound {
+  std::string symbol;
+  std::vector<std::pair<Term, frontend::Span>> bounds;
+  State state;
+  std::size_t label = 0;  // of the conjuncts it adds
+};
+
 // ---------------------------------------------------------------------------------------------
 // The cursor over the program
 
@@ -523,16 +594,26 @@ class Planner {
                     const std::set<Cell, CellLess>& reads, std::optional<Alike> alike = std::nullopt);
   std::optional<Term> anonymousElements(const Node& node, const std::vector<Literal>& literals,
                                         const std::vector<Term>& conditions, const Alike& alike);
+  // Every value a cell of `symbol` may take in any run: its invariant, else its sort's values.
+  std::vector<Value> cellValues(const State& state, std::size_t symbol) const;
   std::vector<Value> openDomain(const Node& node, const OpenCell& open) const;
   // Whether `reqs` are unsatisfiable on `state` with the `open` cells free; Z3, where the finite
   // search gives up, spends at most `z3Resources` of its resource units (deterministic, unlike a
   // timeout; running out only makes a nogood weaker).
   bool refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
                const std::vector<Requirement>& reqs, unsigned z3Resources);
+  // The same with the open cells' values given.
+  bool unsatisfiable(const smt::StateView& state, const std::vector<CellDomain>& open,
+                     const std::vector<Requirement>& reqs, unsigned z3Resources);
   Term valueTerm(Value value, wp::Sort sort);
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
   std::optional<NoPlan> failsEverywhere(const State& initial);
+  std::optional<NoPlan> travelExceedsBound(const State& initial);
+  std::optional<std::int64_t> leastGrowth(const TravelBound& bound, const gcl::Block& effects,
+                                          const std::vector<Requirement>& reqs, const std::vector<CellDomain>& open);
+  std::vector<Value> endValues(const TravelBound& bound, const gcl::Block& effects, const std::vector<Requirement>& reqs,
+                               const std::vector<CellDomain>& open, const Term& target);
   std::optional<NoPlan> refutedEverywhere(const Node& node, std::vector<Requirement> reqs);
   bool refutedWithReadsOpen(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
                             bool intsFixed, unsigned z3Resources);
@@ -940,11 +1021,16 @@ Value applyChain(const smt::WorldView& view, Value value, const std::vector<fron
   return value;
 }
 
+std::vector<Value> Planner::cellValues(const State& state, std::size_t symbol) const {
+  if (auto inv = invariant_.find(symbol); inv != invariant_.end()) return inv->second;
+  const auto& result = state.symbols()[symbol].result;
+  std::vector<Value> values = view_.entities(result.base);
+  if (result.optional) values.push_back(Value::none());
+  return values;
+}
+
 std::vector<Value> Planner::openDomain(const Node& node, const OpenCell& open) const {
-  const auto& sym = node.state.symbols()[open.cell.symbol];
-  auto inv = invariant_.find(open.cell.symbol);
-  std::vector<Value> domain = inv != invariant_.end() ? inv->second : view_.entities(sym.result.base);
-  if (inv == invariant_.end() && sym.result.optional) domain.push_back(Value::none());
+  std::vector<Value> domain = cellValues(node.state, open.cell.symbol);
   if (!open.chain.empty()) {
     Value target = applyChain(view_, node.state.read(open.cell.symbol, open.cell.args), open.chain);
     std::erase_if(domain, [&](Value v) { return applyChain(view_, v, open.chain) != target; });
@@ -954,13 +1040,21 @@ std::vector<Value> Planner::openDomain(const Node& node, const OpenCell& open) c
 
 bool Planner::refutes(const Node& node, const smt::StateView& state, const std::vector<OpenCell>& open,
                       const std::vector<Requirement>& reqs, unsigned z3Resources) {
+  std::vector<CellDomain> domains;
+  for (const auto& o : open)
+    domains.push_back({o.cell, node.state.symbols()[o.cell.symbol].result, openDomain(node, o)});
+  return unsatisfiable(state, domains, reqs, z3Resources);
+}
+
+bool Planner::unsatisfiable(const smt::StateView& state, const std::vector<CellDomain>& open,
+                            const std::vector<Requirement>& reqs, unsigned z3Resources) {
   constexpr std::size_t kEffort = 20000;  // assignments before Z3 is asked
   GroundQuery q(view_, state);
   for (const auto& [name, value] : bindings_) q.bindVar(name, value);
   for (const auto& [name, value] : entityVars_) q.bindVar(name, value);
   for (std::size_t i = 0; i < open.size(); ++i) {
-    auto hole = q.addHole(fmt::format("#cell{}", i), node.state.symbols()[open[i].cell.symbol].result);
-    q.holes()[hole].domain = openDomain(node, open[i]);
+    auto hole = q.addHole(fmt::format("#cell{}", i), open[i].sort);
+    q.holes()[hole].domain = open[i].values;
     q.openCell(open[i].cell.symbol, open[i].cell.args, hole);
   }
   declareHoles(q, reqs, {});
@@ -1716,15 +1810,8 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
     node.segment = std::move(*segment);
     // Requirements on Int state are left out: it changes, and an Int cell cannot be opened.
     std::vector<Requirement> reqs;
-    for (auto& r : requirementsOf(node.segment)) {
-      bool readsInt = false;
-      wp::walk(r.term, [&](const Term& t) {
-        readsInt = readsInt || (t.kind() == wp::Kind::App && t.symbol() == wp::SymbolKind::State &&
-                                t.sort().base == wp::BaseSort::Int);
-        return !readsInt;
-      });
-      if (!readsInt) reqs.push_back(std::move(r));
-    }
+    for (auto& r : requirementsOf(node.segment))
+      if (!readsIntState(r.term)) reqs.push_back(std::move(r));
     // A loop body is checked for each element the loop must take, with the requirements on that
     // element's cells and on state no element indexes (a slot being free reads every object, and
     // so would make the search too large to decide): the finite search then decides without Z3.
@@ -1744,18 +1831,307 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
       std::vector<Requirement> own;
       for (const auto& r : reqs) {
         Term t = rename(r.term, fixed);
-        bool others = false;
-        wp::walk(t, [&](const Term& sub) {
-          if (sub.kind() == wp::Kind::App && sub.symbol() == wp::SymbolKind::State)
-            for (const auto& a : sub.args()) others = others || (a.sort().base == loop->sort.base && a != constant);
-          return !others;
-        });
-        if (!others) own.push_back(Requirement{std::move(t), r.label});
+        if (!readsOtherElements(t, loop->sort.base, constant)) own.push_back(Requirement{std::move(t), r.label});
       }
       if (auto none = refutedEverywhere(node, own)) return none;
     }
   }
   return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The least travel of every plan
+
+// Every plan must let a `require always` bound such as `traveled < max_length` hold after its
+// last step, so when the travel that every plan must drive already breaks it, no plan exists,
+// and no search is needed (the search would have to try every order of the objects to see it).
+// The travel is bounded from below one loop at a time: each element's iteration costs at least
+// its cheapest choice on any state the iteration can start in, and the loop at least the sum.
+// The states are over-approximated per cell: a cell no segment has written is known; a written
+// one may hold any value its writer could leave there, found by asking for each value whether
+// some choice leaves it (wp of the effects). An iteration starts where the previous one ended
+// (`robot` at the machine), except the first, which starts where the loop does. The
+// requirements an iteration is measured under are only those on its own element's cells and on
+// state no element indexes: dropping requirements only lowers the bound, so it stays sound.
+// Gives up (nothing) on outlines it cannot measure: a `while`, a nested or cut loop, a loop
+// whose body writes other elements' cells, another written Int, a growth that may be negative.
+std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
+  Cursor cursor;
+  enterBlock(cursor, program_.body, {}, "", std::nullopt);
+  std::vector<Segment> segments;
+  bool unknown = false;
+  while (auto segment = next(cursor, initial, unknown)) {
+    if (segment->structural) return std::nullopt;
+    gcl::Block prefix;
+    collectAsserts(segment->block, prefix, segment->sites, "");
+    segments.push_back(std::move(*segment));
+  }
+  if (unknown) return std::nullopt;
+
+  // The measured variable: one that a `require always` reads alone and bounds from above.
+  TravelBound bound{"", {}, initial, addLabel(Label{})};
+  std::vector<std::pair<Term, frontend::Span>> conditions;
+  for (const auto& segment : segments) alwaysConditions(segment.block, conditions);
+  for (const auto& [condition, span] : conditions) {
+    std::set<std::string> reads;
+    wp::walk(condition, [&](const Term& t) {
+      if (t.kind() == wp::Kind::App && t.symbol() == wp::SymbolKind::State) reads.insert(t.name());
+      return true;
+    });
+    if (reads.size() != 1) continue;
+    const std::string& name = *reads.begin();
+    auto id = initial.symbolId(name);
+    const StateSymbol& sym = initial.symbols()[*id];
+    if (sym.result.base != wp::BaseSort::Int || !sym.args.empty() || !antiMonotone(condition, name)) continue;
+    if (bound.symbol.empty()) bound.symbol = name;
+    if (name == bound.symbol) bound.bounds.emplace_back(condition, span);
+  }
+  if (bound.symbol.empty()) return std::nullopt;
+  std::set<std::string> written;
+  for (const auto& segment : segments) writtenSymbols(segment.block, written);
+  for (const auto& name : written)
+    if (name != bound.symbol && initial.symbols()[*initial.symbolId(name)].result.base == wp::BaseSort::Int)
+      return std::nullopt;  // the growth may depend on it, and an Int cell cannot be opened
+  const std::size_t measured = *initial.symbolId(bound.symbol);
+  bound.state.write(measured, {}, Value::integer(0));
+
+  std::map<Cell, std::vector<Value>, CellLess> unsure;
+  auto setCell = [&](const Cell& cell, std::vector<Value> values) {
+    if (values.size() == 1) {
+      bound.state.write(cell.symbol, cell.args, values.front());
+      unsure.erase(cell);
+    } else {
+      unsure[cell] = std::move(values);
+    }
+  };
+  auto unknownSymbol = [&](std::size_t symbol) {  // every cell may hold any value
+    const StateSymbol& sym = initial.symbols()[symbol];
+    std::vector<std::size_t> at(sym.args.size(), 0);
+    for (const auto& a : sym.args)
+      if (view_.entities(a.base).empty()) return;
+    while (true) {
+      Cell cell{symbol, {}};
+      for (std::size_t i = 0; i < at.size(); ++i) cell.args.push_back(view_.entities(sym.args[i].base)[at[i]]);
+      setCell(cell, cellValues(initial, symbol));
+      std::size_t i = at.size();
+      while (i > 0 && ++at[i - 1] == view_.entities(sym.args[i - 1].base).size()) at[--i] = 0;
+      if (i == 0) return;
+    }
+  };
+  // The open cells, with `overrides` in place of what `unsure` says.
+  auto openCells = [&](const std::map<Cell, std::vector<Value>, CellLess>& overrides) {
+    std::vector<CellDomain> out;
+    for (const auto& [cell, values] : unsure)
+      if (!overrides.count(cell)) out.push_back({cell, initial.symbols()[cell.symbol].result, values});
+    for (const auto& [cell, values] : overrides) out.push_back({cell, initial.symbols()[cell.symbol].result, values});
+    return out;
+  };
+  auto cellAt = [&](const Term& target) -> std::optional<Cell> {  // nothing when a hole picks it
+    Cell cell{*initial.symbolId(target.name()), {}};
+    GroundQuery q = makeQuery(bound.state);
+    for (const auto& a : target.args()) {
+      if (!wp::holes(a).empty()) return std::nullopt;
+      cell.args.push_back(q.evaluate(a));
+    }
+    return cell;
+  };
+  auto valuesNow = [&](const Cell& cell) {
+    auto it = unsure.find(cell);
+    return it != unsure.end() ? it->second : std::vector<Value>{bound.state.read(cell.symbol, cell.args)};
+  };
+
+  std::int64_t least = 0;
+  for (std::size_t i = 0; i < segments.size();) {
+    const Segment& segment = segments[i];
+    std::vector<Requirement> reqs;
+    for (auto& r : requirementsOf(segment))
+      if (!readsIntState(r.term)) reqs.push_back(std::move(r));
+    gcl::Block effects = effectsOf(segment.block);
+    std::vector<Term> targets;
+    std::set<std::string> updated;
+    writeTargets(effects, targets, updated);
+    std::erase_if(targets, [&](const Term& t) { return t.name() == bound.symbol; });
+    const ForeachNode* loop = segment.loop;
+
+    if (!loop) {  // straight-line steps
+      auto open = openCells({});
+      auto growth = leastGrowth(bound, effects, reqs, open);
+      if (!growth || __builtin_add_overflow(least, *growth, &least)) return std::nullopt;
+      std::vector<std::pair<Cell, std::vector<Value>>> ends;
+      for (const auto& target : targets) {
+        if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(bound, effects, reqs, open, target));
+        else updated.insert(target.name());
+      }
+      for (auto& [cell, values] : ends) {
+        if (values.empty()) return std::nullopt;  // no choice runs the steps: not the bound's to say
+        setCell(cell, std::move(values));
+      }
+      for (const auto& name : updated) unknownSymbol(*initial.symbolId(name));
+      ++i;
+      continue;
+    }
+
+    // A loop: its iterations are the segments up to the next one of another loop.
+    std::size_t end = i;
+    while (end < segments.size() && segments[end].loop == loop) ++end;
+    bool topLevel = std::any_of(program_.body.begin(), program_.body.end(), [&](const ProgramNode& n) {
+      return std::get_if<ForeachNode>(&n.node) == loop;
+    });
+    auto element = iterationElement(segment.block, loop->remaining);
+    std::set<std::string> elementWritten;
+    if (!topLevel || !element || !loop->carrier.empty() || !loop->staticSet ||
+        !writesOnlyAtElement(segment.block, *element, loop->remaining, elementWritten))
+      return std::nullopt;
+    std::vector<Value> elements;
+    GroundQuery where = makeQuery(initial);
+    for (const auto& x : view_.entities(loop->sort.base)) {
+      where.bindVar(loop->var, x);
+      if (where.evaluate(loop->where).isTrue()) elements.push_back(x);
+    }
+    if (elements.size() != end - i) return std::nullopt;  // not one segment per iteration
+    auto ownRequirements = [&](const Renaming& renaming, const Term& x) {
+      std::vector<Requirement> own;
+      for (const auto& r : reqs) {
+        Term t = rename(r.term, renaming);
+        if (!readsOtherElements(t, loop->sort.base, x)) own.push_back(Requirement{std::move(t), r.label});
+      }
+      return own;
+    };
+    // Global cells the body writes, where they may be when an iteration starts and ends; the
+    // loop's element cells, what an iteration leaves in its own.
+    std::vector<Term> globals, atElement;
+    for (const auto& target : targets) {
+      if (target.name() == loop->remaining) continue;
+      if (target.arity() == 0) globals.push_back(target);
+      else if (std::find(target.args().begin(), target.args().end(), *element) != target.args().end())
+        atElement.push_back(target);
+      else
+        updated.insert(target.name());
+    }
+    updated.erase(loop->remaining);
+    for (const auto& name : updated) unknownSymbol(*initial.symbolId(name));
+    std::vector<Requirement> anyElement = ownRequirements({}, *element);
+    std::map<Cell, std::vector<Value>, CellLess> atStart, atEnd;
+    for (const auto& g : globals) {
+      Cell cell = *cellAt(g);
+      atStart[cell] = valuesNow(cell);
+    }
+    // The end values, from every start the loop can give an iteration: its own start or the end
+    // of an earlier iteration (to a fixpoint; each round only adds values).
+    for (bool grew = !globals.empty(); grew;) {
+      grew = false;
+      std::map<Cell, std::vector<Value>, CellLess> starts = atStart;
+      for (const auto& [cell, values] : atEnd)
+        for (const auto& v : values)
+          if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
+      auto open = openCells(starts);
+      for (const auto& g : globals) {
+        Cell cell = *cellAt(g);
+        auto values = endValues(bound, effects, anyElement, open, g);
+        grew = grew || values.size() != atEnd[cell].size();
+        atEnd[cell] = std::move(values);
+      }
+    }
+    std::vector<std::pair<Term, std::vector<Value>>> elementEnds;
+    {
+      std::map<Cell, std::vector<Value>, CellLess> starts = atStart;
+      for (const auto& [cell, values] : atEnd)
+        for (const auto& v : values)
+          if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
+      auto open = openCells(starts);
+      for (const auto& target : atElement)
+        elementEnds.emplace_back(target, endValues(bound, effects, anyElement, open, target));
+    }
+    // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
+    std::int64_t later = 0;
+    std::optional<std::int64_t> firstExtra;
+    for (const auto& x : elements) {
+      Term constant = valueTerm(x, loop->sort);
+      Renaming fixed;
+      fixed.holes[element->name()] = constant;
+      gcl::Block own = rename(effects, fixed);
+      std::vector<Requirement> ownReqs = ownRequirements(fixed, constant);
+      auto first = leastGrowth(bound, own, ownReqs, openCells(atStart));
+      auto rest = globals.empty() ? first : leastGrowth(bound, own, ownReqs, openCells(atEnd));
+      if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return std::nullopt;
+      firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
+    }
+    if (__builtin_add_overflow(least, later + firstExtra.value_or(0), &least)) return std::nullopt;
+    for (auto& [cell, values] : atEnd) {
+      if (values.empty()) return std::nullopt;
+      setCell(cell, std::move(values));
+    }
+    for (const auto& [target, values] : elementEnds) {
+      if (values.empty()) return std::nullopt;
+      for (const auto& x : elements) {
+        Cell cell{*initial.symbolId(target.name()), {}};
+        for (const auto& a : target.args()) cell.args.push_back(a == *element ? x : makeQuery(bound.state).evaluate(a));
+        setCell(cell, values);
+      }
+    }
+    if (auto remaining = initial.symbolId(loop->remaining)) bound.state.fill(*remaining, Value::boolean(false));
+    i = end;
+  }
+
+  std::int64_t start = initial.read(measured, {}).v;
+  State after = bound.state;
+  std::int64_t total = 0;
+  if (__builtin_add_overflow(start, least, &total)) return std::nullopt;
+  after.write(measured, {}, Value::integer(total));
+  for (const auto& [condition, span] : bound.bounds) {
+    if (holdsOn(condition, view_, after, bindings_)) continue;
+    NoPlan out;
+    out.kind = NoPlan::Kind::Unsat;
+    out.outline = program_.name;
+    out.requirement = sourceText(span, sources_);
+    out.source = span;
+    out.reason = fmt::format("`require always` `{}` cannot hold: every plan ends with `{}` at least {}",
+                             out.requirement, bound.symbol, total);
+    return out;
+  }
+  return std::nullopt;
+}
+
+// The least growth of the measured variable over `effects`, under `reqs`, from any state the
+// open cells allow: the smallest k for which some choice keeps it below k + 1, by doubling and
+// bisection. Nothing when it may shrink or no bound is found.
+std::optional<std::int64_t> Planner::leastGrowth(const TravelBound& bound, const gcl::Block& effects,
+                                                 const std::vector<Requirement>& reqs,
+                                                 const std::vector<CellDomain>& open) {
+  const Term measured = wp::stateVar(bound.symbol, wp::Sort{wp::BaseSort::Int, false});
+  auto grows = [&](std::int64_t below) {  // whether some choice ends it below `below`
+    wp::WpContext ctx;
+    std::vector<Requirement> all = reqs;
+    all.push_back({wp::wp(effects, wp::compare(wp::Kind::Lt, measured, wp::intConst(below)), ctx), bound.label});
+    return !unsatisfiable(bound.state, open, all, kPreflightBudget);
+  };
+  if (grows(0)) return std::nullopt;
+  std::int64_t low = 0, high = 1;  // not below `low`; below `high` once found
+  while (!grows(high)) {
+    if (high > std::numeric_limits<std::int64_t>::max() / 4) return std::nullopt;
+    low = high;
+    high *= 2;
+  }
+  while (high - low > 1) {
+    std::int64_t mid = low + (high - low) / 2;
+    (grows(mid) ? high : low) = mid;
+  }
+  return low;
+}
+
+// The values `target` (a cell term over the segment's holes) may have after `effects`, under
+// `reqs`, from any state the open cells allow.
+std::vector<Value> Planner::endValues(const TravelBound& bound, const gcl::Block& effects,
+                                      const std::vector<Requirement>& reqs, const std::vector<CellDomain>& open,
+                                      const Term& target) {
+  std::vector<Value> out;
+  for (const Value& v : cellValues(bound.state, *bound.state.symbolId(target.name()))) {
+    wp::WpContext ctx;
+    std::vector<Requirement> all = reqs;
+    all.push_back({wp::wp(effects, wp::eq(target, valueTerm(v, target.sort())), ctx), bound.label});
+    if (!unsatisfiable(bound.state, open, all, kPreflightBudget)) out.push_back(v);
+  }
+  return out;
 }
 
 PlanOutcome Planner::run(const State& initial) {
@@ -1833,6 +2209,10 @@ PlanOutcome Planner::run(const State& initial) {
         checkedEverywhere = true;
         if (auto impossible = failsEverywhere(initial)) {
           outcome.noPlan = std::move(*impossible);
+          return finish(PlanOutcome::Kind::NoPlan);
+        }
+        if (auto tooLong = options_.boundTravel ? travelExceedsBound(initial) : std::nullopt) {
+          outcome.noPlan = std::move(*tooLong);
           return finish(PlanOutcome::Kind::NoPlan);
         }
       }

@@ -49,6 +49,7 @@ struct PlanOptions {
   std::optional<double> timeoutSeconds;        // the whole search
   smt::SolverOptions solver;
   bool learn = true;                 // learn nogoods; false = blocking clauses only (for tests)
+  bool boundTravel = true;           // a bound the least travel breaks ends the search; false = by search alone (for tests)
   std::size_t whileLimit = 10000;    // iterations of one `while exists` before giving up
 };
 

@@ -117,10 +117,39 @@ TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not
   // nogoods over the remaining objects as a set (`forall x. #remaining(x) ==> ...`), so the
   // search fails once per iteration instead of once per order of storing the five objects
   // (2824 backtracks with per-object nogoods).
-  Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt", kConfigs + "Scena_SAT_primer_iz_rada.txt", 49);
+  // The bound on the least travel would end this search before it starts, so it is off here.
+  runtime::PlanOptions searchAlone;
+  searchAlone.boundTravel = false;
+  Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt", kConfigs + "Scena_SAT_primer_iz_rada.txt", 49,
+          searchAlone);
   REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
   CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
   CHECK(run.outcome.stats.backtracks <= 12);
+}
+
+TEST_CASE("the least travel of every plan: 20 objects under 100 is no plan without search") {
+  // Each object's packing and storing trips cost at least their cheapest choice; their sum (241)
+  // breaks `traveled < max_length` at the end of any plan, whatever the order. The search alone
+  // took about two minutes here (and timed out on Domen_UNSAT_19mesta).
+  for (const char* domain : {"Domen_SAT_2blokiranja", "Domen_UNSAT_19mesta"}) {
+    Run run("outlines/thesis.tp", kConfigs + domain + ".txt", kConfigs + "Scena_SAT_20predmeta.txt", 100);
+    requireNoPlanNaming(run, "traveled < max_length");
+    CHECK(run.outcome.noPlan.reason.find("at least 241") != std::string::npos);
+    CHECK(run.outcome.stats.backtracks == 0);
+  }
+}
+
+TEST_CASE("the least travel is a lower bound, not more: one above it, a plan of exactly that length") {
+  // On 10 objects the bound is 125, the thesis's own total (Table 6.1): under the strict `<`,
+  // 125 is no plan and 126 is the plan of 125.
+  const std::string domain = kConfigs + "Domen_SAT_10blokiranja.txt";
+  const std::string scene = kConfigs + "Scena_SAT_10predmeta.txt";
+  Run tight("outlines/thesis.tp", domain, scene, 125);
+  requireNoPlanNaming(tight, "traveled < max_length");
+  CHECK(tight.outcome.noPlan.reason.find("at least 125") != std::string::npos);
+  Run loose("outlines/thesis.tp", domain, scene, 126);
+  requireCheckedPlan(loose);
+  CHECK(loose.outcome.plan.totalLength() == 125);
 }
 
 TEST_CASE("an isolated storage under pack_process_store: no plan at the first conflict") {
