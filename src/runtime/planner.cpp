@@ -1951,6 +1951,7 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     std::set<std::string> updated;
     writeTargets(effects, targets, updated);
     std::erase_if(targets, [&](const Term& t) { return t.name() == bound.symbol; });
+    if (updated.count(bound.symbol)) return std::nullopt;
     const ForeachNode* loop = segment.loop;
 
     if (!loop) {  // straight-line steps
@@ -2003,7 +2004,9 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     for (const auto& target : targets) {
       if (target.name() == loop->remaining) continue;
       if (target.arity() == 0) globals.push_back(target);
-      else if (std::find(target.args().begin(), target.args().end(), *element) != target.args().end())
+      else if (std::find(target.args().begin(), target.args().end(), *element) != target.args().end() &&
+               std::all_of(target.args().begin(), target.args().end(),
+                           [&](const Term& a) { return a == *element || wp::holes(a).empty(); }))
         atElement.push_back(target);
       else
         updated.insert(target.name());
@@ -2073,10 +2076,11 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     i = end;
   }
 
+  // A plan without steps checks no `require always`; one that grows the variable has a step.
   std::int64_t start = initial.read(measured, {}).v;
   State after = bound.state;
   std::int64_t total = 0;
-  if (__builtin_add_overflow(start, least, &total)) return std::nullopt;
+  if (least <= 0 || __builtin_add_overflow(start, least, &total)) return std::nullopt;
   after.write(measured, {}, Value::integer(total));
   for (const auto& [condition, span] : bound.bounds) {
     if (holdsOn(condition, view_, after, bindings_)) continue;
@@ -2211,7 +2215,14 @@ PlanOutcome Planner::run(const State& initial) {
           outcome.noPlan = std::move(*impossible);
           return finish(PlanOutcome::Kind::NoPlan);
         }
-        if (auto tooLong = options_.boundTravel ? travelExceedsBound(initial) : std::nullopt) {
+        std::optional<NoPlan> tooLong;
+        try {
+          if (options_.boundTravel) tooLong = travelExceedsBound(initial);
+        } catch (const smt::GroundError&) {
+          // The bound only shortens the search; what cannot be ground is the search's to report,
+          // where it meets it.
+        }
+        if (tooLong) {
           outcome.noPlan = std::move(*tooLong);
           return finish(PlanOutcome::Kind::NoPlan);
         }

@@ -28,6 +28,11 @@
 // previous choice instead (a blocking clause): plain chronological backtracking. Either way the
 // search is complete: when the first segment runs out of choices, no plan exists under the
 // outline; a --max-backtracks or --timeout limit answers Unknown, never NoPlan.
+//
+// At the first conflict two checks may end the search at once (docs/planner.md): a segment the
+// outline must reach fails on every state, or the least travel every plan must drive, a lower
+// bound summed over the loop iterations' cheapest choices, already breaks a `require always`
+// bound on it.
 #include <chrono>
 #include <cstdint>
 #include <map>
