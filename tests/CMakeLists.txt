@@ -28,10 +28,6 @@ foreach(input ${golden_inputs})
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
                    --tampc $<TARGET_FILE:tampc> ${input}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  # Searches that take tens of seconds (golden/plan_long/): the sanitizer run skips them.
-  if(name MATCHES "^plan_long/")
-    set_tests_properties(golden/${name} PROPERTIES LABELS long)
-  endif()
 endforeach()
 
 # Hostile inputs at every entry point: never a crash or a hang (tests/corpus/run_corpus.py).

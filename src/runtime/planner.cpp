@@ -453,6 +453,23 @@ struct TravelBound {
   std::size_t label = 0;  // of the conjuncts it adds
 };
 
+// The least travel of every plan from the initial state, and what it is made of: per loop, the
+// least cost of each element's iteration when it is not the loop's first (it then starts where
+// an iteration ends), and the least travel after the loop; the same after each straight
+// segment (by position). So after any segment the travel still to come is bounded by what its
+// state says is left: the requirement `Planner::requireTravelFits` adds.
+struct LeastTravel {
+  std::string symbol;
+  std::vector<std::pair<Term, frontend::Span>> bounds;
+  std::int64_t total = 0;
+  struct Loop {
+    std::vector<std::pair<Value, std::int64_t>> later;
+    std::int64_t after = 0;
+  };
+  std::map<const ForeachNode*, Loop> loops;
+  std::map<std::string, std::int64_t> afterSegment;
+};
+
 // ---------------------------------------------------------------------------------------------
 // The cursor over the program
 
@@ -609,7 +626,9 @@ class Planner {
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
   std::optional<NoPlan> failsEverywhere(const State& initial);
-  std::optional<NoPlan> travelExceedsBound(const State& initial);
+  std::optional<LeastTravel> leastTravel(const State& initial);
+  std::optional<NoPlan> travelExceeds(const LeastTravel& travel, const State& initial);
+  void requireTravelFits(const Node& node);
   std::optional<std::int64_t> leastGrowth(const TravelBound& bound, const gcl::Block& effects,
                                           const std::vector<Requirement>& reqs, const std::vector<CellDomain>& open);
   std::vector<Value> endValues(const TravelBound& bound, const gcl::Block& effects, const std::vector<Requirement>& reqs,
@@ -638,6 +657,10 @@ class Planner {
   // Per state symbol: the values it can take in any run, where that is smaller than its sort
   // (a Base that only moves along routes stays in its start's connected part of the graph).
   std::map<std::size_t, std::vector<Value>> invariant_;
+  // Once the first conflict has measured it: the least travel, for the requirement each segment
+  // gets from it.
+  std::optional<LeastTravel> leastTravel_;
+  std::set<std::string> travelRequired_;  // the positions that have that requirement
 };
 
 std::size_t Planner::addLabel(Label label) {
@@ -1855,7 +1878,7 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
 // state no element indexes: dropping requirements only lowers the bound, so it stays sound.
 // Gives up (nothing) on outlines it cannot measure: a `while`, a nested or cut loop, a loop
 // whose body writes other elements' cells, another written Int, a growth that may be negative.
-std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
+std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   Cursor cursor;
   enterBlock(cursor, program_.body, {}, "", std::nullopt);
   std::vector<Segment> segments;
@@ -1940,6 +1963,13 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     return it != unsure.end() ? it->second : std::vector<Value>{bound.state.read(cell.symbol, cell.args)};
   };
 
+  LeastTravel travel{bound.symbol, bound.bounds, 0, {}, {}};
+  struct Stage {
+    std::string key;  // a straight segment's position
+    const ForeachNode* loop = nullptr;
+    std::int64_t through = 0;  // the least travel up to its end
+  };
+  std::vector<Stage> stages;
   std::int64_t least = 0;
   for (std::size_t i = 0; i < segments.size();) {
     const Segment& segment = segments[i];
@@ -1958,6 +1988,7 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
       auto open = openCells({});
       auto growth = leastGrowth(bound, effects, reqs, open);
       if (!growth || __builtin_add_overflow(least, *growth, &least)) return std::nullopt;
+      stages.push_back({segment.key, nullptr, least});
       std::vector<std::pair<Cell, std::vector<Value>>> ends;
       for (const auto& target : targets) {
         if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(bound, effects, reqs, open, target));
@@ -2048,6 +2079,7 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
     std::int64_t later = 0;
     std::optional<std::int64_t> firstExtra;
+    LeastTravel::Loop& costs = travel.loops[loop];
     for (const auto& x : elements) {
       Term constant = valueTerm(x, loop->sort);
       Renaming fixed;
@@ -2057,9 +2089,11 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
       auto first = leastGrowth(bound, own, ownReqs, openCells(atStart));
       auto rest = globals.empty() ? first : leastGrowth(bound, own, ownReqs, openCells(atEnd));
       if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return std::nullopt;
+      costs.later.emplace_back(x, *rest);
       firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
     }
     if (__builtin_add_overflow(least, later + firstExtra.value_or(0), &least)) return std::nullopt;
+    stages.push_back({"", loop, least});
     for (auto& [cell, values] : atEnd) {
       if (values.empty()) return std::nullopt;
       setCell(cell, std::move(values));
@@ -2076,13 +2110,23 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     i = end;
   }
 
+  travel.total = least;
+  for (const auto& stage : stages) {
+    if (stage.loop) travel.loops[stage.loop].after = least - stage.through;
+    else travel.afterSegment[stage.key] = least - stage.through;
+  }
+  return travel;
+}
+
+std::optional<NoPlan> Planner::travelExceeds(const LeastTravel& travel, const State& initial) {
   // A plan without steps checks no `require always`; one that grows the variable has a step.
-  std::int64_t start = initial.read(measured, {}).v;
-  State after = bound.state;
+  const std::size_t measured = *initial.symbolId(travel.symbol);
   std::int64_t total = 0;
-  if (least <= 0 || __builtin_add_overflow(start, least, &total)) return std::nullopt;
+  if (travel.total <= 0 || __builtin_add_overflow(initial.read(measured, {}).v, travel.total, &total))
+    return std::nullopt;
+  State after = initial;
   after.write(measured, {}, Value::integer(total));
-  for (const auto& [condition, span] : bound.bounds) {
+  for (const auto& [condition, span] : travel.bounds) {
     if (holdsOn(condition, view_, after, bindings_)) continue;
     NoPlan out;
     out.kind = NoPlan::Kind::Unsat;
@@ -2090,10 +2134,48 @@ std::optional<NoPlan> Planner::travelExceedsBound(const State& initial) {
     out.requirement = sourceText(span, sources_);
     out.source = span;
     out.reason = fmt::format("`require always` `{}` cannot hold: every plan ends with `{}` at least {}",
-                             out.requirement, bound.symbol, total);
+                             out.requirement, travel.symbol, total);
     return out;
   }
   return std::nullopt;
+}
+
+// The requirement the least travel gives a segment: its choices must leave the bounds room for
+// the travel still to come, `traveled + (the least cost of each element still remaining) + (the
+// least travel after the loop) < max_length`, regressed through the segment's effects. Every
+// completion of a state that breaks it breaks `require always` at its end, so no plan is lost,
+// and the search no longer tries the orders that only the end would refute. It is learned at
+// the segment's position, so conflict analysis sees it like any other requirement there.
+void Planner::requireTravelFits(const Node& node) {
+  if (!travelRequired_.insert(node.segment.key).second) return;
+  std::optional<Term> still;
+  if (const ForeachNode* loop = node.segment.loop) {
+    auto it = leastTravel_->loops.find(loop);
+    if (it == leastTravel_->loops.end()) return;
+    std::vector<Term> parts{wp::intConst(it->second.after)};
+    for (const auto& [x, cost] : it->second.later) {
+      Term remaining = wp::app(wp::SymbolKind::State, loop->remaining, {valueTerm(x, loop->sort)},
+                               wp::Sort{wp::BaseSort::Bool, false});
+      parts.push_back(wp::ite(remaining, wp::intConst(cost), wp::intConst(0)));
+    }
+    still = wp::add(std::move(parts));
+  } else if (auto it = leastTravel_->afterSegment.find(node.segment.key); it != leastTravel_->afterSegment.end()) {
+    still = wp::intConst(it->second);
+  }
+  if (!still) return;
+  auto& here = learned_[node.segment.key];
+  for (const auto& [condition, span] : leastTravel_->bounds) {
+    const Term measured = wp::stateVar(leastTravel_->symbol, wp::Sort{wp::BaseSort::Int, false});
+    gcl::Block block = effectsOf(node.segment.block);
+    block.push_back({span, gcl::Assign{{measured}, {wp::add(measured, *still)}}});
+    wp::WpContext ctx;
+    Label label;
+    label.span = span;
+    label.origin = "`require always`, with the least travel still to come,";
+    label.where = node.segment.where;
+    label.iteration = node.segment.iteration;
+    here.push_back(Requirement{wp::wp(block, condition, ctx), addLabel(std::move(label))});
+  }
 }
 
 // The least growth of the measured variable over `effects`, under `reqs`, from any state the
@@ -2185,6 +2267,7 @@ PlanOutcome Planner::run(const State& initial) {
     node.after = cursor;
     ++sequence_;
     node.base = requirementsOf(node.segment);
+    if (leastTravel_) requireTravelFits(node);
     return true;
   };
 
@@ -2215,16 +2298,18 @@ PlanOutcome Planner::run(const State& initial) {
           outcome.noPlan = std::move(*impossible);
           return finish(PlanOutcome::Kind::NoPlan);
         }
-        std::optional<NoPlan> tooLong;
         try {
-          if (options_.boundTravel) tooLong = travelExceedsBound(initial);
+          if (options_.boundTravel) leastTravel_ = leastTravel(initial);
         } catch (const smt::GroundError&) {
           // The bound only shortens the search; what cannot be ground is the search's to report,
           // where it meets it.
         }
-        if (tooLong) {
-          outcome.noPlan = std::move(*tooLong);
-          return finish(PlanOutcome::Kind::NoPlan);
+        if (leastTravel_) {
+          if (auto tooLong = travelExceeds(*leastTravel_, initial)) {
+            outcome.noPlan = std::move(*tooLong);
+            return finish(PlanOutcome::Kind::NoPlan);
+          }
+          for (const auto& waiting : stack) requireTravelFits(waiting);
         }
       }
       // The conflict as a nogood over the failed segment's start state; without one (the core
