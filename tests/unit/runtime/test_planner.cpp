@@ -139,6 +139,18 @@ TEST_CASE("the least travel of every plan: 20 objects under 100 is no plan witho
   }
 }
 
+TEST_CASE("the least travel guides the search: a tight bound is met without trying every order") {
+  // Under 54 the worked example has plans (49), but most orders of packing are too long only
+  // together with the storing. From the first conflict on, every segment must leave room for
+  // the least travel still to come, so a too long order fails where it is chosen (about 10
+  // backtracks), not at the end of the storing loop (thousands, 5 s).
+  Run run("outlines/pack_process_store.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt",
+          kConfigs + "Scena_SAT_primer_iz_rada.txt", 54);
+  requireCheckedPlan(run);
+  CHECK(run.outcome.plan.totalLength() <= 54);
+  CHECK(run.outcome.stats.backtracks <= 20);
+}
+
 TEST_CASE("the least travel is a lower bound, not more: one above it, a plan of exactly that length") {
   // On 10 objects the bound is 125, the thesis's own total (Table 6.1): under the strict `<`,
   // 125 is no plan and 126 is the plan of 125.
