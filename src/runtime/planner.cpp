@@ -1867,8 +1867,9 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
 
 // Every plan must let a `require always` bound such as `traveled < max_length` hold after its
 // last step, so when the travel that every plan must drive already breaks it, no plan exists,
-// and no search is needed (the search would have to try every order of the objects to see it).
-// The travel is bounded from below one loop at a time: each element's iteration costs at least
+// and no search is needed (the search would have to try every order of the objects to see it):
+// Planner::travelExceeds. Where it does not, the same costs guide the search
+// (Planner::requireTravelFits). The travel is bounded from below one loop at a time: each element's iteration costs at least
 // its cheapest choice on any state the iteration can start in, and the loop at least the sum.
 // The states are over-approximated per cell: a cell no segment has written is known; a written
 // one may hold any value its writer could leave there, found by asking for each value whether
