@@ -243,14 +243,9 @@ GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
     for (const auto& c : openCells_)
       if (c.symbol == lookups_[a].symbol && !std::binary_search(n.holes.begin(), n.holes.end(), c.hole))
         n.holes.insert(std::lower_bound(n.holes.begin(), n.holes.end(), c.hole), c.hole);
+  if (n.holes.empty()) return constant(evalNode(n, {}).value_or(Value::undefined()));  // everything known: fold
   nodes_.push_back(std::move(n));
-  auto id = static_cast<GId>(nodes_.size() - 1);
-  if (nodes_[id].holes.empty()) {  // everything known: fold
-    auto v = eval(id, {});
-    nodes_.pop_back();
-    return constant(v.value_or(Value::undefined()));
-  }
-  return id;
+  return static_cast<GId>(nodes_.size() - 1);
 }
 
 std::uint32_t GroundQuery::lookupTable(bool state, std::size_t symbol) {
@@ -444,7 +439,10 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
 // Evaluation (three-valued over partial assignments)
 
 std::optional<Value> GroundQuery::eval(GId id, const std::vector<std::optional<Value>>& assignment) const {
-  const GNode& n = nodes_[id];
+  return evalNode(nodes_[id], assignment);
+}
+
+std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const {
   switch (n.kind) {
     case GKind::Const: return n.value;
     case GKind::Hole:

@@ -189,6 +189,7 @@ class GroundQuery {
   };
   struct Env;
   GId ground(const wp::Term& t, Env& env);
+  std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;
   std::uint32_t lookupTable(bool state, std::size_t symbol);
