@@ -95,9 +95,9 @@ int runPlan(const Args& args) {
 
   if (args.has("stats")) {
     const auto& st = outcome.stats;
-    std::cerr << fmt::format("tampc: search: {} segments executed, {} queries ({} reached Z3), {} backtracks, "
-                             "{} nogoods learned, {:.3f} s\n",
-                             st.segments, st.queries, st.z3Queries, st.backtracks, st.learned, st.seconds);
+    std::cerr << fmt::format("tampc: search: {} segments executed, {} queries and {} analysis checks ({} reached Z3), "
+                             "{} backtracks, {} nogoods learned, {:.3f} s\n",
+                             st.segments, st.queries, st.checks, st.z3Queries, st.backtracks, st.learned, st.seconds);
   }
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) {
     std::string text = format == "json" ? runtime::writeNoPlanJson(outcome.noPlan, sources)

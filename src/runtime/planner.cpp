@@ -1615,7 +1615,6 @@ smt::SolveResult Planner::solveNode(Node& node) {
   }
   auto result = solver_.solve(q);
   ++stats_.queries;
-  if (result.usedZ3) ++stats_.z3Queries;
   if (result.status == smt::Status::Sat) {
     node.model.clear();
     for (const auto& h : node.segment.holes)
@@ -2235,6 +2234,8 @@ PlanOutcome Planner::run(const State& initial) {
   auto started = std::chrono::steady_clock::now();
   auto finish = [&](PlanOutcome::Kind kind) {
     stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    stats_.checks = solver_.stats().checks;
+    stats_.z3Queries = solver_.stats().z3Queries;
     outcome.kind = kind;
     outcome.stats = stats_;
     return outcome;

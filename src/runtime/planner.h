@@ -62,8 +62,9 @@ struct PlanStats {
   std::size_t segments = 0;    // queries answered sat and executed
   std::size_t backtracks = 0;
   std::size_t learned = 0;     // nogoods learned as requirements of earlier segments
-  std::size_t queries = 0;
-  std::size_t z3Queries = 0;
+  std::size_t queries = 0;     // one per segment tried
+  std::size_t checks = 0;      // conflict analysis's satisfiability checks
+  std::size_t z3Queries = 0;   // of both, those that reached Z3
   double seconds = 0;          // wall-clock time of the search
 };
 

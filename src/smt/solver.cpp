@@ -90,6 +90,7 @@ SolveResult Solver::solve(GroundQuery& query) {
 }
 
 Status Solver::check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit) {
+  ++stats_.checks;
   std::vector<std::size_t> all(query.conjuncts().size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   GroundAnswer answer = decideGround(query, all, effortLimit);

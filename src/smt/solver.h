@@ -47,8 +47,9 @@ struct SolverOptions {
 };
 
 struct SolverStats {
-  std::size_t queries = 0;
-  std::size_t z3Queries = 0;
+  std::size_t queries = 0;    // solve()
+  std::size_t checks = 0;     // check()
+  std::size_t z3Queries = 0;  // of either, those that reached Z3
 };
 
 class Solver {
