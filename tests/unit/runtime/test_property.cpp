@@ -1,6 +1,7 @@
 // Property test of the incremental planner over a few hundred small random worlds, with
-// outlines/pack_process_store.tp: every plan it finds passes the checker, and whether a plan
-// exists agrees with an independent brute-force search over the same outline's semantics.
+// outlines/pack_process_store.tp and outlines/thesis.tp: every plan it finds passes the checker,
+// and whether a plan exists agrees with an independent brute-force search over the same
+// outline's semantics.
 //
 // The brute force shares nothing with the planner, the wp code or world::Routes: it computes
 // shortest distances itself (Floyd–Warshall over the world's paths) and enumerates every order of
@@ -12,6 +13,12 @@
 //   place(o, ?slot, ?p)  ?slot free and clear once o is lifted; the robot travels there;
 //   run(machine)         marks the objects standing in the machine processed;
 //   require always traveled <= max_length after every step, and the final goal.
+// thesis.tp adds its heuristics and a strict bound:
+//   findPlace            ?slot blocks no other free slot of its region;
+//   pickup (packing)     no waiting object outside the machine is larger than o;
+//   require always traveled < max_length.
+// The size rule applies a world function to the loop's element, which the planner's nogoods
+// must respect (they may not treat the objects alike); pack_process_store has no such rule.
 // The worlds are generated deterministically (a fixed seed, our own generator rather than
 // <random>'s distributions, whose output differs between standard libraries), so a failure
 // reproduces exactly; its message prints the world.
@@ -142,10 +149,13 @@ RandomWorld generate(Rng& rng) {
   return w;
 }
 
+// Which outline the brute force follows.
+enum class Outline { PackProcessStore, Thesis };
+
 // The brute force: depth-first over objects and slots, both phases.
 class BruteForce {
  public:
-  explicit BruteForce(const RandomWorld& w) : w_(w) {
+  BruteForce(const RandomWorld& w, Outline outline) : w_(w), thesis_(outline == Outline::Thesis) {
     for (std::size_t o = 0; o < w.objects.size(); ++o) {
       loc_.push_back(w.objects[o].slot);
       if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
@@ -168,14 +178,33 @@ class BruteForce {
   bool travel(int from, int to, std::int64_t& traveled) const {
     if (w_.dist[from][to] == kNoRoute) return false;
     traveled += w_.dist[from][to];
-    return traveled <= w_.maxLength;
+    return withinBound(traveled);
+  }
+  bool withinBound(std::int64_t traveled) const { return thesis_ ? traveled < w_.maxLength : traveled <= w_.maxLength; }
+  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
+  bool blocksNoFreeSlot(int slot, int region) const {
+    for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s)
+      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
+    return true;
+  }
+  // thesis.tp's packing rule: no waiting object outside the machine is larger than o (one held
+  // is outside: `in(none, machine)` is false).
+  bool largestOutside(int o) const {
+    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
+      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
+      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
+    }
+    return true;
   }
 
   bool phase(int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
     if (count == waiting_.size()) {
-      // run(machine) needs nothing: every waiting object stands in the machine now, so all are
-      // processed; after storing, the goal holds by construction.
+      // run(machine) is a step, so `require always` holds after it (which only a strict bound
+      // can break: at 0, thesis.tp has no plan even without objects); every waiting object
+      // stands in the machine now, so all are processed; after storing, the goal holds by
+      // construction.
       if (region == kStorage) return true;
+      if (!withinBound(traveled)) return false;
       std::vector<bool> again(waiting_.size(), false);
       return phase(kStorage, again, 0, robot, traveled);
     }
@@ -186,9 +215,11 @@ class BruteForce {
       for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s) {
         // findPlace, before the pickup.
         if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;
+        if (thesis_ && !blocksNoFreeSlot(s, region)) continue;
         // pickup
         auto from = loc_[o];
         if (!from || !clear(*from)) continue;
+        if (thesis_ && region == kMachine && !largestOutside(o)) continue;
         std::int64_t t = traveled;
         int pickupBase = w_.slotBase[*from];
         if (!travel(robot, pickupBase, t)) continue;
@@ -212,6 +243,7 @@ class BruteForce {
   }
 
   const RandomWorld& w_;
+  bool thesis_ = false;
   std::vector<std::optional<int>> loc_;
   std::vector<int> waiting_;
   bool holding_ = false;
@@ -224,13 +256,14 @@ struct PlannerAnswer {
   std::string problems;  // diagnostics and checker violations, for the failure message
 };
 
-PlannerAnswer runPlanner(const RandomWorld& w) {
+PlannerAnswer runPlanner(const RandomWorld& w, Outline which) {
   PlannerAnswer answer;
   frontend::SourceManager sources;
   std::ostringstream err;
   frontend::Diagnostics diags(sources, err);
   std::string root = TAMPC_SOURCE_ROOT;
-  auto unit = frontend::loadUnit(root + "/outlines/pack_process_store.tp", sources, diags, {{}, root});
+  const char* path = which == Outline::Thesis ? "/outlines/thesis.tp" : "/outlines/pack_process_store.tp";
+  auto unit = frontend::loadUnit(root + path, sources, diags, {{}, root});
   frontend::FileId file = sources.add("random.tp", w.text);
   auto world = world::loadWorld(file, file, sources, diags);
   frontend::ast::Decl* outline = unit ? runtime::findOutline(*unit, diags) : nullptr;
@@ -259,16 +292,16 @@ PlannerAnswer runPlanner(const RandomWorld& w) {
   return answer;
 }
 
-}  // namespace
-
-TEST_CASE("pack_process_store on random worlds: plans pass the checker, verdicts agree with brute force") {
+// Every plan passes the checker and within the bound; "no plan" exactly where the brute force
+// finds none.
+void checkOnRandomWorlds(Outline outline, std::uint64_t seed) {
   constexpr int kWorlds = 300;
-  Rng rng(20261212);
+  Rng rng(seed);
   int found = 0;
   for (int i = 0; i < kWorlds; ++i) {
     RandomWorld w = generate(rng);
-    bool exists = BruteForce(w).planExists();
-    PlannerAnswer answer = runPlanner(w);
+    bool exists = BruteForce(w, outline).planExists();
+    PlannerAnswer answer = runPlanner(w, outline);
     CAPTURE(i);
     CAPTURE(w.maxLength);
     CAPTURE(w.text);
@@ -285,4 +318,14 @@ TEST_CASE("pack_process_store on random worlds: plans pass the checker, verdicts
   // The generator must give both verdicts often, or the agreement above says little.
   CHECK(found > kWorlds / 5);
   CHECK(found < kWorlds * 4 / 5);
+}
+
+}  // namespace
+
+TEST_CASE("pack_process_store on random worlds: plans pass the checker, verdicts agree with brute force") {
+  checkOnRandomWorlds(Outline::PackProcessStore, 20261212);
+}
+
+TEST_CASE("thesis.tp on random worlds: plans pass the checker, verdicts agree with brute force") {
+  checkOnRandomWorlds(Outline::Thesis, 20261213);
 }
