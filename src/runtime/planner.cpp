@@ -412,6 +412,19 @@ bool readsOtherElements(const Term& t, wp::BaseSort sort, const Term& element) {
   return others;
 }
 
+// The requirements on the loop element's own cells and on state no element indexes, after
+// `renaming` (which may fix the element): an iteration checked on its own, whatever the other
+// elements' iterations do.
+std::vector<Requirement> ownRequirements(const std::vector<Requirement>& reqs, const Renaming& renaming,
+                                         wp::BaseSort sort, const Term& element) {
+  std::vector<Requirement> own;
+  for (const auto& r : reqs) {
+    Term t = rename(r.term, renaming);
+    if (!readsOtherElements(t, sort, element)) own.push_back(Requirement{std::move(t), r.label});
+  }
+  return own;
+}
+
 // The cells a block assigns (`loc(?o#3)`, `robot`, in order of first write) and the symbols it
 // updates for every argument at once.
 void writeTargets(const gcl::Block& block, std::vector<Term>& assigned, std::set<std::string>& updated) {
@@ -625,6 +638,8 @@ class Planner {
   Term valueTerm(Value value, wp::Sort sort);
   std::optional<std::size_t> bestLabel(const std::vector<std::size_t>& core) const;
   void computeInvariants(const State& initial);
+  // The elements of a loop whose set depends on no state (`staticSet`), from any state.
+  std::vector<Value> loopElements(const ForeachNode& loop, const State& initial);
   std::optional<NoPlan> failsEverywhere(const State& initial);
   std::optional<LeastTravel> leastTravel(const State& initial);
   std::optional<NoPlan> travelExceeds(const LeastTravel& travel, const State& initial);
@@ -1806,6 +1821,16 @@ bool Planner::refutedWithReadsOpen(const Node& node, const std::vector<Requireme
 // segments before it could be done. The walk stops where the segments to come depend on the
 // state (a `while`, a set that changes). Each loop body is checked once, at its first
 // iteration, and so is the segment with `require final`.
+std::vector<Value> Planner::loopElements(const ForeachNode& loop, const State& initial) {
+  std::vector<Value> elements;
+  GroundQuery where = makeQuery(initial);
+  for (const auto& x : view_.entities(loop.sort.base)) {
+    where.bindVar(loop.var, x);
+    if (where.evaluate(loop.where).isTrue()) elements.push_back(x);
+  }
+  return elements;
+}
+
 std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
   Cursor cursor;
   enterBlock(cursor, program_.body, {}, "", std::nullopt);
@@ -1843,19 +1868,11 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
       if (auto none = refutedEverywhere(node, reqs)) return none;
       continue;
     }
-    GroundQuery where = makeQuery(initial);
-    for (const auto& x : view_.entities(loop->sort.base)) {
-      where.bindVar(loop->var, x);
-      if (!where.evaluate(loop->where).isTrue()) continue;
+    for (const auto& x : loopElements(*loop, initial)) {
       Term constant = valueTerm(x, loop->sort);
       Renaming fixed;
       fixed.holes[element->name()] = constant;
-      std::vector<Requirement> own;
-      for (const auto& r : reqs) {
-        Term t = rename(r.term, fixed);
-        if (!readsOtherElements(t, loop->sort.base, constant)) own.push_back(Requirement{std::move(t), r.label});
-      }
-      if (auto none = refutedEverywhere(node, own)) return none;
+      if (auto none = refutedEverywhere(node, ownRequirements(reqs, fixed, loop->sort.base, constant))) return none;
     }
   }
   return std::nullopt;
@@ -2014,21 +2031,8 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
     if (!topLevel || !element || !loop->carrier.empty() || !loop->staticSet ||
         !writesOnlyAtElement(segment.block, *element, loop->remaining, elementWritten))
       return std::nullopt;
-    std::vector<Value> elements;
-    GroundQuery where = makeQuery(initial);
-    for (const auto& x : view_.entities(loop->sort.base)) {
-      where.bindVar(loop->var, x);
-      if (where.evaluate(loop->where).isTrue()) elements.push_back(x);
-    }
+    std::vector<Value> elements = loopElements(*loop, initial);
     if (elements.size() != end - i) return std::nullopt;  // not one segment per iteration
-    auto ownRequirements = [&](const Renaming& renaming, const Term& x) {
-      std::vector<Requirement> own;
-      for (const auto& r : reqs) {
-        Term t = rename(r.term, renaming);
-        if (!readsOtherElements(t, loop->sort.base, x)) own.push_back(Requirement{std::move(t), r.label});
-      }
-      return own;
-    };
     // Global cells the body writes, where they may be when an iteration starts and ends; the
     // loop's element cells, what an iteration leaves in its own.
     std::vector<Term> globals, atElement;
@@ -2044,21 +2048,24 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
     }
     updated.erase(loop->remaining);
     for (const auto& name : updated) unknownSymbol(*initial.symbolId(name));
-    std::vector<Requirement> anyElement = ownRequirements({}, *element);
+    std::vector<Requirement> anyElement = ownRequirements(reqs, {}, loop->sort.base, *element);
     std::map<Cell, std::vector<Value>, CellLess> atStart, atEnd;
     for (const auto& g : globals) {
       Cell cell = *cellAt(g);
       atStart[cell] = valuesNow(cell);
     }
-    // The end values, from every start the loop can give an iteration: its own start or the end
-    // of an earlier iteration (to a fixpoint; each round only adds values).
-    for (bool grew = !globals.empty(); grew;) {
-      grew = false;
+    // Every start the loop can give an iteration: its own start or the end of an earlier one.
+    auto anyStart = [&] {
       std::map<Cell, std::vector<Value>, CellLess> starts = atStart;
       for (const auto& [cell, values] : atEnd)
         for (const auto& v : values)
           if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
-      auto open = openCells(starts);
+      return openCells(starts);
+    };
+    // The end values, from any start (to a fixpoint; each round only adds values).
+    for (bool grew = !globals.empty(); grew;) {
+      grew = false;
+      auto open = anyStart();
       for (const auto& g : globals) {
         Cell cell = *cellAt(g);
         auto values = endValues(bound, effects, anyElement, open, g);
@@ -2067,15 +2074,9 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
       }
     }
     std::vector<std::pair<Term, std::vector<Value>>> elementEnds;
-    {
-      std::map<Cell, std::vector<Value>, CellLess> starts = atStart;
-      for (const auto& [cell, values] : atEnd)
-        for (const auto& v : values)
-          if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
-      auto open = openCells(starts);
-      for (const auto& target : atElement)
-        elementEnds.emplace_back(target, endValues(bound, effects, anyElement, open, target));
-    }
+    auto open = anyStart();
+    for (const auto& target : atElement)
+      elementEnds.emplace_back(target, endValues(bound, effects, anyElement, open, target));
     // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
     std::int64_t later = 0;
     std::optional<std::int64_t> firstExtra;
@@ -2085,7 +2086,7 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
       Renaming fixed;
       fixed.holes[element->name()] = constant;
       gcl::Block own = rename(effects, fixed);
-      std::vector<Requirement> ownReqs = ownRequirements(fixed, constant);
+      std::vector<Requirement> ownReqs = ownRequirements(reqs, fixed, loop->sort.base, constant);
       auto first = leastGrowth(bound, own, ownReqs, openCells(atStart));
       auto rest = globals.empty() ? first : leastGrowth(bound, own, ownReqs, openCells(atEnd));
       if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return std::nullopt;
