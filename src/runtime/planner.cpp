@@ -456,12 +456,17 @@ void alwaysConditions(const gcl::Block& block, std::vector<std::pair<Term, front
   }
 }
 
-// The Int state variable a travel bound measures (`traveled`), the `require always` conditions
-// that bound it from above, and the state it is measured on: the variable at 0, every cell the
-// bound knows at its value (the others are open, with the values they may have).
+// The Int state variable a travel bound measures (`traveled`) and the `require always`
+// conditions that bound it from above.
 struct TravelBound {
   std::string symbol;
   std::vector<std::pair<Term, frontend::Span>> bounds;
+};
+
+// The state a travel bound is measured on: the variable at 0, every cell the measurement knows
+// at its value (the others are open, with the values they may have).
+struct Measuring {
+  const TravelBound& bound;
   State state;
   std::size_t label = 0;  // of the conjuncts it adds
 };
@@ -472,8 +477,7 @@ struct TravelBound {
 // segment (by position). So after any segment the travel still to come is bounded by what its
 // state says is left: the requirement `Planner::requireTravelFits` adds.
 struct LeastTravel {
-  std::string symbol;
-  std::vector<std::pair<Term, frontend::Span>> bounds;
+  TravelBound bound;
   std::int64_t total = 0;
   struct Loop {
     std::vector<std::pair<Value, std::int64_t>> later;
@@ -644,9 +648,9 @@ class Planner {
   std::optional<LeastTravel> leastTravel(const State& initial);
   std::optional<NoPlan> travelExceeds(const LeastTravel& travel, const State& initial);
   void requireTravelFits(const Node& node);
-  std::optional<std::int64_t> leastGrowth(const TravelBound& bound, const gcl::Block& effects,
+  std::optional<std::int64_t> leastGrowth(const Measuring& measuring, const gcl::Block& effects,
                                           const std::vector<Requirement>& reqs, const std::vector<CellDomain>& open);
-  std::vector<Value> endValues(const TravelBound& bound, const gcl::Block& effects, const std::vector<Requirement>& reqs,
+  std::vector<Value> endValues(const Measuring& measuring, const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                const std::vector<CellDomain>& open, const Term& target);
   std::optional<NoPlan> refutedEverywhere(const Node& node, std::vector<Requirement> reqs);
   bool refutedWithReadsOpen(const Node& node, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
@@ -1909,7 +1913,8 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   if (unknown) return std::nullopt;
 
   // The measured variable: one that a `require always` reads alone and bounds from above.
-  TravelBound bound{"", {}, initial, addLabel(Label{})};
+  LeastTravel travel;
+  TravelBound& bound = travel.bound;
   std::vector<std::pair<Term, frontend::Span>> conditions;
   for (const auto& segment : segments) alwaysConditions(segment.block, conditions);
   for (const auto& [condition, span] : conditions) {
@@ -1932,13 +1937,13 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   for (const auto& name : written)
     if (name != bound.symbol && initial.symbols()[*initial.symbolId(name)].result.base == wp::BaseSort::Int)
       return std::nullopt;  // the growth may depend on it, and an Int cell cannot be opened
-  const std::size_t measured = *initial.symbolId(bound.symbol);
-  bound.state.write(measured, {}, Value::integer(0));
+  Measuring measuring{bound, initial, addLabel(Label{})};
+  measuring.state.write(*initial.symbolId(bound.symbol), {}, Value::integer(0));
 
   std::map<Cell, std::vector<Value>, CellLess> unsure;
   auto setCell = [&](const Cell& cell, std::vector<Value> values) {
     if (values.size() == 1) {
-      bound.state.write(cell.symbol, cell.args, values.front());
+      measuring.state.write(cell.symbol, cell.args, values.front());
       unsure.erase(cell);
     } else {
       unsure[cell] = std::move(values);
@@ -1968,7 +1973,7 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   };
   auto cellAt = [&](const Term& target) -> std::optional<Cell> {  // nothing when a hole picks it
     Cell cell{*initial.symbolId(target.name()), {}};
-    GroundQuery q = makeQuery(bound.state);
+    GroundQuery q = makeQuery(measuring.state);
     for (const auto& a : target.args()) {
       if (!wp::holes(a).empty()) return std::nullopt;
       cell.args.push_back(q.evaluate(a));
@@ -1977,10 +1982,9 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   };
   auto valuesNow = [&](const Cell& cell) {
     auto it = unsure.find(cell);
-    return it != unsure.end() ? it->second : std::vector<Value>{bound.state.read(cell.symbol, cell.args)};
+    return it != unsure.end() ? it->second : std::vector<Value>{measuring.state.read(cell.symbol, cell.args)};
   };
 
-  LeastTravel travel{bound.symbol, bound.bounds, 0, {}, {}};
   struct Stage {
     std::string key;  // a straight segment's position
     const ForeachNode* loop = nullptr;
@@ -2003,12 +2007,12 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
 
     if (!loop) {  // straight-line steps
       auto open = openCells({});
-      auto growth = leastGrowth(bound, effects, reqs, open);
+      auto growth = leastGrowth(measuring, effects, reqs, open);
       if (!growth || __builtin_add_overflow(least, *growth, &least)) return std::nullopt;
       stages.push_back({segment.key, nullptr, least});
       std::vector<std::pair<Cell, std::vector<Value>>> ends;
       for (const auto& target : targets) {
-        if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(bound, effects, reqs, open, target));
+        if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(measuring, effects, reqs, open, target));
         else updated.insert(target.name());
       }
       for (auto& [cell, values] : ends) {
@@ -2068,7 +2072,7 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
       auto open = anyStart();
       for (const auto& g : globals) {
         Cell cell = *cellAt(g);
-        auto values = endValues(bound, effects, anyElement, open, g);
+        auto values = endValues(measuring, effects, anyElement, open, g);
         grew = grew || values.size() != atEnd[cell].size();
         atEnd[cell] = std::move(values);
       }
@@ -2076,7 +2080,7 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
     std::vector<std::pair<Term, std::vector<Value>>> elementEnds;
     auto open = anyStart();
     for (const auto& target : atElement)
-      elementEnds.emplace_back(target, endValues(bound, effects, anyElement, open, target));
+      elementEnds.emplace_back(target, endValues(measuring, effects, anyElement, open, target));
     // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
     std::int64_t later = 0;
     std::optional<std::int64_t> firstExtra;
@@ -2087,8 +2091,8 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
       fixed.holes[element->name()] = constant;
       gcl::Block own = rename(effects, fixed);
       std::vector<Requirement> ownReqs = ownRequirements(reqs, fixed, loop->sort.base, constant);
-      auto first = leastGrowth(bound, own, ownReqs, openCells(atStart));
-      auto rest = globals.empty() ? first : leastGrowth(bound, own, ownReqs, openCells(atEnd));
+      auto first = leastGrowth(measuring, own, ownReqs, openCells(atStart));
+      auto rest = globals.empty() ? first : leastGrowth(measuring, own, ownReqs, openCells(atEnd));
       if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return std::nullopt;
       costs.later.emplace_back(x, *rest);
       firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
@@ -2103,11 +2107,11 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
       if (values.empty()) return std::nullopt;
       for (const auto& x : elements) {
         Cell cell{*initial.symbolId(target.name()), {}};
-        for (const auto& a : target.args()) cell.args.push_back(a == *element ? x : makeQuery(bound.state).evaluate(a));
+        for (const auto& a : target.args()) cell.args.push_back(a == *element ? x : makeQuery(measuring.state).evaluate(a));
         setCell(cell, values);
       }
     }
-    if (auto remaining = initial.symbolId(loop->remaining)) bound.state.fill(*remaining, Value::boolean(false));
+    if (auto remaining = initial.symbolId(loop->remaining)) measuring.state.fill(*remaining, Value::boolean(false));
     i = end;
   }
 
@@ -2121,13 +2125,13 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
 
 std::optional<NoPlan> Planner::travelExceeds(const LeastTravel& travel, const State& initial) {
   // A plan without steps checks no `require always`; one that grows the variable has a step.
-  const std::size_t measured = *initial.symbolId(travel.symbol);
+  const std::size_t measured = *initial.symbolId(travel.bound.symbol);
   std::int64_t total = 0;
   if (travel.total <= 0 || __builtin_add_overflow(initial.read(measured, {}).v, travel.total, &total))
     return std::nullopt;
   State after = initial;
   after.write(measured, {}, Value::integer(total));
-  for (const auto& [condition, span] : travel.bounds) {
+  for (const auto& [condition, span] : travel.bound.bounds) {
     if (holdsOn(condition, view_, after, bindings_)) continue;
     NoPlan out;
     out.kind = NoPlan::Kind::Unsat;
@@ -2135,7 +2139,7 @@ std::optional<NoPlan> Planner::travelExceeds(const LeastTravel& travel, const St
     out.requirement = sourceText(span, sources_);
     out.source = span;
     out.reason = fmt::format("`require always` `{}` cannot hold: every plan ends with `{}` at least {}",
-                             out.requirement, travel.symbol, total);
+                             out.requirement, travel.bound.symbol, total);
     return out;
   }
   return std::nullopt;
@@ -2165,10 +2169,10 @@ void Planner::requireTravelFits(const Node& node) {
   }
   if (!still) return;
   auto& here = learned_[node.segment.key];
-  for (const auto& [condition, span] : leastTravel_->bounds) {
-    const Term measured = wp::stateVar(leastTravel_->symbol, wp::Sort{wp::BaseSort::Int, false});
-    gcl::Block block = effectsOf(node.segment.block);
-    block.push_back({span, gcl::Assign{{measured}, {wp::add(measured, *still)}}});
+  const Term measured = wp::stateVar(leastTravel_->bound.symbol, wp::Sort{wp::BaseSort::Int, false});
+  gcl::Block block = effectsOf(node.segment.block);
+  block.push_back({frontend::Span{}, gcl::Assign{{measured}, {wp::add(measured, *still)}}});  // not in the source
+  for (const auto& [condition, span] : leastTravel_->bound.bounds) {
     wp::WpContext ctx;
     Label label;
     label.span = span;
@@ -2182,15 +2186,15 @@ void Planner::requireTravelFits(const Node& node) {
 // The least growth of the measured variable over `effects`, under `reqs`, from any state the
 // open cells allow: the smallest k for which some choice keeps it below k + 1, by doubling and
 // bisection. Nothing when it may shrink or no bound is found.
-std::optional<std::int64_t> Planner::leastGrowth(const TravelBound& bound, const gcl::Block& effects,
+std::optional<std::int64_t> Planner::leastGrowth(const Measuring& measuring, const gcl::Block& effects,
                                                  const std::vector<Requirement>& reqs,
                                                  const std::vector<CellDomain>& open) {
-  const Term measured = wp::stateVar(bound.symbol, wp::Sort{wp::BaseSort::Int, false});
+  const Term measured = wp::stateVar(measuring.bound.symbol, wp::Sort{wp::BaseSort::Int, false});
   auto grows = [&](std::int64_t below) {  // whether some choice ends it below `below`
     wp::WpContext ctx;
     std::vector<Requirement> all = reqs;
-    all.push_back({wp::wp(effects, wp::compare(wp::Kind::Lt, measured, wp::intConst(below)), ctx), bound.label});
-    return !unsatisfiable(bound.state, open, all, kPreflightBudget);
+    all.push_back({wp::wp(effects, wp::compare(wp::Kind::Lt, measured, wp::intConst(below)), ctx), measuring.label});
+    return !unsatisfiable(measuring.state, open, all, kPreflightBudget);
   };
   if (grows(0)) return std::nullopt;
   std::int64_t low = 0, high = 1;  // not below `low`; below `high` once found
@@ -2208,15 +2212,15 @@ std::optional<std::int64_t> Planner::leastGrowth(const TravelBound& bound, const
 
 // The values `target` (a cell term over the segment's holes) may have after `effects`, under
 // `reqs`, from any state the open cells allow.
-std::vector<Value> Planner::endValues(const TravelBound& bound, const gcl::Block& effects,
+std::vector<Value> Planner::endValues(const Measuring& measuring, const gcl::Block& effects,
                                       const std::vector<Requirement>& reqs, const std::vector<CellDomain>& open,
                                       const Term& target) {
   std::vector<Value> out;
-  for (const Value& v : cellValues(bound.state, *bound.state.symbolId(target.name()))) {
+  for (const Value& v : cellValues(measuring.state, *measuring.state.symbolId(target.name()))) {
     wp::WpContext ctx;
     std::vector<Requirement> all = reqs;
-    all.push_back({wp::wp(effects, wp::eq(target, valueTerm(v, target.sort())), ctx), bound.label});
-    if (!unsatisfiable(bound.state, open, all, kPreflightBudget)) out.push_back(v);
+    all.push_back({wp::wp(effects, wp::eq(target, valueTerm(v, target.sort())), ctx), measuring.label});
+    if (!unsatisfiable(measuring.state, open, all, kPreflightBudget)) out.push_back(v);
   }
   return out;
 }
