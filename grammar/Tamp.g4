@@ -24,7 +24,7 @@ decl
   | 'scene' name 'of' name '{' sceneItem* '}'                            # sceneDecl
   ;
 
-stateSort : (sort (',' sort)* '->')? sort ;
+stateSort : sort ((',' sort)* '->' sort)? ;
 sort      : name QUESTION? ;
 params    : param (',' param)* ;
 param     : OUT? (name | HOLE) ':' sort ;
@@ -32,14 +32,15 @@ param     : OUT? (name | HOLE) ':' sort ;
 requiresClause : 'requires' expr ;
 ensuresClause  : 'ensures' expr ;
 
-// A block is a list of statements. Simple statements are separated by `;` (a trailing `;` is
-// optional); statements that end with a keyword or `}` need no separator. The grammar accepts
-// simple statements side by side and the AST builder asks for the `;` between them: that keeps
-// the choice between "another statement" and "the end of the block" a one-token decision, and
-// lets the message say exactly where the `;` is missing.
+// A block is a list of statements. A simple statement is followed by `;` or ends the list (a
+// trailing `;` is optional); statements that end with a keyword or `}` need no separator, and
+// stray `;` are allowed. The rule says exactly that, and is LL(1) in every decision: a
+// statement that goes on is never a question of how far the next one reaches. Accepting simple
+// statements side by side instead would make `f (x)` and `a -b` ambiguous (one statement or two?),
+// which ANTLR resolves only by looking ahead to the end of the next statement, at a cost that
+// dominated parsing.
 block    : '{' stmtList '}' ;
-stmtList : stmtItem* ;
-stmtItem : compoundStmt | simpleStmt | ';' ;
+stmtList : (compoundStmt | ';')* (simpleStmt (';' compoundStmt* simpleStmt?)*)? ;
 
 compoundStmt
   : 'foreach' name 'in' sort ('where' expr)? block                     # foreachStmt
@@ -75,8 +76,7 @@ expr
   | ('true' | 'false')                                               # boolExpr
   | 'none'                                                           # noneExpr
   | HOLE                                                             # holeExpr
-  | name '(' (expr (',' expr)*)? ')'                                   # applyExpr
-  | name                                                               # nameExpr
+  | name (call='(' (expr (',' expr)*)? ')')?                          # nameExpr
   | '(' expr ')'                                                     # parenExpr
   | op=('!' | '-') expr                                              # unaryExpr
   | expr '*' expr                                                    # mulExpr

@@ -165,10 +165,10 @@ Block AstBuilder::buildStmtList(P::StmtListContext& ctx) { return buildStmtList(
 
 Block AstBuilder::buildStmtList(P::StmtListContext& ctx, OutlineDecl* outline) {
   Block block;
-  for (auto* item : ctx.stmtItem()) {
+  for (auto* child : ctx.children) {  // statements in source order, between the `;`
     StmtPtr stmt;
-    if (item->compoundStmt()) stmt = buildCompound(*item->compoundStmt(), outline);
-    else if (item->simpleStmt()) stmt = buildSimple(*item->simpleStmt(), outline);
+    if (auto* compound = dynamic_cast<P::CompoundStmtContext*>(child)) stmt = buildCompound(*compound, outline);
+    else if (auto* simple = dynamic_cast<P::SimpleStmtContext*>(child)) stmt = buildSimple(*simple, outline);
     if (stmt) block.push_back(std::move(stmt));
   }
   return block;
@@ -409,8 +409,8 @@ ExprPtr AstBuilder::buildExpr(P::ExprContext& ctx) {
   if (dynamic_cast<P::NoneExprContext*>(&ctx)) return makeExpr(where, NoneLiteral{});
   if (auto* c = dynamic_cast<P::HoleExprContext*>(&ctx))
     return makeExpr(where, HoleRef{c->HOLE()->getText().substr(1)});
-  if (auto* c = dynamic_cast<P::NameExprContext*>(&ctx)) return makeExpr(where, NameRef{c->getText()});
-  if (auto* c = dynamic_cast<P::ApplyExprContext*>(&ctx)) {
+  if (auto* c = dynamic_cast<P::NameExprContext*>(&ctx)) {
+    if (c->call == nullptr) return makeExpr(where, NameRef{c->getText()});
     Apply apply;
     apply.callee = c->name()->getText();
     apply.calleeSpan = span(*c->name());

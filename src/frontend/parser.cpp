@@ -81,6 +81,11 @@ class NestingScanner {
   std::size_t depth_ = 0;  // open brackets + operators at every open level
 };
 
+bool startsStatement(const antlr4::atn::ATN& atn, std::size_t tokenType) {
+  return atn.nextTokens(atn.ruleToStartState[TampParser::RuleSimpleStmt]).contains(tokenType) ||
+         atn.nextTokens(atn.ruleToStartState[TampParser::RuleCompoundStmt]).contains(tokenType);
+}
+
 // Step 4: ANTLR reports "mismatched input 'x' expecting {';', '}'}"; we say
 // "unexpected `x`; expected `;` or `}`", and name whole categories ("an expression").
 class SyntaxErrorListener : public antlr4::BaseErrorListener {
@@ -98,7 +103,7 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
     lastIndex_ = static_cast<long>(offending->getTokenIndex());
 
     antlr4::misc::IntervalSet expectedSet = parser->getExpectedTokens();
-    addMissingSeparator(expectedSet, *parser, offending);
+    expectSeparatorOnly(expectedSet, *parser, offending);
     std::string expected = describeExpected(expectedSet, parser->getVocabulary());
     std::string found = describeToken(offending);
     std::string message = expected.empty() ? fmt::format("unexpected {}", found)
@@ -113,19 +118,20 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
   std::size_t errors() const { return errors_; }
 
  private:
-  // After the last statement of a block, ANTLR expects only the block's closer, because the final
-  // `;` is optional; but the usual mistake there is a forgotten `;` between two statements.
-  static void addMissingSeparator(antlr4::misc::IntervalSet& expected, antlr4::Parser& parser,
+  // A token that starts a statement where a statement list expects its `;` or its closer
+  // follows a simple statement: the usual mistake is the forgotten `;`, so only that is named.
+  // (After the last statement of a block ANTLR expects only the closer, because the final `;` is
+  // optional.)
+  static void expectSeparatorOnly(antlr4::misc::IntervalSet& expected, antlr4::Parser& parser,
                                   antlr4::Token* offending) {
-    const TokenKinds& kinds = tokenKinds(parser.getVocabulary());
-    bool closesBlock = false;
-    for (const char* closer : {"}", "fi", "od", "[]"})
-      closesBlock = closesBlock || expected.contains(kinds.type(closer));
-    if (!closesBlock || offending->getTokenIndex() == 0) return;
-    antlr4::Token* previous = parser.getTokenStream()->get(offending->getTokenIndex() - 1);
-    for (const char* opener : {";", "{", "}", "->"})
-      if (previous->getType() == kinds.type(opener)) return;
-    expected.add(kinds.type(";"));
+    antlr4::ParserRuleContext* context = parser.getContext();
+    bool endsStatementList = dynamic_cast<TampParser::BlockContext*>(context) || dynamic_cast<TampParser::StmtListContext*>(context) ||
+                             dynamic_cast<TampParser::GuardedCommandContext*>(context) ||
+                             dynamic_cast<TampParser::CompoundStmtContext*>(context) ||
+                             dynamic_cast<TampParser::StmtsOnlyContext*>(context);
+    if (!endsStatementList) return;
+    if (startsStatement(parser.getATN(), offending->getType()))
+      expected = antlr4::misc::IntervalSet::of(tokenKinds(parser.getVocabulary()).type(";"));
   }
 
   static std::string describeToken(antlr4::Token* token) {
@@ -190,30 +196,60 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
   long lastIndex_ = -1;
 };
 
-// The grammar lets simple statements stand side by side (grammar/Tamp.g4 says why); the `;`
-// between two of them is checked here, on every statement list of the tree, so that it is
-// reported even in a file that has other syntax errors.
-void reportMissingSeparators(antlr4::tree::ParseTree* tree, FileId file, const OffsetMap& offsets,
-                             Diagnostics& diags) {
-  if (auto* list = dynamic_cast<TampParser::StmtListContext*>(tree)) {
-    bool separatorMissing = false;
-    for (auto* item : list->stmtItem()) {
-      bool simple = item->simpleStmt() != nullptr;
-      if (!simple && item->compoundStmt() == nullptr) {  // a `;`
-        separatorMissing = false;
-        continue;
-      }
-      if (separatorMissing) {
-        antlr4::Token* start = item->getStart();
-        diags.error(DiagKind::SyntaxError,
-                    Span{file, offsets.byteOffset(start->getStartIndex()), offsets.byteOffset(start->getStopIndex() + 1)},
-                    "expected `;` before `{}`", start->getText());
-      }
-      separatorMissing = simple;
-    }
+// The tokens of the LL stage, which error recovery may repair.
+class RepairableTokens : public antlr4::CommonTokenStream {
+ public:
+  using CommonTokenStream::CommonTokenStream;
+
+  // Puts a `;` of type `separator` right before the current token, with no extent of its own.
+  void insertBeforeCurrent(std::size_t separator) {
+    lazyInit();
+    antlr4::Token* next = _tokens[_p].get();
+    auto inserted = std::make_unique<antlr4::CommonToken>(separator, ";");
+    inserted->setLine(next->getLine());
+    inserted->setCharPositionInLine(next->getCharPositionInLine());
+    inserted->setStartIndex(next->getStartIndex());
+    inserted->setStopIndex(next->getStartIndex() - 1);
+    _tokens.insert(_tokens.begin() + static_cast<std::ptrdiff_t>(_p), std::move(inserted));
+    for (std::size_t i = _p; i < _tokens.size(); ++i)
+      static_cast<antlr4::WritableToken*>(_tokens[i].get())->setTokenIndex(i);
   }
-  for (auto* child : tree->children) reportMissingSeparators(child, file, offsets, diags);
-}
+};
+
+// ANTLR's recovery, plus one repair: a statement that starts where a statement list wanted its
+// `;` is reported once, as the missing `;`, and the `;` is put back, so the list goes on with that
+// statement. Without it, ANTLR would leave the list there and report the enclosing `fi`, `od` or
+// `[]` as unexpected too.
+class SeparatorRepair : public antlr4::DefaultErrorStrategy {
+ public:
+  explicit SeparatorRepair(RepairableTokens& tokens) : tokens_(tokens) {}
+
+  void sync(antlr4::Parser* parser) override {
+    if (!inErrorRecoveryMode(parser) && repairs_ < kMaxRepairs && separatorForgotten(*parser)) {
+      ++repairs_;
+      parser->notifyErrorListeners(parser->getCurrentToken(), "missing `;`", nullptr);
+      tokens_.insertBeforeCurrent(tokenKinds(parser->getVocabulary()).type(";"));
+    }
+    DefaultErrorStrategy::sync(parser);
+  }
+
+ private:
+  // Each repair renumbers the tokens after it; past this many, plain recovery is good enough.
+  static constexpr int kMaxRepairs = 100;
+
+  static bool separatorForgotten(antlr4::Parser& parser) {
+    const antlr4::atn::ATN& atn = parser.getATN();
+    antlr4::atn::ATNState* state = atn.states[parser.getState()];
+    if (state->ruleIndex != TampParser::RuleStmtList) return false;
+    std::size_t next = parser.getTokenStream()->LA(1);
+    antlr4::misc::IntervalSet expected = atn.nextTokens(state);
+    return expected.contains(tokenKinds(parser.getVocabulary()).type(";")) && !expected.contains(next) &&
+           startsStatement(atn, next);
+  }
+
+  RepairableTokens& tokens_;
+  int repairs_ = 0;
+};
 
 // Lexer errors cannot happen (BAD_CHAR matches any character), but ANTLR's default listener
 // would print to the console if one did; this one stays silent.
@@ -295,15 +331,9 @@ class ParseSession {
     }
     parser_.reset();
     parser_.addErrorListener(&listener_);
-    parser_.setErrorHandler(std::make_shared<antlr4::DefaultErrorStrategy>());
+    parser_.setErrorHandler(std::make_shared<SeparatorRepair>(tokens_));
     interpreter->setPredictionMode(antlr4::atn::PredictionMode::LL);
     return (parser_.*rule)();
-  }
-  // Syntax errors the grammar leaves to us (missing separators); false if there were any.
-  bool checkTree(antlr4::tree::ParseTree* tree) {
-    std::size_t before = diags_.errorCount();
-    reportMissingSeparators(tree, file_, offsets_, diags_);
-    return diags_.errorCount() == before;
   }
   bool parsedCleanly() const { return listener_.errors() == 0; }
   AstBuilder builder() { return AstBuilder(file_, offsets_, diags_); }
@@ -324,7 +354,7 @@ class ParseSession {
   Diagnostics& diags_;
   antlr4::ANTLRInputStream input_;
   TampLexer lexer_;
-  antlr4::CommonTokenStream tokens_;
+  RepairableTokens tokens_;
   TampParser parser_;
   SilentListener silent_;
   SyntaxErrorListener listener_;
@@ -360,7 +390,7 @@ ast::Module parseModule(FileId file, const SourceManager& sources, Diagnostics& 
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return module;
   auto* tree = session.parse(&TampParser::file);
-  if (!session.checkTree(tree) || !session.parsedCleanly()) return module;
+  if (!session.parsedCleanly()) return module;
   return session.builder().buildFile(*tree);
 }
 
@@ -377,7 +407,7 @@ auto parseFragment(const std::string& origin, const std::string& text, SourceMan
   ParseSession session(file, sources, diags);
   if (!session.prepare()) return std::nullopt;
   Context* tree = session.parse(rule);
-  if (!session.checkTree(tree) || !session.parsedCleanly()) return std::nullopt;
+  if (!session.parsedCleanly()) return std::nullopt;
   std::size_t before = diags.errorCount();
   AstBuilder builder = session.builder();
   auto result = build(builder, *tree);

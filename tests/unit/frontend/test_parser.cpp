@@ -165,6 +165,23 @@ TEST_CASE("a missing `;` between statements is reported where the next one start
   CHECK(p.errors.str().find("1:21: error: expected `;` before `y`") != std::string::npos);
   // The last statement of a block needs none, and compound statements never do.
   CHECK(Parsed("program q() { x := 1; if x > 0 -> x := 2 [] x <= 0 -> skip fi x := 3 }").codes().empty());
+  // Stray `;` are fine anywhere in a list.
+  CHECK(Parsed("program q() { ; x := 1;; if true -> skip; fi; ; }").codes().empty());
+  // The same message inside guarded commands and loops, in source order with other errors.
+  Parsed guarded("program q() { if true -> x := 1 y := 2 [] false -> skip fi; do x > 0 -> x := x - 1 y := 0 od }");
+  CHECK(guarded.codes() == std::vector<std::string>{"E0104", "E0104"});
+  CHECK(guarded.errors.str().find("1:33: error: expected `;` before `y`") != std::string::npos);
+  CHECK(guarded.errors.str().find("1:84: error: expected `;` before `y`") != std::string::npos);
+  CHECK(guarded.errors.str().find("1:33") < guarded.errors.str().find("1:84"));
+}
+
+TEST_CASE("a name followed by `(` is always a call, and `-` after an operand always subtracts") {
+  // With simple statements side by side these would also read as two statements each.
+  Parsed p("program q() { x := f (y); z := x -1 }");
+  REQUIRE(p.codes().empty());
+  std::string ast = p.dump();
+  CHECK(ast.find("apply f [1:20-1:25]\n          name y") != std::string::npos);
+  CHECK(ast.find("binary - [1:32-1:36]") != std::string::npos);
 }
 
 TEST_CASE("nesting right below the limit still parses") {
