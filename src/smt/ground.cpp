@@ -122,7 +122,7 @@ GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world
     n.kind = GKind::Const;
     n.value = Value::boolean(b);
     (b ? true_ : false_) = static_cast<GId>(nodes_.size());
-    nodes_.push_back(std::move(n));
+    nodes_.push_back(n);
   }
 }
 
@@ -179,7 +179,7 @@ GId GroundQuery::constant(Value value) {
       n.kind = GKind::Const;
       n.value = value;
       slot = static_cast<GId>(nodes_.size());
-      nodes_.push_back(std::move(n));
+      nodes_.push_back(n);
     }
     return slot;
   }
@@ -188,7 +188,7 @@ GId GroundQuery::constant(Value value) {
     GNode n;
     n.kind = GKind::Const;
     n.value = value;
-    nodes_.push_back(std::move(n));
+    nodes_.push_back(n);
   }
   return it->second;
 }
@@ -200,51 +200,50 @@ GId GroundQuery::holeRef(std::uint32_t hole) {
   GNode n;
   n.kind = GKind::Hole;
   n.a = hole;
-  n.holes = {hole};
-  nodes_.push_back(std::move(n));
+  n.holes = holeArena_.copy(std::span<const std::uint32_t>(&hole, 1));
+  nodes_.push_back(n);
   return holeRefs_[hole] = static_cast<GId>(nodes_.size() - 1);
 }
 
-GId GroundQuery::make(GKind kind, std::vector<GId> args, std::uint32_t a) {
+GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
   // And/Or absorb their constants, so a decided part never reaches the search or Z3.
   if (kind == GKind::And || kind == GKind::Or) {
     bool unit = kind == GKind::And;
-    std::vector<GId> kept;
+    keptScratch_.clear();
     for (GId arg : args) {
       const GNode& n = nodes_[arg];
       if (n.kind == GKind::Const) {
         if (n.value.isTrue() != unit) return unit ? false_ : true_;
         continue;
       }
-      kept.push_back(arg);
+      keptScratch_.push_back(arg);
     }
-    if (kept.empty()) return unit ? true_ : false_;
-    if (kept.size() == 1) return kept[0];
-    args = std::move(kept);
+    if (keptScratch_.empty()) return unit ? true_ : false_;
+    if (keptScratch_.size() == 1) return keptScratch_[0];
+    args = keptScratch_;
   }
   if (kind == GKind::Ite && nodes_[args[0]].kind == GKind::Const)
     return nodes_[args[0]].value.isTrue() ? args[1] : args[2];
-  GNode n;
-  n.kind = kind;
-  n.a = a;
-  n.args = std::move(args);
-  for (GId arg : n.args) {
+  holeScratch_.clear();
+  for (GId arg : args) {
     const auto& hs = nodes_[arg].holes;
     if (hs.empty()) continue;
-    if (n.holes.empty()) {
-      n.holes = hs;
-      continue;
-    }
-    std::vector<std::uint32_t> merged;
-    std::set_union(n.holes.begin(), n.holes.end(), hs.begin(), hs.end(), std::back_inserter(merged));
-    n.holes = std::move(merged);
+    mergeScratch_.clear();
+    std::set_union(holeScratch_.begin(), holeScratch_.end(), hs.begin(), hs.end(), std::back_inserter(mergeScratch_));
+    holeScratch_.swap(mergeScratch_);
   }
   if (kind == GKind::Lookup && lookups_[a].state)  // it may read any open cell of its symbol
     for (const auto& c : openCells_)
-      if (c.symbol == lookups_[a].symbol && !std::binary_search(n.holes.begin(), n.holes.end(), c.hole))
-        n.holes.insert(std::lower_bound(n.holes.begin(), n.holes.end(), c.hole), c.hole);
-  if (n.holes.empty()) return constant(evalNode(n, {}).value_or(Value::undefined()));  // everything known: fold
-  nodes_.push_back(std::move(n));
+      if (c.symbol == lookups_[a].symbol && !std::binary_search(holeScratch_.begin(), holeScratch_.end(), c.hole))
+        holeScratch_.insert(std::lower_bound(holeScratch_.begin(), holeScratch_.end(), c.hole), c.hole);
+  GNode n;
+  n.kind = kind;
+  n.a = a;
+  n.args = args;  // only read while folding; copied into the arena below
+  if (holeScratch_.empty()) return constant(evalNode(n, {}).value_or(Value::undefined()));  // everything known: fold
+  n.args = argArena_.copy(args);
+  n.holes = holeArena_.copy(holeScratch_);
+  nodes_.push_back(n);
   return static_cast<GId>(nodes_.size() - 1);
 }
 
@@ -506,12 +505,14 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
       return Value::integer(-a->v);
     }
     case GKind::Lookup: {
-      std::vector<Value> args;
-      args.reserve(n.args.size());
-      for (GId arg : n.args) {
-        auto v = eval(arg, assignment);
+      // Every builtin and the state symbols the stdlib declares take at most a few arguments.
+      std::array<Value, 4> fixed;
+      std::vector<Value> many(n.args.size() > fixed.size() ? n.args.size() : 0);
+      std::span<Value> args = many.empty() ? std::span<Value>(fixed.data(), n.args.size()) : std::span<Value>(many);
+      for (std::size_t i = 0; i < n.args.size(); ++i) {
+        auto v = eval(n.args[i], assignment);
         if (!v) return std::nullopt;
-        args.push_back(*v);
+        args[i] = *v;
       }
       if (!openCells_.empty() && lookups_[n.a].state)
         if (const OpenCell* open = openCell(lookups_[n.a].symbol, args)) {

@@ -15,7 +15,9 @@
 // predicates and defined functions are inlined. An uninterpreted user function is reported as
 // unsupported. Guarantees: the result mentions only holes, values, Boolean and Int operators,
 // `Lookup` and `InDomain`; each node lists the holes it depends on.
+#include <algorithm>
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -110,12 +112,37 @@ enum class GKind : std::uint8_t {
   InDomain,             // arg[0]'s value is defined and in the domain of hole `a`
 };
 
+// Nodes are immutable once made. Their argument and hole lists live in the query's arenas, so
+// making a node allocates nothing of its own (grounding makes one per evaluated subterm).
 struct GNode {
   GKind kind = GKind::Const;
   Value value;                   // Const
   std::uint32_t a = 0;           // Hole: hole index; Lookup: lookup table index; InDomain: hole
-  std::vector<GId> args;
-  std::vector<std::uint32_t> holes;  // the holes this node depends on, sorted
+  std::span<const GId> args;
+  std::span<const std::uint32_t> holes;  // the holes this node depends on, sorted
+};
+
+// A bump allocator whose spans stay valid while it grows: it adds chunks, never moves them.
+template <typename T>
+class SpanArena {
+ public:
+  std::span<const T> copy(std::span<const T> items) {
+    if (items.empty()) return {};
+    if (chunks_.empty() || used_ + items.size() > capacity_) {
+      capacity_ = std::max(kChunk, items.size());
+      chunks_.push_back(std::make_unique<T[]>(capacity_));
+      used_ = 0;
+    }
+    T* at = chunks_.back().get() + used_;
+    std::copy(items.begin(), items.end(), at);
+    used_ += items.size();
+    return {at, items.size()};
+  }
+
+ private:
+  static constexpr std::size_t kChunk = 4096;
+  std::vector<std::unique_ptr<T[]>> chunks_;
+  std::size_t used_ = 0, capacity_ = 0;
 };
 
 struct HoleInfo {
@@ -134,6 +161,10 @@ struct Conjunct {
 class GroundQuery {
  public:
   GroundQuery(const WorldView& world, const StateView& state);
+  // Nodes point into the query's own arenas.
+  GroundQuery(const GroundQuery&) = delete;
+  GroundQuery& operator=(const GroundQuery&) = delete;
+  GroundQuery(GroundQuery&&) = default;
 
   const WorldView& world() const { return world_; }
 
@@ -178,7 +209,10 @@ class GroundQuery {
   // Builders used by the grounder and by the decision procedure (hole substitution).
   GId constant(Value value);
   GId holeRef(std::uint32_t hole);
-  GId make(GKind kind, std::vector<GId> args, std::uint32_t a = 0);
+  GId make(GKind kind, std::span<const GId> args, std::uint32_t a = 0);
+  GId make(GKind kind, std::initializer_list<GId> args, std::uint32_t a = 0) {
+    return make(kind, std::span<const GId>(args.begin(), args.size()), a);
+  }
   // `id` with every occurrence of hole `hole` replaced by node `by`.
   GId substitute(GId id, std::uint32_t hole, GId by);
 
@@ -197,6 +231,10 @@ class GroundQuery {
   const WorldView& world_;
   const StateView& state_;
   std::vector<GNode> nodes_;
+  SpanArena<GId> argArena_;
+  SpanArena<std::uint32_t> holeArena_;
+  std::vector<GId> keptScratch_;              // make()'s, which never re-enters itself
+  std::vector<std::uint32_t> holeScratch_, mergeScratch_;
   std::vector<HoleInfo> holes_;
   std::unordered_map<std::string, std::uint32_t> holeIds_;
   std::unordered_map<std::string, Value> vars_;

@@ -47,11 +47,11 @@ void eliminateDefinitions(Work& w) {
 // of them (`base(?slot)` when every remaining slot is in the machine): it becomes that value,
 // so the holes drop out of the conjuncts that only used them there.
 GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
-  // Copies, not references: make() may grow the arena.
+  // Copies, not references: make() may grow the node list (the spans stay valid).
   const GKind kind = w.q.node(id).kind;
   if (w.q.node(id).holes.empty() || kind == GKind::Hole) return id;
   if (auto it = done.find(id); it != done.end()) return it->second;
-  const std::vector<GId> original = w.q.node(id).args;
+  const std::span<const GId> original = w.q.node(id).args;
   const std::uint32_t a = w.q.node(id).a;
   std::vector<GId> args;
   bool changed = false;
@@ -60,7 +60,7 @@ GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
     changed = changed || args.back() != arg;
   }
   GId current = changed ? w.q.make(kind, std::move(args), a) : id;
-  const std::vector<std::uint32_t> hs = w.q.node(current).holes;
+  const std::span<const std::uint32_t> hs = w.q.node(current).holes;
   std::size_t product = 1;
   for (auto h : hs) product *= std::max<std::size_t>(w.domains[h].size(), 1);
   if (w.q.node(current).kind != GKind::Const && !hs.empty() && hs.size() <= 2 && product <= 64) {

@@ -108,7 +108,7 @@ namespace {
 // Every assignment of `holes` (over their domains) in odometer order; false when there are
 // more than `limit`.
 bool forEachAssignment(const GroundQuery& query, const std::vector<std::vector<Value>>& domains,
-                       const std::vector<std::uint32_t>& holes, std::size_t limit,
+                       std::span<const std::uint32_t> holes, std::size_t limit,
                        const std::function<void(const std::vector<std::size_t>&,
                                                 const std::vector<std::optional<Value>>&)>& visit) {
   std::size_t product = 1;
