@@ -113,7 +113,11 @@ std::optional<bool> valuesEqual(Value a, Value b) {
 // GroundQuery: building
 
 struct GroundQuery::Env {
-  std::vector<std::pair<std::string, Value>> bound;  // quantifier variables, innermost last
+  // Quantifier variables, innermost last; the names are the binders' own.
+  std::vector<std::pair<const std::string*, Value>> bound;
+  // The arguments of the nodes being grounded, innermost last: each level uses the tail it
+  // pushed, by index, since deeper levels may grow the vector.
+  std::vector<GId> args;
 };
 
 GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(state) {
@@ -296,7 +300,7 @@ GId GroundQuery::ground(const Term& t, Env& env) {
     case Kind::NoneConst: return constant(Value::none());
     case Kind::Var: {
       for (auto it = env.bound.rbegin(); it != env.bound.rend(); ++it)
-        if (it->first == t.name()) return constant(it->second);
+        if (*it->first == t.name()) return constant(it->second);
       auto found = vars_.find(t.name());
       if (found == vars_.end()) throw GroundError(fmt::format("`{}` has no value here", t.name()));
       return constant(found->second);
@@ -323,21 +327,27 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       } else {
         symbol = static_cast<std::size_t>(t.builtin());
       }
-      std::vector<GId> args;
-      args.reserve(t.arity());
+      const std::size_t mark = env.args.size();
       bool allConst = true;
       for (const auto& arg : t.args()) {
-        args.push_back(ground(arg, env));
-        allConst = allConst && nodes_[args.back()].kind == GKind::Const;
+        GId g = ground(arg, env);
+        env.args.push_back(g);
+        allConst = allConst && nodes_[g].kind == GKind::Const;
       }
+      const std::span<const GId> args(env.args.data() + mark, t.arity());
+      GId result;
       if (allConst) {
-        std::vector<Value> values;
-        for (GId arg : args) values.push_back(nodes_[arg].value);
-        if (state && !openCells_.empty())
-          if (const OpenCell* open = openCell(symbol, values)) return holeRef(open->hole);
-        return constant(apply(LookupFn{state, symbol}, values));
+        std::array<Value, 4> fixed;  // see evalNode's Lookup
+        std::vector<Value> many(args.size() > fixed.size() ? args.size() : 0);
+        std::span<Value> values = many.empty() ? std::span<Value>(fixed.data(), args.size()) : std::span<Value>(many);
+        for (std::size_t i = 0; i < args.size(); ++i) values[i] = nodes_[args[i]].value;
+        const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values) : nullptr;
+        result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values));
+      } else {
+        result = make(GKind::Lookup, args, lookupTable(state, symbol));
       }
-      return make(GKind::Lookup, std::move(args), lookupTable(state, symbol));
+      env.args.resize(mark);
+      return result;
     }
     case Kind::Ite: {
       GId c = ground(t.arg(0), env);
@@ -352,13 +362,18 @@ GId GroundQuery::ground(const Term& t, Env& env) {
     case Kind::And:
     case Kind::Or: {
       bool isAnd = t.kind() == Kind::And;
-      std::vector<GId> args;
+      const std::size_t mark = env.args.size();
       for (const auto& arg : t.args()) {
         GId g = ground(arg, env);
-        if (nodes_[g].kind == GKind::Const && nodes_[g].value.isTrue() != isAnd) return g;  // decided
-        args.push_back(g);
+        if (nodes_[g].kind == GKind::Const && nodes_[g].value.isTrue() != isAnd) {  // decided
+          env.args.resize(mark);
+          return g;
+        }
+        env.args.push_back(g);
       }
-      return make(isAnd ? GKind::And : GKind::Or, std::move(args));
+      GId result = make(isAnd ? GKind::And : GKind::Or, std::span<const GId>(env.args.data() + mark, t.arity()));
+      env.args.resize(mark);
+      return result;
     }
     case Kind::Implies: {
       GId a = ground(t.arg(0), env);
@@ -407,7 +422,7 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
   for (const auto& b : binders)
     if (!world_.finite(b.sort.base))
       throw GroundError(fmt::format("a quantifier over `{}` cannot be expanded", b.name));
-  std::vector<GId> parts;
+  const std::size_t partsMark = env.args.size();  // the undecided instances
   // Odometer over the binders' domains; stops as soon as the result is decided.
   std::vector<std::size_t> at(binders.size(), 0);
   auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
@@ -416,22 +431,26 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
   std::size_t mark = env.bound.size();
   while (true) {
     env.bound.resize(mark);
-    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(binders[i].name, domain(i)[at[i]]);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
     GId g = ground(t.body(), env);
     if (nodes_[g].kind == GKind::Const) {
       if (nodes_[g].value.isTrue() != isForall) {
         env.bound.resize(mark);
+        env.args.resize(partsMark);
         return g;
       }
     } else {
-      parts.push_back(g);
+      env.args.push_back(g);
     }
     std::size_t i = binders.size();
     while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
     if (i == 0) break;
   }
   env.bound.resize(mark);
-  return make(isForall ? GKind::And : GKind::Or, std::move(parts));
+  GId result = make(isForall ? GKind::And : GKind::Or,
+                    std::span<const GId>(env.args.data() + partsMark, env.args.size() - partsMark));
+  env.args.resize(partsMark);
+  return result;
 }
 
 // ---------------------------------------------------------------------------------------------
