@@ -605,6 +605,7 @@ class Planner {
   smt::SolveResult solveNode(Node& node);
   void preferLeastBlockingSlots(GroundQuery& q, const Node& node) const;
   std::vector<Requirement> requirementsOf(const Segment& segment);
+  std::vector<AssertSite> assertsOf(const gcl::Block& block);
   std::size_t addLabel(Label label);
 
   // --- execution ---
@@ -680,7 +681,31 @@ class Planner {
   // gets from it.
   std::optional<LeastTravel> leastTravel_;
   std::set<std::string> travelRequired_;  // the positions that have that requirement
+  // The asserts of every segment block seen, by the block with its holes named by position
+  // (Planner::assertsOf).
+  std::unordered_map<gcl::Block, std::vector<AssertSite>, gcl::BlockHash> assertsByShape_;
 };
+
+// The block's asserts (collectAsserts). The iterations of a loop give blocks that differ only in
+// the names of their holes, and wp is most of the cost of preparing a segment, so the asserts are
+// computed once per block with its holes named by their position, and renamed for each use.
+std::vector<AssertSite> Planner::assertsOf(const gcl::Block& block) {
+  Renaming byPosition, back;
+  std::vector<wp::NameSort> holes = introducedHoles(block);
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    std::string position = fmt::format("%{}", i);  // no hole of an outline can be named so
+    byPosition.holes[holes[i].name] = wp::hole(position, holes[i].sort);
+    back.holes[position] = wp::hole(holes[i].name, holes[i].sort);
+  }
+  auto [shape, added] = assertsByShape_.try_emplace(rename(block, byPosition));
+  if (added) {
+    gcl::Block prefix;
+    collectAsserts(shape->first, prefix, shape->second, "");
+  }
+  std::vector<AssertSite> sites = shape->second;
+  for (auto& site : sites) site.term = rename(site.term, back);
+  return sites;
+}
 
 std::size_t Planner::addLabel(Label label) {
   label.sequence = sequence_;
@@ -1854,8 +1879,7 @@ std::optional<NoPlan> Planner::failsEverywhere(const State& initial) {
       shape += "final";
     }
     if (!shapes.insert(shape).second) continue;
-    gcl::Block prefix;
-    collectAsserts(segment->block, prefix, segment->sites, "");
+    segment->sites = assertsOf(segment->block);
     Node node;
     node.state = initial;
     node.segment = std::move(*segment);
@@ -1906,8 +1930,7 @@ std::optional<LeastTravel> Planner::leastTravel(const State& initial) {
   bool unknown = false;
   while (auto segment = next(cursor, initial, unknown)) {
     if (segment->structural) return std::nullopt;
-    gcl::Block prefix;
-    collectAsserts(segment->block, prefix, segment->sites, "");
+    segment->sites = assertsOf(segment->block);
     segments.push_back(std::move(*segment));
   }
   if (unknown) return std::nullopt;
@@ -2268,8 +2291,7 @@ PlanOutcome Planner::run(const State& initial) {
       segment->block.push_back({program_.finalSpan, gcl::Assert{gcl::AssertKind::Always, program_.final, "`require final`"}});
       finalDone = true;
     }
-    gcl::Block prefix;
-    collectAsserts(segment->block, prefix, segment->sites, "");
+    segment->sites = assertsOf(segment->block);
     node.segment = std::move(*segment);
     node.after = cursor;
     ++sequence_;

@@ -19,8 +19,12 @@ using frontend::Span;
 struct Command;
 using Block = std::vector<Command>;
 
-struct Skip {};
-struct Abort {};
+struct Skip {
+  bool operator==(const Skip&) const = default;
+};
+struct Abort {
+  bool operator==(const Abort&) const = default;
+};
 
 // Dijkstra's concurrent assignment `t1, ..., tn := e1, ..., en`. A target is a Var (program
 // variable), a state variable (App of arity 0) or a state function at arguments (`loc(o)`).
@@ -28,6 +32,7 @@ struct Abort {};
 struct Assign {
   std::vector<Term> targets;
   std::vector<Term> values;
+  bool operator==(const Assign&) const = default;
 };
 
 // `forall binders. guard ==> f(binders) := value`: the parallel update of f wherever guard holds.
@@ -36,6 +41,7 @@ struct ForallUpdate {
   Term guard;
   Term target;  // f(x1, ..., xn) with the binders' variables as arguments, in any order
   Term value;
+  bool operator==(const ForallUpdate&) const = default;
 };
 
 // A condition that must hold at this point: an action's `requires`, a `where` clause restricting
@@ -48,11 +54,13 @@ struct Assert {
   AssertKind kind;
   Term condition;
   std::string origin;  // e.g. "requires of `pickup`", for messages and --steps
+  bool operator==(const Assert&) const = default;
 };
 
 // New unknowns come into scope (an action's `out` holes at a call); wp leaves them free.
 struct HoleIntro {
   std::vector<NameSort> holes;
+  bool operator==(const HoleIntro&) const = default;
 };
 
 // An inlined action call: `requires` asserts, then the effects.
@@ -60,16 +68,19 @@ struct Call {
   std::string action;
   std::vector<Term> args;
   Block body;
+  bool operator==(const Call&) const = default;
 };
 
 struct Guarded {
   Term guard;
   Block body;
   Span span;
+  bool operator==(const Guarded&) const = default;
 };
 
 struct If {
   std::vector<Guarded> branches;
+  bool operator==(const If&) const = default;
 };
 
 // `do B1 -> S1 [] ... od` with its invariant and optional bound (`decreases`). The program
@@ -82,14 +93,22 @@ struct Do {
   Span invariantSpan;
   Span boundSpan;
   int index = 0;  // 1-based, in source order within its program: names the obligations
+  bool operator==(const Do&) const = default;
 };
 
 struct Command {
   Span span;
   std::variant<Skip, Abort, Assign, ForallUpdate, Assert, HoleIntro, Call, If, Do> node;
+  // Structural, spans included: equal blocks have equal wp, asserts and messages.
+  bool operator==(const Command&) const = default;
 };
 
 // The disjunction of the guards (Dijkstra's BB).
 Term guardsDisjunction(const std::vector<Guarded>& branches);
+
+// A hash consistent with `==` (from the terms' cached hashes, so it does not walk them).
+struct BlockHash {
+  std::size_t operator()(const Block& block) const;
+};
 
 }  // namespace tampc::wp::gcl

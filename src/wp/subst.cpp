@@ -16,26 +16,6 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-bool mentionsSymbol(const Term& t, const std::string& symbol) {
-  bool found = false;
-  walk(t, [&](const Term& s) {
-    if (found) return false;
-    if (s.kind() == Kind::App && s.symbol() == SymbolKind::State && s.name() == symbol) found = true;
-    return !found;
-  });
-  return found;
-}
-
-bool mentionsHole(const Term& t, const std::string& name) {
-  bool found = false;
-  walk(t, [&](const Term& s) {
-    if (found) return false;
-    if (s.kind() == Kind::Hole && s.name() == name) found = true;
-    return !found;
-  });
-  return found;
-}
-
 // Free variables of an update, without its own binders (those are local to it).
 std::vector<std::string> updateFreeNames(const StateUpdate& u) {
   std::vector<std::string> out;
@@ -113,19 +93,32 @@ Term Substitution::apply(const Term& t, const std::unordered_map<std::string, Te
       const Term& body = t.body();
       std::unordered_map<std::string, Term> inner = vars;
       for (const auto& b : t.binders()) inner.erase(b.name);
+      // What the body mentions, in one walk: the substitution changes it only through these.
+      std::vector<std::string> bodyHoles, bodySymbols;
+      walk(body, [&](const Term& s) {
+        if (s.kind() == Kind::Hole && holes_.count(s.name()) && !contains(bodyHoles, s.name()))
+          bodyHoles.push_back(s.name());
+        if (s.kind() == Kind::App && s.symbol() == SymbolKind::State && !updates_.empty() &&
+            !contains(bodySymbols, s.name()))
+          bodySymbols.push_back(s.name());
+        return true;
+      });
+      std::vector<std::string> bodyFree = freeNames(body);
+      bool changes = !bodyHoles.empty();
+      for (const auto& [name, value] : inner) changes = changes || contains(bodyFree, name);
+      for (const auto& u : updates_) changes = changes || contains(bodySymbols, u.symbol);
+      if (!changes) return t;
       // Names free in what this substitution would insert into the body.
       std::vector<std::string> inserted;
       auto addAll = [&](const std::vector<std::string>& names) {
         for (const auto& n : names)
           if (!contains(inserted, n)) inserted.push_back(n);
       };
-      std::vector<std::string> bodyFree = freeNames(body);
       for (const auto& [name, value] : inner)
         if (contains(bodyFree, name)) addAll(freeNames(value));
-      for (const auto& [name, value] : holes_)
-        if (mentionsHole(body, name)) addAll(freeNames(value));
+      for (const auto& name : bodyHoles) addAll(freeNames(holes_.at(name)));
       for (const auto& u : updates_)
-        if (mentionsSymbol(body, u.symbol)) addAll(updateFreeNames(u));
+        if (contains(bodySymbols, u.symbol)) addAll(updateFreeNames(u));
 
       std::vector<Binder> binders = t.binders();
       std::vector<std::string> taken = bodyFree;

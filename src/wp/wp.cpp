@@ -16,6 +16,40 @@ Term gcl::guardsDisjunction(const std::vector<Guarded>& branches) {
   return mkOr(std::move(guards));
 }
 
+std::size_t gcl::BlockHash::operator()(const Block& block) const {
+  std::size_t h = block.size();
+  auto mix = [&](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
+  auto terms = [&](const std::vector<Term>& ts) {
+    for (const auto& t : ts) mix(t.hash());
+  };
+  for (const auto& c : block) {
+    mix(c.node.index());
+    mix((static_cast<std::size_t>(c.span.begin) << 32) ^ c.span.end);
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, Assign>) {
+            terms(n.targets);
+            terms(n.values);
+          } else if constexpr (std::is_same_v<T, ForallUpdate>) {
+            terms({n.guard, n.target, n.value});
+          } else if constexpr (std::is_same_v<T, Assert>) {
+            mix(n.condition.hash());
+          } else if constexpr (std::is_same_v<T, Call>) {
+            terms(n.args);
+            mix((*this)(n.body));
+          } else if constexpr (std::is_same_v<T, If> || std::is_same_v<T, Do>) {
+            for (const auto& b : n.branches) {
+              mix(b.guard.hash());
+              mix((*this)(b.body));
+            }
+          }
+        },
+        c.node);
+  }
+  return h;
+}
+
 namespace {
 
 // Records one rule application and returns its (optionally simplified) result.

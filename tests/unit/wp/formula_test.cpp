@@ -66,6 +66,18 @@ TEST_CASE("a binder that captures nothing keeps its name") {
   CHECK(substituteVar(f, "x", y()) == f);
 }
 
+TEST_CASE("a quantifier the substitution does not reach is kept, node and all") {
+  Term f = forall({{"y", intSort()}}, compare(Kind::Lt, y(), intConst(3)));
+  Substitution s;
+  s.bindHole("h", intConst(1));
+  s.bindVar("z", intConst(2));
+  s.update(StateUpdate{"traveled", {}, {}, Term{}, intConst(0)});
+  CHECK(s.apply(f).node() == f.node());
+  // A hole under the binder is still replaced.
+  Term g = forall({{"y", intSort()}}, compare(Kind::Lt, y(), hole("h", intSort())));
+  CHECK(s.apply(g) == forall({{"y", intSort()}}, compare(Kind::Lt, y(), intConst(1))));
+}
+
 TEST_CASE("function update replaces every application by an ite") {
   Term o = var("o", kObject);
   Term p = var("p", kObject);

@@ -73,3 +73,18 @@ TEST_CASE("the decrease obligation names its saved bound apart from the program'
   REQUIRE(obligations.back().name == "loop1.decrease");
   CHECK(print(obligations.back().formula) == "t0 > 0 ==> t0 > 0 && t0 - 1 < t0");
 }
+
+TEST_CASE("blocks compare structurally, spans included, and hash consistently") {
+  Term x = iv("x"), y = iv("y");
+  auto block = [&](Term value, std::uint32_t begin) {
+    return gcl::Block{gcl::Command{{0, begin, begin + 6}, gcl::Assign{{x}, {std::move(value)}}},
+                      gcl::Command{{0, 20, 30}, gcl::Assert{gcl::AssertKind::Where, compare(Kind::Lt, x, y), "a"}}};
+  };
+  gcl::BlockHash hash;
+  // Built twice from fresh terms: equal, with equal hashes.
+  CHECK(block(add(y, intConst(1)), 0) == block(add(y, intConst(1)), 0));
+  CHECK(hash(block(add(y, intConst(1)), 0)) == hash(block(add(y, intConst(1)), 0)));
+  CHECK_FALSE(block(add(y, intConst(1)), 0) == block(add(y, intConst(2)), 0));
+  // The same commands at another place in the source are another block (their messages differ).
+  CHECK_FALSE(block(add(y, intConst(1)), 0) == block(add(y, intConst(1)), 7));
+}
