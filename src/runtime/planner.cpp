@@ -703,7 +703,8 @@ std::vector<AssertSite> Planner::assertsOf(const gcl::Block& block) {
     collectAsserts(shape->first, prefix, shape->second, "");
   }
   std::vector<AssertSite> sites = shape->second;
-  for (auto& site : sites) site.term = rename(site.term, back);
+  wp::Substitution named = substitutionOf(back);
+  for (auto& site : sites) site.term = named.apply(site.term);
   return sites;
 }
 

@@ -136,13 +136,23 @@ struct Builder {
 
 }  // namespace
 
-Term rename(const Term& t, const Renaming& r) {
-  if (t.isNull()) return t;
+wp::Substitution substitutionOf(const Renaming& r) {
   wp::Substitution s;
   for (const auto& [name, term] : r.vars) s.bindVar(name, term);
   for (const auto& [name, term] : r.holes) s.bindHole(name, term);
-  return s.apply(t);
+  return s;
 }
+
+namespace {
+
+Term applyTo(const Term& t, const wp::Substitution& s) { return t.isNull() ? t : s.apply(t); }
+
+// `rename` of a block, with the renaming's substitution built once.
+gcl::Block renameBlock(const gcl::Block& block, const Renaming& r, const wp::Substitution& s);
+
+}  // namespace
+
+Term rename(const Term& t, const Renaming& r) { return applyTo(t, substitutionOf(r)); }
 
 std::optional<OutlineProgram> buildProgram(const ast::Unit& unit, const ast::Decl& outline, frontend::Diagnostics& diags) {
   const auto& decl = std::get<ast::OutlineDecl>(outline.node);
@@ -176,7 +186,12 @@ std::optional<OutlineProgram> buildProgram(const ast::Unit& unit, const ast::Dec
   return program;
 }
 
-gcl::Block rename(const gcl::Block& block, const Renaming& r) {
+gcl::Block rename(const gcl::Block& block, const Renaming& r) { return renameBlock(block, r, substitutionOf(r)); }
+
+namespace {
+
+gcl::Block renameBlock(const gcl::Block& block, const Renaming& r, const wp::Substitution& s) {
+  auto rename = [&](const Term& t) { return applyTo(t, s); };
   gcl::Block out;
   out.reserve(block.size());
   for (const auto& c : block) {
@@ -186,16 +201,17 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
           using T = std::decay_t<decltype(n)>;
           if constexpr (std::is_same_v<T, gcl::Assign>) {
             gcl::Assign a;
-            for (const auto& t : n.targets) a.targets.push_back(rename(t, r));
-            for (const auto& v : n.values) a.values.push_back(rename(v, r));
+            for (const auto& t : n.targets) a.targets.push_back(rename(t));
+            for (const auto& v : n.values) a.values.push_back(rename(v));
             copy.node = std::move(a);
           } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
             Renaming inner = r;  // the binders shadow
             for (const auto& b : n.binders) inner.vars.erase(b.name);
-            copy.node = gcl::ForallUpdate{n.binders, rename(n.guard, inner), rename(n.target, inner),
-                                          rename(n.value, inner)};
+            wp::Substitution shadowed = substitutionOf(inner);
+            copy.node = gcl::ForallUpdate{n.binders, applyTo(n.guard, shadowed), applyTo(n.target, shadowed),
+                                          applyTo(n.value, shadowed)};
           } else if constexpr (std::is_same_v<T, gcl::Assert>) {
-            copy.node = gcl::Assert{n.kind, rename(n.condition, r), n.origin};
+            copy.node = gcl::Assert{n.kind, rename(n.condition), n.origin};
           } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
             gcl::HoleIntro h;
             for (const auto& ns : n.holes) {
@@ -206,19 +222,19 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
             }
             copy.node = std::move(h);
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
-            gcl::Call call{n.action, {}, rename(n.body, r)};
-            for (const auto& a : n.args) call.args.push_back(rename(a, r));
+            gcl::Call call{n.action, {}, renameBlock(n.body, r, s)};
+            for (const auto& a : n.args) call.args.push_back(rename(a));
             copy.node = std::move(call);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             gcl::If i;
-            for (const auto& b : n.branches) i.branches.push_back({rename(b.guard, r), rename(b.body, r), b.span});
+            for (const auto& b : n.branches) i.branches.push_back({rename(b.guard), renameBlock(b.body, r, s), b.span});
             copy.node = std::move(i);
           } else if constexpr (std::is_same_v<T, gcl::Do>) {
             gcl::Do d = n;
             d.branches.clear();
-            for (const auto& b : n.branches) d.branches.push_back({rename(b.guard, r), rename(b.body, r), b.span});
-            d.invariant = rename(n.invariant, r);
-            d.bound = rename(n.bound, r);
+            for (const auto& b : n.branches) d.branches.push_back({rename(b.guard), renameBlock(b.body, r, s), b.span});
+            d.invariant = rename(n.invariant);
+            d.bound = rename(n.bound);
             copy.node = std::move(d);
           } else {
             copy.node = n;
@@ -229,6 +245,8 @@ gcl::Block rename(const gcl::Block& block, const Renaming& r) {
   }
   return out;
 }
+
+}  // namespace
 
 std::vector<wp::NameSort> introducedHoles(const gcl::Block& block) {
   std::vector<wp::NameSort> out;

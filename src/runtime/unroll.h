@@ -35,6 +35,7 @@
 #include "runtime/state.h"
 #include "wp/gcl.h"
 #include "wp/lower.h"
+#include "wp/subst.h"
 
 namespace tampc::runtime {
 
@@ -105,6 +106,8 @@ struct Renaming {
 };
 wp::gcl::Block rename(const wp::gcl::Block& block, const Renaming& renaming);
 wp::Term rename(const wp::Term& term, const Renaming& renaming);
+// The renaming as one substitution, for renaming many terms alike.
+wp::Substitution substitutionOf(const Renaming& renaming);
 
 // The holes a block mentions, in order of first mention, including those of inlined calls (a
 // hole is declared by its first use: an `out` argument, an input argument, a `where`).

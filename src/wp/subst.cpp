@@ -42,6 +42,24 @@ std::string freshName(const std::string& base, const std::vector<std::string>& t
   }
 }
 
+void Substitution::bindVar(const std::string& name, Term value) {
+  for (auto& n : freeNames(value))
+    if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+  vars_[name] = std::move(value);
+}
+
+void Substitution::bindHole(const std::string& name, Term value) {
+  for (auto& n : freeNames(value))
+    if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+  holes_[name] = std::move(value);
+}
+
+void Substitution::update(StateUpdate u) {
+  for (auto& n : updateFreeNames(u))
+    if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+  updates_.push_back(std::move(u));
+}
+
 Term Substitution::apply(const Term& t) const {
   if (empty()) return t;
   return apply(t, vars_);
@@ -91,6 +109,22 @@ Term Substitution::apply(const Term& t, const std::unordered_map<std::string, Te
     case Kind::Forall:
     case Kind::Exists: {
       const Term& body = t.body();
+      bool captures = false, shadows = false;
+      for (const auto& b : t.binders()) {
+        captures = captures || contains(insertedFree_, b.name);
+        shadows = shadows || vars.count(b.name) != 0;
+      }
+      if (!captures) {  // the usual case: substitute in the body, the shadowed names aside
+        Term newBody;
+        if (shadows) {
+          std::unordered_map<std::string, Term> inner = vars;
+          for (const auto& b : t.binders()) inner.erase(b.name);
+          newBody = apply(body, inner);
+        } else {
+          newBody = apply(body, vars);
+        }
+        return newBody == body ? t : quantified(t.kind(), t.binders(), std::move(newBody));
+      }
       std::unordered_map<std::string, Term> inner = vars;
       for (const auto& b : t.binders()) inner.erase(b.name);
       // What the body mentions, in one walk: the substitution changes it only through these.

@@ -27,9 +27,9 @@ struct StateUpdate {
 
 class Substitution {
  public:
-  void bindVar(const std::string& name, Term value) { vars_[name] = std::move(value); }
-  void bindHole(const std::string& name, Term value) { holes_[name] = std::move(value); }
-  void update(StateUpdate u) { updates_.push_back(std::move(u)); }
+  void bindVar(const std::string& name, Term value);
+  void bindHole(const std::string& name, Term value);
+  void update(StateUpdate u);
   bool empty() const { return vars_.empty() && holes_.empty() && updates_.empty(); }
 
   Term apply(const Term& t) const;
@@ -41,6 +41,9 @@ class Substitution {
   std::unordered_map<std::string, Term> vars_;
   std::unordered_map<std::string, Term> holes_;
   std::vector<StateUpdate> updates_;
+  // The variables free in anything this substitution inserts (a superset, when a binding is
+  // replaced): only a binder among them can capture, so only such a binder needs renaming.
+  std::vector<std::string> insertedFree_;
 };
 
 // t[name := value] for one variable.
