@@ -7,18 +7,6 @@
 
 namespace tampc::wp {
 
-struct TermNode {
-  Kind kind;
-  Sort sort;
-  SymbolKind symbol = SymbolKind::State;
-  int builtin = -1;
-  std::int64_t value = 0;  // IntConst value, BoolConst 0/1
-  std::string name;
-  std::vector<Binder> binders;
-  std::vector<Term> args;
-  std::size_t hash = 0;
-};
-
 namespace {
 
 std::size_t mix(std::size_t seed, std::size_t value) {
@@ -26,10 +14,6 @@ std::size_t mix(std::size_t seed, std::size_t value) {
 }
 
 std::size_t sortHash(Sort s) { return static_cast<std::size_t>(s.base) * 2 + (s.optional ? 1 : 0); }
-
-const std::vector<Term> kNoArgs;
-const std::vector<Binder> kNoBinders;
-const std::string kNoName;
 
 // Builders only fail on programming errors (a wrong arity from our own code), never on user data.
 void require(bool condition, const char* what) {
@@ -58,22 +42,16 @@ Term makeTerm(TermNode node) {
   return Term(std::make_shared<const TermNode>(std::move(node)));
 }
 
-Kind Term::kind() const { return node_->kind; }
-Sort Term::sort() const { return node_->sort; }
+const std::vector<Term> TermNode::kNoArgs;
+const std::vector<Binder> TermNode::kNoBinders;
+const std::string TermNode::kNoName;
+
 bool Term::isTrue() const {
   return (node_->kind == Kind::BoolConst && node_->value != 0) || (node_->kind == Kind::And && node_->args.empty());
 }
 bool Term::isFalse() const {
   return (node_->kind == Kind::BoolConst && node_->value == 0) || (node_->kind == Kind::Or && node_->args.empty());
 }
-const std::vector<Term>& Term::args() const { return node_ ? node_->args : kNoArgs; }
-std::int64_t Term::intValue() const { return node_->value; }
-bool Term::boolValue() const { return node_->value != 0; }
-const std::string& Term::name() const { return node_ ? node_->name : kNoName; }
-SymbolKind Term::symbol() const { return node_->symbol; }
-int Term::builtin() const { return node_->builtin; }
-const std::vector<Binder>& Term::binders() const { return node_ ? node_->binders : kNoBinders; }
-std::size_t Term::hash() const { return node_ ? node_->hash : 0; }
 
 bool Term::operator==(const Term& other) const {
   if (node_ == other.node_) return true;

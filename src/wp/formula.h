@@ -92,6 +92,35 @@ class Term {
   std::shared_ptr<const TermNode> node_;
 };
 
+// The node behind a Term. Only formula.cpp builds them (makeTerm); the definition is here so
+// that the accessors, which every pass over terms calls at every node, are inlined.
+struct TermNode {
+  Kind kind;
+  Sort sort;
+  SymbolKind symbol = SymbolKind::State;
+  int builtin = -1;
+  std::int64_t value = 0;  // IntConst value, BoolConst 0/1
+  std::string name;
+  std::vector<Binder> binders;
+  std::vector<Term> args;
+  std::size_t hash = 0;
+
+  static const std::vector<Term> kNoArgs;  // what the null term has
+  static const std::vector<Binder> kNoBinders;
+  static const std::string kNoName;
+};
+
+inline Kind Term::kind() const { return node_->kind; }
+inline Sort Term::sort() const { return node_->sort; }
+inline const std::vector<Term>& Term::args() const { return node_ ? node_->args : TermNode::kNoArgs; }
+inline std::int64_t Term::intValue() const { return node_->value; }
+inline bool Term::boolValue() const { return node_->value != 0; }
+inline const std::string& Term::name() const { return node_ ? node_->name : TermNode::kNoName; }
+inline SymbolKind Term::symbol() const { return node_->symbol; }
+inline int Term::builtin() const { return node_->builtin; }
+inline const std::vector<Binder>& Term::binders() const { return node_ ? node_->binders : TermNode::kNoBinders; }
+inline std::size_t Term::hash() const { return node_ ? node_->hash : 0; }
+
 struct TermHash {
   std::size_t operator()(const Term& t) const { return t.hash(); }
 };
