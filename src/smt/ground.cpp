@@ -306,10 +306,17 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       return constant(found->second);
     }
     case Kind::Hole: {
-      if (auto f = fixed_.find(t.name()); f != fixed_.end()) return constant(f->second);
-      auto id = findHole(t.name());
-      if (!id) throw GroundError(fmt::format("hole `?{}` is not declared in this query", t.name()));
-      return holeRef(*id);
+      if (auto known = holeNodes_.find(t.node()); known != holeNodes_.end()) return known->second.second;
+      GId result;
+      if (auto f = fixed_.find(t.name()); f != fixed_.end()) {
+        result = constant(f->second);
+      } else {
+        auto id = findHole(t.name());
+        if (!id) throw GroundError(fmt::format("hole `?{}` is not declared in this query", t.name()));
+        result = holeRef(*id);
+      }
+      holeNodes_.emplace(t.node(), std::pair{t, result});
+      return result;
     }
     case Kind::App: {
       bool state = t.symbol() == wp::SymbolKind::State;
@@ -317,13 +324,17 @@ GId GroundQuery::ground(const Term& t, Env& env) {
         throw GroundError(fmt::format("function `{}` has no definition the planner can evaluate", t.name()));
       std::size_t symbol = 0;
       if (state) {
-        auto cached = stateIds_.find(t.name());
-        if (cached == stateIds_.end()) {
-          auto id = state_.symbolId(t.name());
-          if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
-          cached = stateIds_.emplace(t.name(), *id).first;
+        auto byNode = stateNodes_.find(t.node());
+        if (byNode == stateNodes_.end()) {
+          auto cached = stateIds_.find(t.name());
+          if (cached == stateIds_.end()) {
+            auto id = state_.symbolId(t.name());
+            if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
+            cached = stateIds_.emplace(t.name(), *id).first;
+          }
+          byNode = stateNodes_.emplace(t.node(), std::pair{t, cached->second}).first;
         }
-        symbol = cached->second;
+        symbol = byNode->second.second;
       } else {
         symbol = static_cast<std::size_t>(t.builtin());
       }

@@ -174,7 +174,10 @@ class GroundQuery {
   // Binds a free variable of the terms (an outline parameter) to a value.
   void bindVar(const std::string& name, Value value) { vars_[name] = value; }
   // Fixes a hole an earlier query chose: it grounds to its value.
-  void fixHole(const std::string& name, Value value) { fixed_[name] = value; }
+  void fixHole(const std::string& name, Value value) {
+    fixed_[name] = value;
+    holeNodes_.clear();
+  }
   // Treats the state cell `symbol(args)` as unknown: it grounds to hole `hole` instead of its
   // value. The planner uses this to ask whether a conflict holds whatever the cell's value is
   // (conflict generalisation); declare every open cell before adding conjuncts.
@@ -241,6 +244,11 @@ class GroundQuery {
   std::unordered_map<std::string, Value> fixed_;
   std::vector<LookupFn> lookups_;
   std::unordered_map<std::string, std::size_t> stateIds_;  // cache of state.symbolId
+  // By term node, what a hole grounds to and which state symbol an application reads: grounding
+  // meets the same nodes once per instance of the quantifiers around them, and a pointer hashes
+  // faster than a name. Each entry holds its term, so that no other node can take its address.
+  std::unordered_map<const wp::TermNode*, std::pair<wp::Term, GId>> holeNodes_;
+  std::unordered_map<const wp::TermNode*, std::pair<wp::Term, std::size_t>> stateNodes_;
   std::vector<Conjunct> conjuncts_;
   struct ValueHash {
     std::size_t operator()(const Value& v) const {
