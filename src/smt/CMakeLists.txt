@@ -1,6 +1,5 @@
-# Z3 is linked privately: no header outside src/smt includes z3++.h.
+# Z3 is linked privately: no header outside src/smt includes z3++.h, and only the files in z3/ do.
 tampc_library(tampc_smt)
-target_link_libraries(tampc_smt ${tampc_smt_VISIBILITY} tampc_wp tampc_world)
-if(tampc_smt_VISIBILITY STREQUAL "PUBLIC")
-  target_link_libraries(tampc_smt PRIVATE PkgConfig::Z3)
-endif()
+file(GLOB z3_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/z3/*.cpp)
+target_sources(tampc_smt PRIVATE ${z3_sources})
+target_link_libraries(tampc_smt PUBLIC tampc_wp tampc_world PRIVATE PkgConfig::Z3)

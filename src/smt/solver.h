@@ -25,6 +25,7 @@
 namespace tampc::smt {
 
 struct GroundAnswer;
+class Z3ResidualSolver;
 
 enum class Status { Sat, Unsat, Unknown };
 const char* statusName(Status status);  // "sat", "unsat", "unknown"
@@ -69,12 +70,11 @@ class Solver {
   const SolverStats& stats() const { return stats_; }
 
  private:
-  class Z3Session;
   SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit = 0);
 
   SolverOptions options_;
   SolverStats stats_;
-  std::unique_ptr<Z3Session> z3_;
+  std::unique_ptr<Z3ResidualSolver> z3_;
 };
 
 }  // namespace tampc::smt

@@ -1,24 +1,14 @@
 #include "smt/validity.h"
 
-#include <z3++.h>
-
 #include <algorithm>
 #include <set>
 
-#include "smt/formula_to_z3.h"
+#include "smt/z3_backend.h"
 #include "wp/print.h"
 
 namespace tampc::smt {
 
 namespace {
-
-std::string valueText(const z3::expr& v) {
-  int64_t n = 0;
-  if (v.is_numeral_i64(n)) return std::to_string(n);
-  if (v.is_true()) return "true";
-  if (v.is_false()) return "false";
-  return v.to_string();
-}
 
 // The terms a counterexample shows: free names first, then applications outside quantifiers.
 std::vector<wp::Term> shownTerms(const wp::Term& claim) {
@@ -73,16 +63,10 @@ std::vector<wp::Term> relevantAxioms(const std::vector<wp::Term>& axioms, const 
 }  // namespace
 
 struct ValidityChecker::Impl {
-  explicit Impl(unsigned timeoutMs) : solver(ctx), toZ3(ctx) {
-    z3::params p(ctx);
-    p.set("timeout", timeoutMs);
-    solver.set(p);
-  }
-
-  z3::context ctx;
-  z3::solver solver;
-  FormulaToZ3 toZ3;
+  unsigned timeoutMs;
   std::vector<wp::Term> axioms;
+  // Made for the first claim, so that a file without obligations never loads Z3.
+  std::unique_ptr<Z3ValidityChecker> z3;
 };
 
 ValidityChecker::ValidityChecker(unsigned timeoutMs) : impl_(std::make_unique<Impl>(timeoutMs)) {}
@@ -91,29 +75,14 @@ ValidityChecker::~ValidityChecker() = default;
 void ValidityChecker::addAxiom(const wp::Term& axiom) { impl_->axioms.push_back(axiom); }
 
 ValidityResult ValidityChecker::check(const wp::Term& claim) {
+  if (!impl_->z3) impl_->z3 = z3Backend().makeValidityChecker(impl_->timeoutMs);
+  std::vector<wp::Term> shown = shownTerms(claim);
+  Z3Answer answer = impl_->z3->check(relevantAxioms(impl_->axioms, claim), claim, shown);
   ValidityResult result;
-  z3::solver& s = impl_->solver;
-  s.push();
-  for (const auto& axiom : relevantAxioms(impl_->axioms, claim)) s.add(impl_->toZ3.translate(axiom));
-  s.add(!impl_->toZ3.translate(claim));
-  switch (s.check()) {
-    case z3::unsat: result.verdict = Verdict::Valid; break;
-    case z3::sat: {
-      result.verdict = Verdict::Fails;
-      z3::model model = s.get_model();
-      for (const auto& t : shownTerms(claim))
-        result.counterexample.push_back({wp::print(t), valueText(model.eval(impl_->toZ3.translate(t), true))});
-      break;
-    }
-    case z3::unknown:
-      result.verdict = Verdict::Unknown;
-      result.reason = s.reason_unknown();
-      // Z3 says `canceled` when its timer stops a query midway and `timeout` when it expires
-      // between steps; for the user both are the timeout they set.
-      if (result.reason == "canceled") result.reason = "timeout";
-      break;
-  }
-  s.pop();
+  result.verdict = answer.verdict;
+  result.reason = std::move(answer.reason);
+  for (std::size_t i = 0; i < answer.values.size(); ++i)
+    result.counterexample.push_back({wp::print(shown[i]), std::move(answer.values[i])});
   return result;
 }
 

@@ -4,7 +4,7 @@
 // `(define-fun NAME () Bool ...)`, then either asserts a plain wp and checks it, or checks each
 // obligation for validity: `(push) (assert (not NAME)) (check-sat) (pop)` (unsat = valid).
 //
-// The encoding is the one src/smt/formula_to_z3.h uses: world sorts are uninterpreted
+// The encoding is the one src/smt/z3/formula_to_z3.h uses: world sorts are uninterpreted
 // (`(declare-sort Slot 0)`), `Slot?` is Slot with the constant `|none:Slot|`, holes keep their
 // `?` (`?p` is a plain SMT-LIB symbol), names that SMT-LIB reserves are quoted with |...|.
 #include <string>

@@ -1,4 +1,4 @@
-#include "smt/formula_to_z3.h"
+#include "smt/z3/formula_to_z3.h"
 
 #include <z3++.h>
 

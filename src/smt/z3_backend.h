@@ -1,0 +1,53 @@
+#pragma once
+// The parts of Solver and ValidityChecker that need Z3, behind abstract classes implemented in
+// src/smt/z3/, which holds every file that includes z3++.h.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "smt/ground.h"
+#include "smt/ground_solve.h"
+#include "smt/solver.h"
+#include "smt/validity.h"
+#include "wp/formula.h"
+
+namespace tampc::smt {
+
+// What decideGround leaves of a Solver's queries (TooLarge), encoded as solver.h describes, on
+// one Z3 context and one solver kept for the Solver's lifetime.
+class Z3ResidualSolver {
+ public:
+  virtual ~Z3ResidualSolver() = default;
+  // `residual` has a root for every conjunct of `query`; `resourceLimit` 0 is none. An error
+  // inside Z3 answers Unknown with Z3's message as the reason.
+  virtual SolveResult solve(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit) = 0;
+};
+
+// Z3's answer on a claim (validity.h), before its counterexample is printed.
+struct Z3Answer {
+  Verdict verdict = Verdict::Unknown;
+  std::vector<std::string> values;  // Fails: the model's value of each term asked for, in order
+  std::string reason;               // Unknown: why, in the user's terms (`timeout`)
+};
+
+// One Z3 context and solver for a ValidityChecker's claims.
+class Z3ValidityChecker {
+ public:
+  virtual ~Z3ValidityChecker() = default;
+  // Whether `claim` holds wherever `axioms` do; when it fails, the values of `shown` in the model.
+  virtual Z3Answer check(const std::vector<wp::Term>& axioms, const wp::Term& claim,
+                         const std::vector<wp::Term>& shown) = 0;
+};
+
+struct Z3Backend {
+  std::unique_ptr<Z3ResidualSolver> (*makeResidualSolver)(const SolverOptions& options);
+  std::unique_ptr<Z3ValidityChecker> (*makeValidityChecker)(unsigned timeoutMs);
+};
+
+// The factories of src/smt/z3/.
+const Z3Backend& z3Backend();
+
+}  // namespace tampc::smt
+
+// Where src/smt/z3/ hands out its factories.
+extern "C" const tampc::smt::Z3Backend* tampc_z3_backend();
