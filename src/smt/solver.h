@@ -3,10 +3,12 @@
 // core of tracked conjuncts. Propagation and small finite search (ground_solve.h) decide most
 // queries; the rest go to Z3 through this interface, so no other folder sees Z3.
 //
-// Z3 use (DESIGN.md §4, measured): one context per Solver, created on the first query that needs
-// it (creating it costs ~5 ms, so a run that never needs Z3 never pays); one solver made from the
-// `smt` tactic, reused with push/pop (~0.5 ms per query, against ~6 ms for a fresh default
-// solver). Each conjunct is asserted as a tracked assertion, so Z3's unsat core names conjuncts.
+// Z3 use (DESIGN.md §4, measured): the Z3 code is a module, loaded with libz3 on the first query
+// that needs Z3 (z3_backend.h: linked, libz3 cost every process ~2 ms at start; now a run that
+// never needs Z3 never pays); one context per Solver, made by its first such query; one solver
+// made from the `smt` tactic, reused with push/pop (~0.5 ms per query, against ~6 ms for a fresh
+// default solver). Each conjunct is asserted as a tracked assertion, so Z3's unsat core names
+// conjuncts.
 //
 // The Z3 encoding: a hole is an Int constant that indexes its domain (0 <= h < |domain|); each
 // conjunct becomes the disjunction, over the assignments of its own holes that make it true, of

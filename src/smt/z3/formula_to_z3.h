@@ -1,6 +1,7 @@
 #pragma once
-// Translation of wp Terms into Z3 expressions, for `tampc wp --check` (validity.h). Only
-// src/smt/z3/ uses this: its files include z3++.h; this header only forward-declares Z3's types.
+// Translation of wp Terms into Z3 expressions, for `tampc wp --check` (validity.h). Only the Z3
+// module (src/smt/z3/) uses this: its files include z3++.h; this header only forward-declares
+// Z3's types.
 //
 // Encoding: Int and Bool are Z3's; each world sort (Object, Slot, ...) is an uninterpreted sort,
 // and its optional version `Slot?` is the same sort with a distinguished constant `none:Slot`
