@@ -4,7 +4,8 @@ the expectation files beside the input.
 
   tests/golden/<suite>/NAME.tp|.txt   input; the command is the template in <suite>/command with
                                       {file} replaced by the input's path
-  tests/golden/<suite>/NAME.case      a whole command line instead (shell words, {dir} = suite)
+  tests/golden/<suite>/NAME.case      a whole command line instead (shell words, {dir} = suite;
+                                      leading NAME=VALUE words set the environment, as in sh)
   NAME.out, NAME.err                  expected stdout and stderr (absent = must be empty)
   NAME.exit                           expected exit code (absent = 0, or 2 for fail_* files)
 
@@ -48,7 +49,12 @@ def main():
             return 1
         words = shlex.split(template.replace("{file}", input_path).replace("{dir}", suite))
 
-    result = subprocess.run([args.tampc] + words, capture_output=True, timeout=300)
+    env = dict(os.environ)
+    while words and "=" in words[0] and words[0].split("=", 1)[0].isidentifier():
+        variable, value = words.pop(0).split("=", 1)
+        env[variable] = value
+
+    result = subprocess.run([args.tampc] + words, capture_output=True, timeout=300, env=env)
     out = result.stdout.decode("utf-8", errors="replace")
     err = result.stderr.decode("utf-8", errors="replace")
     code = result.returncode
