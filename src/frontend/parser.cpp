@@ -125,10 +125,10 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
   static void expectSeparatorOnly(antlr4::misc::IntervalSet& expected, antlr4::Parser& parser,
                                   antlr4::Token* offending) {
     antlr4::ParserRuleContext* context = parser.getContext();
-    bool endsStatementList = dynamic_cast<TampParser::BlockContext*>(context) || dynamic_cast<TampParser::StmtListContext*>(context) ||
-                             dynamic_cast<TampParser::GuardedCommandContext*>(context) ||
-                             dynamic_cast<TampParser::CompoundStmtContext*>(context) ||
-                             dynamic_cast<TampParser::StmtsOnlyContext*>(context);
+    bool endsStatementList =
+        dynamic_cast<TampParser::BlockContext*>(context) || dynamic_cast<TampParser::StmtListContext*>(context) ||
+        dynamic_cast<TampParser::GuardedCommandContext*>(context) ||
+        dynamic_cast<TampParser::CompoundStmtContext*>(context) || dynamic_cast<TampParser::StmtsOnlyContext*>(context);
     if (!endsStatementList) return;
     if (startsStatement(parser.getATN(), offending->getType()))
       expected = antlr4::misc::IntervalSet::of(tokenKinds(parser.getVocabulary()).type(";"));

@@ -40,6 +40,8 @@ def cases(folder):
     yield "unterminated comment", write("comment.tp", b"state a: Int;\n/* never closed\n"), False
     yield "unterminated string", write("string.tp", b"import \"stdlib/tamp.tp;\n"), False
     yield "only garbage punctuation", write("punct.tp", b"}}}{{{;;;:::" * 1000), False
+    # Past the parser's cap on repairing a forgotten `;` (parser.cpp, SeparatorRepair).
+    yield "100,000 statements without `;`", write("no_separators.tp", b"action a() {" + b" x := 1" * 100_000 + b" }\n"), False
     yield "CRLF and a BOM", write("bom.tp", b"\xef\xbb\xbfstate a: Int;\r\n"), None
     yield "import of itself", write("self.tp", b'import "self.tp";\n'), False
     yield "thesis header only", write("thesis.txt", b"Povrsine\n"), None
