@@ -109,6 +109,32 @@ std::optional<bool> valuesEqual(Value a, Value b) {
   return a.tag == b.tag && a.v == b.v && (a.tag != Value::Tag::Entity || a.sort == b.sort);
 }
 
+namespace {
+
+// The language's operators on known values, shared by the two evaluators (evalNode on nodes,
+// valueOf on terms): an atom over an undefined value is false, and arithmetic that overflows has
+// no value (so every atom over it is false).
+Value compareValues(GKind kind, Value a, Value b) {  // Eq, Ne, Lt, Le
+  if (!a.defined() || !b.defined()) return Value::boolean(false);
+  if (kind == GKind::Eq) return Value::boolean(*valuesEqual(a, b));
+  if (kind == GKind::Ne) return Value::boolean(!*valuesEqual(a, b));
+  if (a.tag != Value::Tag::Int || b.tag != Value::Tag::Int) return Value::boolean(false);
+  return Value::boolean(kind == GKind::Lt ? a.v < b.v : a.v <= b.v);
+}
+
+Value arithmetic(GKind kind, Value a, Value b) {  // Add, Sub, Mul
+  if (a.tag != Value::Tag::Int || b.tag != Value::Tag::Int) return Value::undefined();
+  auto r = wp::checkedArith(kind == GKind::Add ? Kind::Add : kind == GKind::Sub ? Kind::Sub : Kind::Mul, a.v, b.v);
+  return r ? Value::integer(*r) : Value::undefined();
+}
+
+Value negated(Value a) {
+  if (a.tag != Value::Tag::Int || a.v == INT64_MIN) return Value::undefined();
+  return Value::integer(-a.v);
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // GroundQuery: building
 
@@ -165,6 +191,109 @@ void GroundQuery::addConjunct(const wp::Term& formula, std::size_t label) {
 
 Value GroundQuery::evaluate(const wp::Term& t) {
   Env env;
+  return valueOf(t, env);
+}
+
+// What ground() would fold `t` to when nothing in it is open, computed without making nodes:
+// execution evaluates every assignment and assert of a segment this way.
+Value GroundQuery::valueOf(const Term& t, Env& env) {
+  auto truth = [&](const Term& arg) { return valueOf(arg, env).isTrue(); };
+  switch (t.kind()) {
+    case Kind::IntConst: return Value::integer(t.intValue());
+    case Kind::BoolConst: return Value::boolean(t.boolValue());
+    case Kind::NoneConst: return Value::none();
+    case Kind::Var:
+    case Kind::Hole: {
+      if (t.kind() == Kind::Var)
+        for (auto it = env.bound.rbegin(); it != env.bound.rend(); ++it)
+          if (*it->first == t.name()) return it->second;
+      const auto& known = t.kind() == Kind::Var ? vars_ : fixed_;
+      if (auto found = known.find(t.name()); found != known.end()) return found->second;
+      break;  // an open hole, or an unbound variable: ground() says which
+    }
+    case Kind::App: {
+      std::array<Value, 4> fixed;  // see evalNode's Lookup
+      std::vector<Value> many(t.arity() > fixed.size() ? t.arity() : 0);
+      std::span<Value> args = many.empty() ? std::span<Value>(fixed.data(), t.arity()) : std::span<Value>(many);
+      for (std::size_t i = 0; i < t.arity(); ++i) args[i] = valueOf(t.arg(i), env);
+      if (t.symbol() == wp::SymbolKind::Builtin) return world_.builtin(t.builtin(), args);
+      if (t.symbol() == wp::SymbolKind::State && openCells_.empty()) {
+        auto id = stateIds_.find(t.name());
+        if (id == stateIds_.end()) {
+          auto symbol = state_.symbolId(t.name());
+          if (!symbol) break;
+          id = stateIds_.emplace(t.name(), *symbol).first;
+        }
+        return apply(LookupFn{true, id->second}, args);
+      }
+      break;
+    }
+    case Kind::Ite: return valueOf(t.arg(truth(t.arg(0)) ? 1 : 2), env);
+    case Kind::Not: return Value::boolean(!truth(t.arg(0)));
+    case Kind::And:  // like ground(), the first part that is not true is the value (undefined stays so)
+      for (const auto& arg : t.args())
+        if (Value v = valueOf(arg, env); !v.isTrue()) return v;
+      return Value::boolean(true);
+    case Kind::Or:
+      for (const auto& arg : t.args())
+        if (truth(arg)) return Value::boolean(true);
+      return Value::boolean(false);
+    case Kind::Implies: return truth(t.arg(0)) ? valueOf(t.arg(1), env) : Value::boolean(true);
+    case Kind::Iff: {
+      Value a = valueOf(t.arg(0), env), b = valueOf(t.arg(1), env);
+      return compareValues(GKind::Eq, a, b);
+    }
+    case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge: {
+      Value a = valueOf(t.arg(0), env), b = valueOf(t.arg(1), env);
+      switch (t.kind()) {
+        case Kind::Eq: return compareValues(GKind::Eq, a, b);
+        case Kind::Ne: return compareValues(GKind::Ne, a, b);
+        case Kind::Lt: return compareValues(GKind::Lt, a, b);
+        case Kind::Le: return compareValues(GKind::Le, a, b);
+        case Kind::Gt: return compareValues(GKind::Lt, b, a);
+        default: return compareValues(GKind::Le, b, a);
+      }
+    }
+    case Kind::Add: case Kind::Mul: {
+      Value acc = Value::integer(t.kind() == Kind::Add ? 0 : 1);
+      for (std::size_t i = 0; i < t.arity(); ++i) {
+        Value v = valueOf(t.arg(i), env);
+        acc = i == 0 ? v : arithmetic(t.kind() == Kind::Add ? GKind::Add : GKind::Mul, acc, v);
+      }
+      return acc;
+    }
+    case Kind::Sub: return arithmetic(GKind::Sub, valueOf(t.arg(0), env), valueOf(t.arg(1), env));
+    case Kind::Neg: return negated(valueOf(t.arg(0), env));
+    case Kind::Forall:
+    case Kind::Exists: {
+      bool isForall = t.kind() == Kind::Forall;
+      const auto& binders = t.binders();
+      bool finite = true;
+      for (const auto& b : binders) finite = finite && world_.finite(b.sort.base);
+      if (!finite) break;
+      std::vector<std::size_t> at(binders.size(), 0);
+      auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
+      for (std::size_t i = 0; i < binders.size(); ++i)
+        if (domain(i).empty()) return Value::boolean(isForall);
+      std::size_t mark = env.bound.size();
+      Value result = Value::boolean(isForall);
+      while (true) {  // like ground(), the instance that decides is the value
+        env.bound.resize(mark);
+        for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
+        if (Value v = valueOf(t.body(), env); v.isTrue() != isForall) {
+          result = v;
+          break;
+        }
+        std::size_t i = binders.size();
+        while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
+        if (i == 0) break;
+      }
+      env.bound.resize(mark);
+      return result;
+    }
+  }
+  // What has no value here (an open hole or cell, a function without a definition): grounding
+  // reports it precisely.
   GId g = ground(t, env);
   if (nodes_[g].kind != GKind::Const) throw GroundError("a term with an open hole where a value is needed");
   return nodes_[g].value;
@@ -513,10 +642,7 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
       auto b = eval(n.args[1], assignment);
       if (b && !b->defined()) return Value::boolean(false);
       if (!a || !b) return std::nullopt;
-      if (n.kind == GKind::Eq) return Value::boolean(*valuesEqual(*a, *b));
-      if (n.kind == GKind::Ne) return Value::boolean(!*valuesEqual(*a, *b));
-      if (a->tag != Value::Tag::Int || b->tag != Value::Tag::Int) return Value::boolean(false);
-      return Value::boolean(n.kind == GKind::Lt ? a->v < b->v : a->v <= b->v);
+      return compareValues(n.kind, *a, *b);
     }
     case GKind::Add:
     case GKind::Sub:
@@ -524,15 +650,12 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
       auto a = eval(n.args[0], assignment);
       auto b = eval(n.args[1], assignment);
       if (!a || !b) return std::nullopt;
-      if (a->tag != Value::Tag::Int || b->tag != Value::Tag::Int) return Value::undefined();
-      auto r = wp::checkedArith(n.kind == GKind::Add ? Kind::Add : n.kind == GKind::Sub ? Kind::Sub : Kind::Mul, a->v, b->v);
-      return r ? Value::integer(*r) : Value::undefined();  // overflow: no value, so every atom over it is false
+      return arithmetic(n.kind, *a, *b);
     }
     case GKind::Neg: {
       auto a = eval(n.args[0], assignment);
       if (!a) return std::nullopt;
-      if (a->tag != Value::Tag::Int || a->v == INT64_MIN) return Value::undefined();
-      return Value::integer(-a->v);
+      return negated(*a);
     }
     case GKind::Lookup: {
       // Every builtin and the state symbols the stdlib declares take at most a few arguments.

@@ -6,6 +6,7 @@
 #include "smt/ground.h"
 #include "smt/ground_solve.h"
 #include "smt/solver.h"
+#include "wp/print.h"
 
 using namespace tampc;
 using smt::Value;
@@ -83,6 +84,47 @@ TEST_CASE("grounding evaluates world and state and decides closed formulas") {
   wp::Term len = builtin(frontend::Builtin::Length, {builtin(frontend::Builtin::Route, {b0, b1}, sort(BaseSort::Path))},
                          wp::intSort());
   CHECK(q.evaluate(len).v == 3);
+}
+
+TEST_CASE("evaluating a closed term gives what grounding folds it to, undefined values included") {
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  smt::GroundQuery q(view, state);
+  q.addHole("s", sort(BaseSort::Slot));  // slotHole(), fixed as an earlier query chose it
+  q.fixHole("s", Value::entity(BaseSort::Slot, 2));
+  wp::Term o = wp::var("o", sort(BaseSort::Object));
+  wp::Term s = wp::var("s", sort(BaseSort::Slot));
+  wp::Term none = wp::noneConst(sort(BaseSort::Slot, true));
+  wp::Term inShelf = builtin(frontend::Builtin::In, {s, wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort());
+  wp::Term blocksNone = builtin(frontend::Builtin::Blocks, {none, s}, wp::boolSort());  // undefined
+  wp::Term sizeOf = builtin(frontend::Builtin::Size, {o}, wp::intSort());
+  q.bindVar("o", Value::entity(BaseSort::Object, 1));
+  q.bindVar("s", Value::entity(BaseSort::Slot, 1));
+  q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
+  const std::vector<wp::Term> formulas{
+      free(slotHole()),
+      free(s),
+      wp::mkAnd(inShelf, blocksNone),                   // an undefined part decides an `and`
+      wp::mkOr(blocksNone, inShelf),
+      wp::implies(inShelf, blocksNone),
+      wp::mkNot(blocksNone),
+      wp::forall({{"x", sort(BaseSort::Slot)}}, builtin(frontend::Builtin::Blocks, {none, wp::var("x", sort(BaseSort::Slot))}, wp::boolSort())),
+      wp::exists({{"x", sort(BaseSort::Object)}}, wp::eq(loc(wp::var("x", sort(BaseSort::Object))), slotHole())),
+      wp::compare(wp::Kind::Ge, wp::add(sizeOf, wp::intConst(1)), wp::intConst(6)),
+      wp::compare(wp::Kind::Lt, wp::mul(sizeOf, wp::intConst(INT64_MAX)), wp::intConst(0)),  // overflow
+      wp::iff(inShelf, wp::eq(wp::ite(inShelf, s, slotHole()), s)),
+      wp::compare(wp::Kind::Eq, wp::neg(wp::sub(sizeOf, wp::intConst(5))), wp::intConst(0)),
+  };
+  for (const auto& formula : formulas) {
+    CAPTURE(wp::print(formula));
+    q.addConjunct(formula, 0);
+    const smt::GNode& folded = q.node(q.conjuncts().back().root);
+    REQUIRE(folded.kind == smt::GKind::Const);
+    CHECK(q.evaluate(formula) == folded.value);
+  }
+  // An undefined `and` stays undefined, as grounding leaves it.
+  CHECK_FALSE(q.evaluate(wp::mkAnd(inShelf, blocksNone)).defined());
 }
 
 TEST_CASE("unary facts decide a slot without Z3; cores name the conflict") {
