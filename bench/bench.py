@@ -41,12 +41,13 @@ CASES = (
 GNU_TIME = "/usr/bin/time"
 
 
-def run_once(cmd, timeout):
+def run_once(cmd, timeout, with_memory):
     """Runs one tampc process; returns (exit code or "t/o", stdout, wall ms, peak RSS in KiB or
     None). The peak comes from GNU time's %M: the rusage of a child forked from this Python
-    process would count Python's own pages, which tampc's small runs never exceed."""
+    process would count Python's own pages, which tampc's small runs never exceed. GNU time's own
+    start adds a few milliseconds, so runs that are timed go without it."""
     with tempfile.NamedTemporaryFile("r", suffix=".rss") as rss_file:
-        wrapped = [GNU_TIME, "-f", "%M", "-o", rss_file.name] + cmd if os.access(GNU_TIME, os.X_OK) else cmd
+        wrapped = [GNU_TIME, "-f", "%M", "-o", rss_file.name] + cmd if with_memory else cmd
         start = time.perf_counter()
         # A session of its own, so that a timeout ends tampc too and not only GNU time.
         proc = subprocess.Popen(wrapped, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
@@ -64,16 +65,21 @@ def run_once(cmd, timeout):
 
 
 def measure(cmd, runs, timeout):
+    """The best wall time of `runs` runs, and the peak memory. GNU time's own start adds a few
+    milliseconds, so with several runs the timed ones go without it and one more measures memory;
+    a single run (the large worlds, where those milliseconds do not matter) does both."""
     best, code, total, memory = None, None, "", None
+    has_time = os.access(GNU_TIME, os.X_OK)
     for _ in range(runs):
-        code, out, elapsed, rss = run_once(cmd, timeout)
+        code, out, elapsed, rss = run_once(cmd, timeout, with_memory=has_time and runs == 1)
         m = re.search(r"total length (\d+)", out)
         total = m.group(1) if m else ""
         best = elapsed if best is None else min(best, elapsed)
-        if rss is not None:
-            memory = rss if memory is None else max(memory, rss)
+        memory = rss
         if code == "t/o":
-            break
+            return code, total, best, "-"
+    if has_time and runs > 1:
+        memory = run_once(cmd, timeout, with_memory=True)[3]
     return code, total, best, "-" if memory is None else memory
 
 
