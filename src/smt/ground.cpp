@@ -146,7 +146,33 @@ struct GroundQuery::Env {
   std::vector<GId> args;
 };
 
+namespace {
+
+// The node lists of finished queries. A planner makes one query after another, each growing its
+// list to a few hundred nodes; a new query that takes a finished one's storage writes into memory
+// already allocated and in cache, instead of copying its list at every doubling.
+std::vector<std::vector<GNode>>& recycledNodeLists() {
+  thread_local std::vector<std::vector<GNode>> lists;
+  return lists;
+}
+
+constexpr std::size_t kRecycledLists = 4;                    // queries alive at once, about
+constexpr std::size_t kMaxRecycledNodes = std::size_t{1} << 16;  // larger lists are freed
+
+}  // namespace
+
+GroundQuery::~GroundQuery() {
+  auto& lists = recycledNodeLists();
+  if (nodes_.capacity() == 0 || nodes_.capacity() > kMaxRecycledNodes || lists.size() >= kRecycledLists) return;
+  nodes_.clear();
+  lists.push_back(std::move(nodes_));
+}
+
 GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(state) {
+  if (auto& lists = recycledNodeLists(); !lists.empty()) {
+    nodes_ = std::move(lists.back());
+    lists.pop_back();
+  }
   for (bool b : {true, false}) {
     GNode n;
     n.kind = GKind::Const;

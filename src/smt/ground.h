@@ -165,6 +165,7 @@ class GroundQuery {
   GroundQuery(const GroundQuery&) = delete;
   GroundQuery& operator=(const GroundQuery&) = delete;
   GroundQuery(GroundQuery&&) = default;
+  ~GroundQuery();
 
   const WorldView& world() const { return world_; }
 
