@@ -133,6 +133,25 @@ Value negated(Value a) {
   return Value::integer(-a.v);
 }
 
+// The values of an application's arguments: on the stack for up to four (every builtin and state
+// symbol of the stdlib), which grounding and evaluation meet at every instance of a quantifier.
+class ArgumentValues {
+ public:
+  explicit ArgumentValues(std::size_t count)
+      : many_(count > fixed_.size() ? count : 0),
+        values_(many_.empty() ? std::span<Value>(fixed_.data(), count) : std::span<Value>(many_)) {}
+  ArgumentValues(const ArgumentValues&) = delete;  // values_ points into this object
+  ArgumentValues& operator=(const ArgumentValues&) = delete;
+
+  Value& operator[](std::size_t i) { return values_[i]; }
+  std::span<const Value> all() const { return values_; }
+
+ private:
+  std::array<Value, 4> fixed_;
+  std::vector<Value> many_;
+  std::span<Value> values_;
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -238,11 +257,9 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
       break;  // an open hole, or an unbound variable: ground() says which
     }
     case Kind::App: {
-      std::array<Value, 4> fixed;  // see evalNode's Lookup
-      std::vector<Value> many(t.arity() > fixed.size() ? t.arity() : 0);
-      std::span<Value> args = many.empty() ? std::span<Value>(fixed.data(), t.arity()) : std::span<Value>(many);
+      ArgumentValues args(t.arity());
       for (std::size_t i = 0; i < t.arity(); ++i) args[i] = valueOf(t.arg(i), env);
-      if (t.symbol() == wp::SymbolKind::Builtin) return world_.builtin(t.builtin(), args);
+      if (t.symbol() == wp::SymbolKind::Builtin) return world_.builtin(t.builtin(), args.all());
       if (t.symbol() == wp::SymbolKind::State && openCells_.empty()) {
         auto id = stateIds_.find(t.name());
         if (id == stateIds_.end()) {
@@ -250,7 +267,7 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
           if (!symbol) break;
           id = stateIds_.emplace(t.name(), *symbol).first;
         }
-        return apply(LookupFn{true, id->second}, args);
+        return apply(LookupFn{true, id->second}, args.all());
       }
       break;
     }
@@ -503,12 +520,10 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       const std::span<const GId> args(env.args.data() + mark, t.arity());
       GId result;
       if (allConst) {
-        std::array<Value, 4> fixed;  // see evalNode's Lookup
-        std::vector<Value> many(args.size() > fixed.size() ? args.size() : 0);
-        std::span<Value> values = many.empty() ? std::span<Value>(fixed.data(), args.size()) : std::span<Value>(many);
+        ArgumentValues values(args.size());
         for (std::size_t i = 0; i < args.size(); ++i) values[i] = nodes_[args[i]].value;
-        const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values) : nullptr;
-        result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values));
+        const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values.all()) : nullptr;
+        result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values.all()));
       } else {
         result = make(GKind::Lookup, args, lookupTable(state, symbol));
       }
@@ -684,21 +699,18 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
       return negated(*a);
     }
     case GKind::Lookup: {
-      // Every builtin and the state symbols the stdlib declares take at most a few arguments.
-      std::array<Value, 4> fixed;
-      std::vector<Value> many(n.args.size() > fixed.size() ? n.args.size() : 0);
-      std::span<Value> args = many.empty() ? std::span<Value>(fixed.data(), n.args.size()) : std::span<Value>(many);
+      ArgumentValues args(n.args.size());
       for (std::size_t i = 0; i < n.args.size(); ++i) {
         auto v = eval(n.args[i], assignment);
         if (!v) return std::nullopt;
         args[i] = *v;
       }
       if (!openCells_.empty() && lookups_[n.a].state)
-        if (const OpenCell* open = openCell(lookups_[n.a].symbol, args)) {
+        if (const OpenCell* open = openCell(lookups_[n.a].symbol, args.all())) {
           if (open->hole < assignment.size() && assignment[open->hole]) return *assignment[open->hole];
           return std::nullopt;
         }
-      return apply(lookups_[n.a], args);
+      return apply(lookups_[n.a], args.all());
     }
     case GKind::InDomain: {
       auto v = eval(n.args[0], assignment);
