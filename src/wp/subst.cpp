@@ -42,21 +42,23 @@ std::string freshName(const std::string& base, const std::vector<std::string>& t
   }
 }
 
-void Substitution::bindVar(const std::string& name, Term value) {
-  for (auto& n : freeNames(value))
+void Substitution::noteInserted(std::vector<std::string> names) {
+  for (auto& n : names)
     if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+}
+
+void Substitution::bindVar(const std::string& name, Term value) {
+  noteInserted(freeNames(value));
   vars_[name] = std::move(value);
 }
 
 void Substitution::bindHole(const std::string& name, Term value) {
-  for (auto& n : freeNames(value))
-    if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+  noteInserted(freeNames(value));
   holes_[name] = std::move(value);
 }
 
 void Substitution::update(StateUpdate u) {
-  for (auto& n : updateFreeNames(u))
-    if (!contains(insertedFree_, n)) insertedFree_.push_back(std::move(n));
+  noteInserted(updateFreeNames(u));
   updates_.push_back(std::move(u));
 }
 

@@ -37,6 +37,7 @@ class Substitution {
  private:
   Term apply(const Term& t, const std::unordered_map<std::string, Term>& vars) const;
   Term applyUpdates(const Term& application, std::vector<Term> newArgs) const;
+  void noteInserted(std::vector<std::string> names);  // into insertedFree_
 
   std::unordered_map<std::string, Term> vars_;
   std::unordered_map<std::string, Term> holes_;
