@@ -49,7 +49,9 @@ struct ForallUpdate {
 // condition of a `while exists` iteration. Holes are chosen by the planner (they are
 // existential), so all of these constrain the choice: wp(assert C, R) = C ∧ R. (An `assume`
 // C ⇒ R would let the planner satisfy R by picking holes that violate C.)
-enum class AssertKind { Requires, Where, Always, Path, LoopCondition };
+// Element: the membership of a foreach iteration's element (the runtime's prologue); Final:
+// `require final`, asserted once after the outline's last step.
+enum class AssertKind { Requires, Where, Always, Path, LoopCondition, Element, Final };
 struct Assert {
   AssertKind kind;
   Term condition;

@@ -1,0 +1,79 @@
+#include "runtime/execute.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "wp/print.h"
+
+namespace tampc::runtime {
+
+namespace gcl = wp::gcl;
+using smt::Value;
+using wp::Term;
+
+void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StdlibModel& model) {
+  for (const auto& c : block) {
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, gcl::Assign>) {
+            std::vector<std::pair<std::size_t, std::vector<Value>>> cells;
+            std::vector<Value> values;
+            for (std::size_t i = 0; i < n.targets.size(); ++i) {
+              const Term& t = n.targets[i];
+              auto id = state.symbolId(t.name());
+              if (!id) throw smt::GroundError(fmt::format("`{}` is not state", t.name()));
+              std::vector<Value> args;
+              for (const auto& a : t.args()) args.push_back(q.evaluate(a));
+              cells.emplace_back(*id, std::move(args));
+              values.push_back(q.evaluate(n.values[i]));
+            }
+            for (std::size_t i = 0; i < cells.size(); ++i) state.write(cells[i].first, cells[i].second, values[i]);
+          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+            auto id = state.symbolId(n.target.name());
+            if (!id) throw smt::GroundError(fmt::format("`{}` is not state", n.target.name()));
+            std::vector<std::pair<std::vector<Value>, Value>> writes;
+            std::vector<std::size_t> at(n.binders.size(), 0);
+            bool empty = false;
+            for (const auto& b : n.binders) empty = empty || q.world().entities(b.sort.base).empty();
+            while (!empty) {
+              for (std::size_t i = 0; i < n.binders.size(); ++i)
+                q.bindVar(n.binders[i].name, q.world().entities(n.binders[i].sort.base)[at[i]]);
+              if (q.evaluate(n.guard).isTrue()) {
+                std::vector<Value> args;
+                for (const auto& a : n.target.args()) args.push_back(q.evaluate(a));
+                writes.emplace_back(std::move(args), q.evaluate(n.value));
+              }
+              std::size_t i = n.binders.size();
+              while (i > 0 && ++at[i - 1] == q.world().entities(n.binders[i - 1].sort.base).size()) at[--i] = 0;
+              if (i == 0) break;
+            }
+            for (const auto& [args, value] : writes) state.write(*id, args, value);
+          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+            // The model satisfies every assert; checking it here catches a grounding bug at
+            // the step where it happens instead of in the checker.
+            if (!q.evaluate(n.condition).isTrue())
+              throw std::logic_error(fmt::format("the chosen values violate {} ({})", n.origin, wp::print(n.condition)));
+          } else if constexpr (std::is_same_v<T, gcl::Call>) {
+            State before = state;
+            execute(n.body, state, q, plan, model);
+            model.stepsOf(n, before, state, q, plan);
+          } else if constexpr (std::is_same_v<T, gcl::If>) {
+            for (const auto& b : n.branches)
+              if (q.evaluate(b.guard).isTrue()) {
+                execute(b.body, state, q, plan, model);
+                return;
+              }
+            throw std::logic_error("no guard of an `if` holds");
+          } else if constexpr (std::is_same_v<T, gcl::Abort>) {
+            throw std::logic_error("`abort` reached");
+          } else if constexpr (std::is_same_v<T, gcl::Do>) {
+            throw smt::GroundError("a `do` loop in an outline");
+          }
+        },
+        c.node);
+  }
+}
+
+}  // namespace tampc::runtime

@@ -1,0 +1,49 @@
+#include "runtime/labels.h"
+
+#include <tuple>
+
+#include "runtime/block_facts.h"
+
+namespace tampc::runtime {
+
+std::size_t Labels::add(Label label) {
+  label.sequence = sequence_;
+  labels_.push_back(std::move(label));
+  return labels_.size() - 1;
+}
+
+std::size_t Labels::copy(std::size_t id) {
+  labels_.push_back(labels_[id]);
+  return labels_.size() - 1;
+}
+
+std::optional<std::size_t> Labels::best(const std::vector<std::size_t>& core) const {
+  std::optional<std::size_t> best;
+  for (std::size_t id : core) {
+    const Label& l = labels_[id];
+    if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
+    if (!best || std::tie(l.sequence, id) > std::tie(labels_[*best].sequence, *best)) best = id;
+  }
+  return best;
+}
+
+std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& sites, const std::string& where,
+                                                std::optional<std::uint64_t> iteration) {
+  std::vector<Requirement> out;
+  for (const auto& site : sites) {
+    Label label;
+    label.kind = site.kind == wp::gcl::AssertKind::Element ? Label::Kind::Element
+                 : site.kind == wp::gcl::AssertKind::Final ? Label::Kind::Final
+                                                           : Label::Kind::Requirement;
+    label.span = site.span;
+    label.origin = site.origin;
+    label.where = where;
+    label.iteration = iteration;
+    std::vector<wp::Term> parts;
+    splitConjuncts(site.term, parts);
+    for (auto& part : parts) out.push_back(Requirement{std::move(part), add(label)});
+  }
+  return out;
+}
+
+}  // namespace tampc::runtime

@@ -1,0 +1,152 @@
+#include "runtime/refute.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace tampc::runtime {
+
+using smt::GroundQuery;
+using smt::Value;
+
+bool CellLess::operator()(const Cell& a, const Cell& b) const {
+  if (a.symbol != b.symbol) return a.symbol < b.symbol;
+  return std::lexicographical_compare(a.args.begin(), a.args.end(), b.args.begin(), b.args.end(), smt::valueLess);
+}
+
+Value RecordingState::read(std::size_t symbol, std::span<const Value> args) const {
+  reads_.insert(Cell{symbol, {args.begin(), args.end()}});
+  return state_.read(symbol, args);
+}
+
+std::vector<std::vector<frontend::Builtin>> entityChains(wp::BaseSort sort) {
+  std::vector<std::vector<frontend::Builtin>> out;
+  for (const auto& info : frontend::allBuiltins()) {
+    if (info.params.size() != 1 || info.params[0] != sort) continue;
+    if (info.result == wp::BaseSort::Bool || info.result == wp::BaseSort::Int || info.result == wp::BaseSort::Path)
+      continue;
+    for (auto tail : entityChains(info.result)) {
+      tail.insert(tail.begin(), info.id);
+      out.push_back(std::move(tail));
+    }
+    out.push_back({info.id});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return out;
+}
+
+Value applyChain(const smt::WorldView& view, Value value, const std::vector<frontend::Builtin>& chain) {
+  for (auto fn : chain) {
+    if (value.tag != Value::Tag::Entity) return Value::undefined();
+    value = view.builtin(static_cast<int>(fn), std::span<const Value>(&value, 1));
+  }
+  return value;
+}
+
+std::vector<Value> Refuter::cellValues(const State& state, std::size_t symbol) const {
+  if (auto inv = invariants_.find(symbol); inv != invariants_.end()) return inv->second;
+  const auto& result = state.symbols()[symbol].result;
+  std::vector<Value> values = queries_.view().entities(result.base);
+  if (result.optional) values.push_back(Value::none());
+  return values;
+}
+
+std::vector<Value> Refuter::openDomain(const State& state, const OpenCell& open) const {
+  std::vector<Value> domain = cellValues(state, open.cell.symbol);
+  if (!open.chain.empty()) {
+    Value target = applyChain(queries_.view(), state.read(open.cell.symbol, open.cell.args), open.chain);
+    std::erase_if(domain, [&](Value v) { return applyChain(queries_.view(), v, open.chain) != target; });
+  }
+  return domain;
+}
+
+bool Refuter::openable(const State& state, const Cell& cell) {
+  return state.symbols()[cell.symbol].result.base != wp::BaseSort::Int;
+}
+
+bool Refuter::refutes(const State& state, const smt::StateView& reading, const std::vector<OpenCell>& open,
+                      const std::vector<Requirement>& reqs, unsigned z3Resources) {
+  std::vector<CellDomain> domains;
+  for (const auto& o : open) domains.push_back({o.cell, state.symbols()[o.cell.symbol].result, openDomain(state, o)});
+  return unsatisfiable(reading, domains, reqs, z3Resources);
+}
+
+bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellDomain>& open,
+                            const std::vector<Requirement>& reqs, unsigned z3Resources) {
+  constexpr std::size_t kEffort = 20000;  // assignments before Z3 is asked
+  GroundQuery q = queries_.make(state);
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    auto hole = q.addHole(fmt::format("#cell{}", i), open[i].sort);
+    q.holes()[hole].domain = open[i].values;
+    q.openCell(open[i].cell.symbol, open[i].cell.args, hole);
+  }
+  QueryBuilder::declareHoles(q, reqs);
+  QueryBuilder::assertAll(q, reqs);
+  return solver_.check(q, kEffort, z3Resources) == smt::Status::Unsat;
+}
+
+bool Refuter::refutedWithReadsOpen(const State& state, const std::vector<Requirement>& reqs,
+                                   std::vector<OpenCell>& open, bool intsFixed, unsigned z3Resources) {
+  constexpr int kRounds = 8;
+  CellSet opened;
+  for (const auto& o : open) opened.insert(o.cell);
+  for (int round = 0; round < kRounds; ++round) {
+    RecordingState recording(state);
+    if (!refutes(state, recording, open, reqs, z3Resources)) return false;
+    bool fresh = false;
+    for (const auto& cell : recording.reads()) {
+      if (opened.count(cell)) continue;
+      if (!openable(state, cell)) {
+        if (!intsFixed) return false;
+        continue;
+      }
+      opened.insert(cell);
+      open.push_back({cell, {}});
+      fresh = true;
+    }
+    if (!fresh) return true;
+  }
+  return false;
+}
+
+// All new cells at once, else by symbol, else one by one; again for the cells that only an
+// opened one brings in (loc(o) of every object an open element may be), until none is new.
+bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
+                               CellSet& tried) {
+  auto tryOpen = [&](const std::vector<OpenCell>& more) {
+    std::vector<OpenCell> trial = open;
+    trial.insert(trial.end(), more.begin(), more.end());
+    if (!refutes(state, trial, reqs, kAnalysisBudget)) return false;
+    open = std::move(trial);
+    return true;
+  };
+  while (true) {
+    RecordingState recording(state);
+    if (!refutes(state, recording, open, reqs, kAnalysisBudget)) return false;
+    std::vector<OpenCell> fresh;
+    for (const auto& cell : recording.reads())
+      if (openable(state, cell) && tried.insert(cell).second) fresh.push_back({cell, {}});
+    if (fresh.empty()) return true;
+    if (tryOpen(fresh)) continue;
+    for (std::size_t i = 0; i < fresh.size();) {
+      std::size_t j = i;
+      while (j < fresh.size() && fresh[j].cell.symbol == fresh[i].cell.symbol) ++j;
+      std::vector<OpenCell> group(fresh.begin() + static_cast<std::ptrdiff_t>(i),
+                                  fresh.begin() + static_cast<std::ptrdiff_t>(j));
+      if (!tryOpen(group) && group.size() > 1)
+        for (const auto& c : group) tryOpen({c});
+      i = j;
+    }
+  }
+}
+
+void Refuter::minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
+                       unsigned z3Resources) {
+  for (std::size_t k = reqs.size(); k-- > 0;) {
+    std::vector<Requirement> trial = reqs;
+    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
+    if (refutes(state, open, trial, z3Resources)) reqs = std::move(trial);
+  }
+}
+
+}  // namespace tampc::runtime

@@ -1,0 +1,57 @@
+#pragma once
+// The physics of the standard library (stdlib/tamp.tp): the one place where the runtime gives
+// meaning to particular state symbols, instead of treating every `state` declaration alike.
+//
+//   robot: Base          the robot's base; a change is a drive along the shortest route
+//   holding: Object?     what the robot holds; a change is a pickup and/or a place
+//   loc: Object -> Slot? where each object stands; read for a pickup's or a place's slot
+//   processed: Object -> Bool
+//                        a call that updates it, with a Region argument, is a `run` of that region
+//
+// Expects: the state of a prepared outline (state.h), its symbols already declared. Guarantees:
+// each symbol is resolved once, by name *and* sort; a symbol of that name with another sort is
+// not the stdlib's and is never read as such (so a user's `state loc: Object -> Int` cannot be
+// misread as a slot). Everything here is a consequence of the physics or a preference; none of it
+// decides whether a plan exists.
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "runtime/plan.h"
+#include "runtime/state.h"
+#include "runtime/unroll.h"
+#include "smt/ground.h"
+#include "wp/gcl.h"
+
+namespace tampc::runtime {
+
+class StdlibModel {
+ public:
+  StdlibModel(const State& state, const smt::WorldView& view);
+
+  // The physical steps of one executed call, read off the state before and after it. `q` has
+  // the call's holes fixed (for the region of a `run`).
+  void stepsOf(const wp::gcl::Call& call, const State& before, const State& after, smt::GroundQuery& q,
+               Plan& plan) const;
+
+  // A value order for the Slot holes among `holes` (a heuristic only; the search stays complete):
+  // first the slots that block the fewest slots nobody stands on. This is the thesis's slot rule
+  // (section 5.2.1) as a preference. Without it an outline with no slot rule (pack_process_store)
+  // fills the machine's blocking slots first, and then needs the slots they block: each such
+  // conflict is one set of occupied slots, too many to learn one by one.
+  void preferLeastBlockingSlots(smt::GroundQuery& q, const std::vector<wp::NameSort>& holes, const State& state) const;
+
+  // Per state symbol, the values it can take in any run, where that is smaller than its sort: a
+  // Base variable that only moves along routes stays among the bases reachable from its start.
+  std::map<std::size_t, std::vector<smt::Value>> invariants(const OutlineProgram& program, const State& initial) const;
+
+ private:
+  std::optional<std::size_t> find(const State& state, const char* name, std::vector<wp::BaseSort> args,
+                                  wp::Sort result) const;
+
+  const smt::WorldView& view_;
+  std::optional<std::size_t> robot_, holding_, loc_, processed_;
+};
+
+}  // namespace tampc::runtime

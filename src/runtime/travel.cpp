@@ -1,0 +1,421 @@
+#include "runtime/travel.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "runtime/explain.h"
+#include "runtime/planner.h"
+#include "wp/wp.h"
+
+namespace tampc::runtime {
+
+namespace gcl = wp::gcl;
+using smt::GroundQuery;
+using smt::Value;
+using wp::Term;
+
+namespace {
+
+using CellValues = std::map<Cell, std::vector<Value>, CellLess>;
+
+// The measured variable: an Int state variable that a `require always` reads alone and bounds
+// from above, with every such bound on it.
+std::optional<TravelBound> findBound(const std::vector<Segment>& segments, const State& initial) {
+  TravelBound bound;
+  std::vector<std::pair<Term, frontend::Span>> conditions;
+  for (const auto& segment : segments) alwaysConditions(segment.block, conditions);
+  for (const auto& [condition, span] : conditions) {
+    std::set<std::string> reads;
+    wp::walk(condition, [&](const Term& t) {
+      if (t.kind() == wp::Kind::App && t.symbol() == wp::SymbolKind::State) reads.insert(t.name());
+      return true;
+    });
+    if (reads.size() != 1) continue;
+    const std::string& name = *reads.begin();
+    const StateSymbol& sym = initial.symbols()[*initial.symbolId(name)];
+    if (sym.result.base != wp::BaseSort::Int || !sym.args.empty() || !antiMonotone(condition, name)) continue;
+    if (bound.symbol.empty()) bound.symbol = name;
+    if (name == bound.symbol) bound.bounds.emplace_back(condition, span);
+  }
+  if (bound.symbol.empty()) return std::nullopt;
+  return bound;
+}
+
+// One segment as the measurement sees it: its requirements that read no Int state, its effects,
+// and the cells it writes (the measured variable's own writes left out).
+struct Piece {
+  std::vector<Requirement> reqs;
+  gcl::Block effects;
+  std::vector<Term> targets;       // cells assigned
+  std::set<std::string> updated;   // symbols updated at every argument, or at a cell a hole picks
+};
+
+// The states are over-approximated cell by cell: the measured variable at 0, every cell the
+// measurement knows at its value in `state_`, the others open with the values they may have
+// (`unsure_`). A cell no segment has written yet is known; a written one may hold any value its
+// writer could leave there, found by asking for each value whether some choice leaves it.
+class Measurer {
+ public:
+  Measurer(SearchContext& context, const State& initial, const TravelBound& bound)
+      : context_(context), initial_(initial), bound_(bound), state_(initial), label_(context.labels.add(Label{})) {
+    state_.write(*initial.symbolId(bound.symbol), {}, Value::integer(0));
+  }
+
+  // The least travel over `segments` (the whole program, in order); nothing when it gives up.
+  std::optional<LeastTravel> measure(const std::vector<Segment>& segments, LeastTravel travel);
+
+ private:
+  struct Stage {
+    std::optional<Position> position;  // a straight segment's
+    const ForeachNode* loop = nullptr;
+    std::int64_t through = 0;  // the least travel up to its end
+  };
+
+  std::optional<Piece> pieceOf(const Segment& segment);
+  bool straight(const Segment& segment, Piece& piece);
+  bool loop(const std::vector<Segment>& segments, std::size_t& i, Piece& piece, LeastTravel& travel);
+  bool loopEnds(const ForeachNode& loop, const std::vector<Value>& elements, const Term& element, Piece& piece,
+                LeastTravel::Loop& costs);
+
+  void setCell(const Cell& cell, std::vector<Value> values);
+  void unknownSymbol(std::size_t symbol);
+  std::vector<CellDomain> openCells(const CellValues& overrides) const;
+  std::optional<Cell> cellAt(const Term& target) const;
+  std::vector<Value> valuesNow(const Cell& cell) const;
+  std::optional<std::int64_t> leastGrowth(const gcl::Block& effects, const std::vector<Requirement>& reqs,
+                                          const std::vector<CellDomain>& open);
+  std::vector<Value> endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
+                               const std::vector<CellDomain>& open, const Term& target);
+  bool addLeast(std::int64_t growth) { return !__builtin_add_overflow(least_, growth, &least_); }
+
+  SearchContext& context_;
+  const State& initial_;
+  const TravelBound& bound_;
+  State state_;
+  std::size_t label_;  // of the conjuncts it adds
+  CellValues unsure_;
+  std::int64_t least_ = 0;
+  std::vector<Stage> stages_;
+};
+
+void Measurer::setCell(const Cell& cell, std::vector<Value> values) {
+  if (values.size() == 1) {
+    state_.write(cell.symbol, cell.args, values.front());
+    unsure_.erase(cell);
+  } else {
+    unsure_[cell] = std::move(values);
+  }
+}
+
+// Every cell of `symbol` may hold any value.
+void Measurer::unknownSymbol(std::size_t symbol) {
+  const StateSymbol& sym = initial_.symbols()[symbol];
+  const auto& view = context_.view();
+  std::vector<std::size_t> at(sym.args.size(), 0);
+  for (const auto& a : sym.args)
+    if (view.entities(a.base).empty()) return;
+  while (true) {
+    Cell cell{symbol, {}};
+    for (std::size_t i = 0; i < at.size(); ++i) cell.args.push_back(view.entities(sym.args[i].base)[at[i]]);
+    setCell(cell, context_.refuter.cellValues(initial_, symbol));
+    std::size_t i = at.size();
+    while (i > 0 && ++at[i - 1] == view.entities(sym.args[i - 1].base).size()) at[--i] = 0;
+    if (i == 0) return;
+  }
+}
+
+// The open cells, with `overrides` in place of what `unsure_` says.
+std::vector<CellDomain> Measurer::openCells(const CellValues& overrides) const {
+  std::vector<CellDomain> out;
+  for (const auto& [cell, values] : unsure_)
+    if (!overrides.count(cell)) out.push_back({cell, initial_.symbols()[cell.symbol].result, values});
+  for (const auto& [cell, values] : overrides) out.push_back({cell, initial_.symbols()[cell.symbol].result, values});
+  return out;
+}
+
+// The cell a target term writes; nothing when a hole picks it.
+std::optional<Cell> Measurer::cellAt(const Term& target) const {
+  Cell cell{*initial_.symbolId(target.name()), {}};
+  GroundQuery q = context_.queries.make(state_);
+  for (const auto& a : target.args()) {
+    if (!wp::holes(a).empty()) return std::nullopt;
+    cell.args.push_back(q.evaluate(a));
+  }
+  return cell;
+}
+
+std::vector<Value> Measurer::valuesNow(const Cell& cell) const {
+  auto it = unsure_.find(cell);
+  return it != unsure_.end() ? it->second : std::vector<Value>{state_.read(cell.symbol, cell.args)};
+}
+
+// The least growth of the measured variable over `effects`, under `reqs`, from any state the
+// open cells allow: the smallest k for which some choice keeps it below k + 1, by doubling and
+// bisection. Nothing when it may shrink or no bound is found.
+std::optional<std::int64_t> Measurer::leastGrowth(const gcl::Block& effects, const std::vector<Requirement>& reqs,
+                                                  const std::vector<CellDomain>& open) {
+  const Term measured = wp::stateVar(bound_.symbol, wp::Sort{wp::BaseSort::Int, false});
+  auto grows = [&](std::int64_t below) {  // whether some choice ends it below `below`
+    wp::WpContext ctx;
+    std::vector<Requirement> all = reqs;
+    all.push_back({wp::wp(effects, wp::compare(wp::Kind::Lt, measured, wp::intConst(below)), ctx), label_});
+    return !context_.refuter.unsatisfiable(state_, open, all, kPreflightBudget);
+  };
+  if (grows(0)) return std::nullopt;
+  std::int64_t low = 0, high = 1;  // not below `low`; below `high` once found
+  while (!grows(high)) {
+    if (high > std::numeric_limits<std::int64_t>::max() / 4) return std::nullopt;
+    low = high;
+    high *= 2;
+  }
+  while (high - low > 1) {
+    std::int64_t mid = low + (high - low) / 2;
+    (grows(mid) ? high : low) = mid;
+  }
+  return low;
+}
+
+// The values `target` (a cell term over the segment's holes) may have after `effects`, under
+// `reqs`, from any state the open cells allow.
+std::vector<Value> Measurer::endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
+                                       const std::vector<CellDomain>& open, const Term& target) {
+  std::vector<Value> out;
+  for (const Value& v : context_.refuter.cellValues(state_, *state_.symbolId(target.name()))) {
+    wp::WpContext ctx;
+    std::vector<Requirement> all = reqs;
+    all.push_back({wp::wp(effects, wp::eq(target, context_.queries.constant(v, target.sort())), ctx), label_});
+    if (!context_.refuter.unsatisfiable(state_, open, all, kPreflightBudget)) out.push_back(v);
+  }
+  return out;
+}
+
+std::optional<Piece> Measurer::pieceOf(const Segment& segment) {
+  Piece piece;
+  for (auto& r : context_.labels.requirementsOf(segment.sites, segment.where, segment.iteration))
+    if (!readsIntState(r.term)) piece.reqs.push_back(std::move(r));
+  piece.effects = effectsOf(segment.block);
+  writeTargets(piece.effects, piece.targets, piece.updated);
+  std::erase_if(piece.targets, [&](const Term& t) { return t.name() == bound_.symbol; });
+  if (piece.updated.count(bound_.symbol)) return std::nullopt;
+  return piece;
+}
+
+// Straight-line steps: their least growth from the state as known, and what they leave in the
+// cells they write.
+bool Measurer::straight(const Segment& segment, Piece& piece) {
+  auto open = openCells({});
+  auto growth = leastGrowth(piece.effects, piece.reqs, open);
+  if (!growth || !addLeast(*growth)) return false;
+  stages_.push_back({segment.position, nullptr, least_});
+  std::vector<std::pair<Cell, std::vector<Value>>> ends;
+  for (const auto& target : piece.targets) {
+    if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(piece.effects, piece.reqs, open, target));
+    else piece.updated.insert(target.name());
+  }
+  for (auto& [cell, values] : ends) {
+    if (values.empty()) return false;  // no choice runs the steps: not the bound's to say
+    setCell(cell, std::move(values));
+  }
+  for (const auto& name : piece.updated) unknownSymbol(*initial_.symbolId(name));
+  return true;
+}
+
+// A loop whose iterations are segments[i, end): each element's iteration costs at least its
+// cheapest choice, from the loop's start for the first and from an iteration's end for the
+// others; the loop at least the sum. Its global cells (those no argument indexes) are followed
+// to a fixpoint of where an iteration may start and end; its element cells take what an
+// iteration leaves in its own.
+bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece& piece, LeastTravel& travel) {
+  const Segment& segment = segments[i];
+  const ForeachNode* loop = segment.loop;
+  std::size_t end = i;
+  while (end < segments.size() && segments[end].loop == loop) ++end;
+  const auto& body = context_.program.body;
+  bool topLevel = std::any_of(body.begin(), body.end(), [&](const ProgramNode& n) { return std::get_if<ForeachNode>(&n.node) == loop; });
+  auto element = iterationElement(segment.block, loop->remaining);
+  std::set<std::string> elementWritten;
+  if (!topLevel || !element || !loop->carrier.empty() || !loop->staticSet ||
+      !writesOnlyAtElement(segment.block, *element, loop->remaining, elementWritten))
+    return false;
+  std::vector<Value> elements = loopElements(*loop, context_.queries, initial_);
+  if (elements.size() != end - i) return false;  // not one segment per iteration
+  std::vector<Term> globals, atElement;
+  for (const auto& target : piece.targets) {
+    if (target.name() == loop->remaining) continue;
+    if (target.arity() == 0) globals.push_back(target);
+    else if (std::find(target.args().begin(), target.args().end(), *element) != target.args().end() &&
+             std::all_of(target.args().begin(), target.args().end(),
+                         [&](const Term& a) { return a == *element || wp::holes(a).empty(); }))
+      atElement.push_back(target);
+    else
+      piece.updated.insert(target.name());
+  }
+  piece.updated.erase(loop->remaining);
+  for (const auto& name : piece.updated) unknownSymbol(*initial_.symbolId(name));
+  std::vector<Requirement> anyElement = ownRequirements(piece.reqs, {}, loop->sort.base, *element);
+  CellValues atStart, atEnd;
+  for (const auto& g : globals) {
+    Cell cell = *cellAt(g);
+    atStart[cell] = valuesNow(cell);
+  }
+  // Every start the loop can give an iteration: its own start or the end of an earlier one.
+  auto anyStart = [&] {
+    CellValues starts = atStart;
+    for (const auto& [cell, values] : atEnd)
+      for (const auto& v : values)
+        if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
+    return openCells(starts);
+  };
+  // The end values, from any start (to a fixpoint; each round only adds values).
+  for (bool grew = !globals.empty(); grew;) {
+    grew = false;
+    auto open = anyStart();
+    for (const auto& g : globals) {
+      Cell cell = *cellAt(g);
+      auto values = endValues(piece.effects, anyElement, open, g);
+      grew = grew || values.size() != atEnd[cell].size();
+      atEnd[cell] = std::move(values);
+    }
+  }
+  std::vector<std::pair<Term, std::vector<Value>>> elementEnds;
+  auto open = anyStart();
+  for (const auto& target : atElement)
+    elementEnds.emplace_back(target, endValues(piece.effects, anyElement, open, target));
+  // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
+  std::int64_t later = 0;
+  std::optional<std::int64_t> firstExtra;
+  LeastTravel::Loop& costs = travel.loops[loop];
+  for (const auto& x : elements) {
+    Term constant = context_.queries.constant(x, loop->sort);
+    Renaming fixed;
+    fixed.holes[element->name()] = constant;
+    gcl::Block own = rename(piece.effects, fixed);
+    std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, fixed, loop->sort.base, constant);
+    auto first = leastGrowth(own, ownReqs, openCells(atStart));
+    auto rest = globals.empty() ? first : leastGrowth(own, ownReqs, openCells(atEnd));
+    if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return false;
+    costs.later.emplace_back(x, *rest);
+    firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
+  }
+  if (!addLeast(later + firstExtra.value_or(0))) return false;
+  stages_.push_back({std::nullopt, loop, least_});
+  for (auto& [cell, values] : atEnd) {
+    if (values.empty()) return false;
+    setCell(cell, std::move(values));
+  }
+  for (const auto& [target, values] : elementEnds) {
+    if (values.empty()) return false;
+    for (const auto& x : elements) {
+      Cell cell{*initial_.symbolId(target.name()), {}};
+      for (const auto& a : target.args())
+        cell.args.push_back(a == *element ? x : context_.queries.make(state_).evaluate(a));
+      setCell(cell, values);
+    }
+  }
+  if (auto remaining = initial_.symbolId(loop->remaining)) state_.fill(*remaining, Value::boolean(false));
+  i = end;
+  return true;
+}
+
+std::optional<LeastTravel> Measurer::measure(const std::vector<Segment>& segments, LeastTravel travel) {
+  for (std::size_t i = 0; i < segments.size();) {
+    auto piece = pieceOf(segments[i]);
+    if (!piece) return std::nullopt;
+    if (!segments[i].loop) {
+      if (!straight(segments[i], *piece)) return std::nullopt;
+      ++i;
+    } else if (!loop(segments, i, *piece, travel)) {
+      return std::nullopt;
+    }
+  }
+  travel.total = least_;
+  for (const auto& stage : stages_) {
+    if (stage.loop) travel.loops[stage.loop].after = least_ - stage.through;
+    else travel.afterSegment[*stage.position] = least_ - stage.through;
+  }
+  return travel;
+}
+
+}  // namespace
+
+std::optional<LeastTravel> measureLeastTravel(SearchContext& context, const State& initial) {
+  Cursor cursor = context.walker.start();
+  std::vector<Segment> segments;
+  Advance next = context.walker.next(cursor, initial);
+  for (; next.kind == Advance::Kind::Segment; next = context.walker.next(cursor, initial)) {
+    if (next.segment.structural) return std::nullopt;
+    next.segment.sites = context.asserts.of(next.segment.block);
+    segments.push_back(std::move(next.segment));
+  }
+  if (next.kind == Advance::Kind::Undecided) return std::nullopt;
+  auto bound = findBound(segments, initial);
+  if (!bound) return std::nullopt;
+  std::set<std::string> written;
+  for (const auto& segment : segments) writtenSymbols(segment.block, written);
+  for (const auto& name : written)
+    if (name != bound->symbol && initial.symbols()[*initial.symbolId(name)].result.base == wp::BaseSort::Int)
+      return std::nullopt;  // the growth may depend on it, and an Int cell cannot be opened
+  LeastTravel travel;
+  travel.bound = std::move(*bound);
+  Measurer measurer(context, initial, travel.bound);  // refers to this bound; measure fills a copy
+  return measurer.measure(segments, travel);
+}
+
+std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTravel& travel, const State& initial) {
+  // A plan without steps checks no `require always`; one that grows the variable has a step.
+  const std::size_t measured = *initial.symbolId(travel.bound.symbol);
+  std::int64_t total = 0;
+  if (travel.total <= 0 || __builtin_add_overflow(initial.read(measured, {}).v, travel.total, &total))
+    return std::nullopt;
+  State after = initial;
+  after.write(measured, {}, Value::integer(total));
+  for (const auto& [condition, span] : travel.bound.bounds) {
+    if (holdsOn(condition, context.view(), after, context.queries.bindings())) continue;
+    NoPlan out;
+    out.kind = NoPlan::Kind::Unsat;
+    out.outline = context.program.name;
+    out.requirement = sourceText(span, context.sources);
+    out.source = span;
+    out.reason = fmt::format("`require always` `{}` cannot hold: every plan ends with `{}` at least {}",
+                             out.requirement, travel.bound.symbol, total);
+    return out;
+  }
+  return std::nullopt;
+}
+
+std::vector<Requirement> travelRequirements(SearchContext& context, const LeastTravel& travel, const Segment& segment) {
+  std::optional<Term> still;
+  if (const ForeachNode* loop = segment.loop) {
+    auto it = travel.loops.find(loop);
+    if (it == travel.loops.end()) return {};
+    std::vector<Term> parts{wp::intConst(it->second.after)};
+    for (const auto& [x, cost] : it->second.later) {
+      Term remaining = wp::app(wp::SymbolKind::State, loop->remaining, {context.queries.constant(x, loop->sort)},
+                               wp::Sort{wp::BaseSort::Bool, false});
+      parts.push_back(wp::ite(remaining, wp::intConst(cost), wp::intConst(0)));
+    }
+    still = wp::add(std::move(parts));
+  } else if (auto it = travel.afterSegment.find(segment.position); it != travel.afterSegment.end()) {
+    still = wp::intConst(it->second);
+  }
+  if (!still) return {};
+  std::vector<Requirement> out;
+  const Term measured = wp::stateVar(travel.bound.symbol, wp::Sort{wp::BaseSort::Int, false});
+  gcl::Block block = effectsOf(segment.block);
+  block.push_back({frontend::Span{}, gcl::Assign{{measured}, {wp::add(measured, *still)}}});  // not in the source
+  for (const auto& [condition, span] : travel.bound.bounds) {
+    wp::WpContext ctx;
+    Label label;
+    label.span = span;
+    label.origin = "`require always`, with the least travel still to come,";
+    label.where = segment.where;
+    label.iteration = segment.iteration;
+    out.push_back(Requirement{wp::wp(block, condition, ctx), context.labels.add(std::move(label))});
+  }
+  return out;
+}
+
+}  // namespace tampc::runtime

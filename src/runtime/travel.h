@@ -1,0 +1,62 @@
+#pragma once
+// The least travel of every plan, a lower bound on what the measured Int state variable
+// (`traveled`) must grow by, and the two uses of it (docs/planner.md, "The least travel"):
+//   - travelExceeds: when the bound already breaks a `require always` bound on the variable, no
+//     plan exists, and no search is needed (it would try every order of the objects to see it);
+//   - travelRequirements: each segment's choices must leave room for the travel still to come,
+//     regressed through its effects, so the search prunes an order as soon as it is too long.
+//
+// Expects: the initial state; requirements as the search has them. Guarantees: the bound is
+// sound (no plan travels less): each loop iteration costs at least its cheapest choice on any
+// state in which it can start (states over-approximated cell by cell), measured under a subset
+// of its requirements (dropping requirements only lowers the bound). It gives up (nothing) on
+// outlines it cannot measure: a `while`, a nested or cut loop, a loop whose body writes other
+// elements' cells, another written Int, a growth that may be negative.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "runtime/context.h"
+#include "runtime/plan_writer.h"
+
+namespace tampc::runtime {
+
+// The Int state variable a travel bound measures (`traveled`) and the `require always`
+// conditions that bound it from above.
+struct TravelBound {
+  std::string symbol;
+  std::vector<std::pair<wp::Term, frontend::Span>> bounds;
+};
+
+// The least travel of every plan from the initial state, and what it is made of: per loop, the
+// least cost of each element's iteration when it is not the loop's first (it then starts where
+// an iteration ends), and the least travel after the loop; the same after each straight
+// segment (by position). So after any segment the travel still to come is bounded by what its
+// state says is left.
+struct LeastTravel {
+  TravelBound bound;
+  std::int64_t total = 0;
+  struct Loop {
+    std::vector<std::pair<smt::Value, std::int64_t>> later;
+    std::int64_t after = 0;
+  };
+  std::map<const ForeachNode*, Loop> loops;
+  std::unordered_map<Position, std::int64_t, PositionHash> afterSegment;
+};
+
+std::optional<LeastTravel> measureLeastTravel(SearchContext& context, const State& initial);
+
+// "no plan" when the least travel breaks a bound on the measured variable.
+std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTravel& travel, const State& initial);
+
+// The requirements the least travel gives a segment: `traveled + (the least cost of each element
+// still remaining) + (the least travel after the loop)` must keep each bound, regressed through
+// the segment's effects. Every completion of a state that breaks one breaks `require always` at
+// its end, so no plan is lost.
+std::vector<Requirement> travelRequirements(SearchContext& context, const LeastTravel& travel, const Segment& segment);
+
+}  // namespace tampc::runtime
