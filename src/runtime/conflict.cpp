@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <stdexcept>
 
 #include "runtime/explain.h"
 #include "wp/subst.h"
@@ -54,6 +55,18 @@ std::optional<Alike> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSor
 
 }  // namespace
 
+std::optional<Nogood> ConflictAnalysis::analyze(const Conflict& c) {
+  std::optional<Nogood> nogood = strongest(c);
+  if (nogood && !queries_.make(c.state).evaluate(nogood->term).isTrue())
+    throw std::logic_error("a nogood that excludes its own conflict's state");
+  return nogood;
+}
+
+std::optional<Nogood> ConflictAnalysis::kindOf(NogoodKind kind, std::optional<Nogood> nogood) const {
+  if (nogood) nogood->kind = kind;
+  return nogood;
+}
+
 // The core's requirements first, then the segment's others: the decision procedure looks at
 // conjuncts in order, so with cells open it meets the conflict before it enumerates the rest.
 // First the strongest generalisation: the whole segment with every finite cell open. When that
@@ -62,7 +75,7 @@ std::optional<Alike> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSor
 // may lean on a cell, such as where an object stands, that a fuller core does not need). Else,
 // in a loop iteration, an element still to come that can never be done, then the elements as a
 // set; else (and after the first) cell by cell.
-std::optional<Nogood> ConflictAnalysis::analyze(const Conflict& c) {
+std::optional<Nogood> ConflictAnalysis::strongest(const Conflict& c) {
   auto inCore = [&](const Requirement& r) { return std::find(c.core.begin(), c.core.end(), r.label) != c.core.end(); };
   for (std::size_t id : c.core)
     if (labels_[id].kind == Label::Kind::Blocking) return std::nullopt;  // tied to one concrete state
@@ -78,14 +91,15 @@ std::optional<Nogood> ConflictAnalysis::analyze(const Conflict& c) {
   std::vector<OpenCell> open;
   for (const auto& cell : whole.reads())
     if (Refuter::openable(c.state, cell)) open.push_back({cell, {}});
-  if (refuter_.refutes(c.state, open, allReqs, kAnalysisBudget)) {
+  if (enabled(NogoodKind::WholeSegment) && refuter_.refutes(c.state, open, allReqs, kAnalysisBudget)) {
     CellSet tried;
     for (const auto& o : open) tried.insert(o.cell);
     refuter_.minimise(c.state, open, allReqs);
-    return cellByCellNogood(c, std::move(open), allReqs, std::move(tried));
+    return kindOf(NogoodKind::WholeSegment, cellByCellNogood(c, std::move(open), allReqs, std::move(tried)));
   }
   if (c.segment.loop) {
-    if (auto stuck = stuckElementNogood(c)) return stuck;
+    if (enabled(NogoodKind::StuckElement))
+      if (auto stuck = stuckElementNogood(c)) return kindOf(NogoodKind::StuckElement, std::move(stuck));
     RecordingState concrete(c.state);
     if (!refuter_.refutes(c.state, concrete, {}, coreReqs, kAnalysisBudget)) return std::nullopt;
     std::set<std::size_t> bounds;
@@ -96,13 +110,15 @@ std::optional<Nogood> ConflictAnalysis::analyze(const Conflict& c) {
     std::vector<Requirement> checked = coreReqs;
     for (const auto& r : c.learned)
       if (!inCore(r)) checked.push_back(r);
-    if (auto symmetric = symmetricNogood(c, checked, literals, label)) {
-      Nogood nogood{std::move(*symmetric), {c.segment.loop->remaining}, label};
-      for (const auto& l : literals) nogood.symbols.insert(c.state.symbols()[l.cell.symbol].name);
-      return nogood;
-    }
+    if (enabled(NogoodKind::Symmetric))
+      if (auto symmetric = symmetricNogood(c, checked, literals, label)) {
+        Nogood nogood{NogoodKind::Symmetric, std::move(*symmetric), {c.segment.loop->remaining}, label};
+        for (const auto& l : literals) nogood.symbols.insert(c.state.symbols()[l.cell.symbol].name);
+        return nogood;
+      }
   }
-  return cellByCellNogood(c, {}, coreReqs, {});
+  if (!enabled(NogoodKind::CellByCell)) return std::nullopt;
+  return kindOf(NogoodKind::CellByCell, cellByCellNogood(c, {}, coreReqs, {}));
 }
 
 // The cells the decision reads are opened while the refutation holds; those still read are kept

@@ -22,12 +22,14 @@
 #include "frontend/source.h"
 #include "runtime/cursor.h"
 #include "runtime/labels.h"
+#include "runtime/planner.h"
 #include "runtime/query.h"
 #include "runtime/refute.h"
 
 namespace tampc::runtime {
 
 struct Nogood {
+  NogoodKind kind = NogoodKind::CellByCell;
   wp::Term term;
   std::set<std::string> symbols;
   std::size_t label = 0;  // the requirement to name when this conflict ends the search
@@ -61,9 +63,12 @@ struct Alike {
 
 class ConflictAnalysis {
  public:
-  ConflictAnalysis(Refuter& refuter, QueryBuilder& queries, Labels& labels, const frontend::SourceManager& sources)
-      : refuter_(refuter), queries_(queries), labels_(labels), sources_(sources) {}
+  ConflictAnalysis(Refuter& refuter, QueryBuilder& queries, Labels& labels, const frontend::SourceManager& sources,
+                   std::array<bool, kNogoodKinds> enabled = {true, true, true, true})
+      : refuter_(refuter), queries_(queries), labels_(labels), sources_(sources), enabled_(enabled) {}
 
+  // The nogood of the strongest enabled kind that applies. It holds on the conflict's state (an
+  // internal error otherwise: a nogood that excludes the state it came from would be wrong).
   std::optional<Nogood> analyze(const Conflict& c);
 
   // The kinds, each on its own (analyze tries them in order).
@@ -86,6 +91,10 @@ class ConflictAnalysis {
   QueryBuilder& queries_;
   Labels& labels_;
   const frontend::SourceManager& sources_;
+  std::array<bool, kNogoodKinds> enabled_;
+  bool enabled(NogoodKind kind) const { return enabled_[static_cast<std::size_t>(kind)]; }
+  std::optional<Nogood> kindOf(NogoodKind kind, std::optional<Nogood> nogood) const;
+  std::optional<Nogood> strongest(const Conflict& c);
 };
 
 }  // namespace tampc::runtime

@@ -218,6 +218,66 @@ void ProgramWalker::startIteration(Cursor& cursor, Frame& top) {
   enterBlock(cursor, loop.body, std::move(env), where, top.iteration);
 }
 
+// The next node of the block at the top: a piece's segments, or a loop's frame. A foreach whose
+// set reads the state makes what follows `structural`.
+void ProgramWalker::enterNode(Cursor& cursor, const State& state, bool& structural) {
+  Frame& top = cursor.frames_.back();
+  const ProgramNode& node = (*top.block)[top.index++];
+  if (const auto* steps = std::get_if<StepsNode>(&node.node)) {
+    Frame parent = top;
+    enterSteps(cursor, *steps, parent);
+  } else if (const auto* loop = std::get_if<ForeachNode>(&node.node)) {
+    GroundQuery q = queries_.make(state);
+    std::size_t total = 0;
+    for (const auto& e : queries_.view().entities(loop->sort.base)) {
+      q.bindVar(loop->var, e);
+      if (q.evaluate(loop->where).isTrue()) ++total;
+    }
+    if (!loop->staticSet) structural = true;
+    Frame f;
+    f.kind = Frame::Kind::Foreach;
+    f.foreach = loop;
+    f.total = total;
+    f.env = top.env;
+    cursor.frames_.push_back(std::move(f));
+  } else {
+    Frame f;
+    f.kind = Frame::Kind::While;
+    f.loop = &std::get<WhileNode>(node.node);
+    f.env = top.env;
+    cursor.frames_.push_back(std::move(f));
+  }
+}
+
+// The exit test of the `while exists` at the top: the loop goes on while its condition has a
+// solution on this state. The reason when that cannot be decided or the loop runs too long.
+std::optional<std::string> ProgramWalker::continueWhile(Cursor& cursor, const State& state) {
+  Frame& top = cursor.frames_.back();
+  const WhileNode& loop = *top.loop;
+  GroundQuery q = queries_.make(state);
+  Renaming probe = top.env;
+  for (const auto& h : loop.holes) {
+    q.addHole(h.name, h.sort);
+    probe.holes.erase(h.name);
+  }
+  q.addConjunct(rename(loop.condition, probe), 0);
+  auto answer = solver_.solve(q);
+  if (answer.status == smt::Status::Unknown) return answer.reason;
+  if (answer.status == smt::Status::Unsat) {
+    cursor.frames_.pop_back();
+    return std::nullopt;
+  }
+  if (top.iteration >= whileLimit_)
+    return fmt::format("`{}` did not end after {} iterations", loop.title, whileLimit_);
+  ++top.iteration;
+  Renaming env = top.env;
+  std::string suffix = holeSuffix(positionOf(cursor));
+  for (const auto& h : loop.holes) env.holes[h.name] = wp::hole(h.name + suffix, h.sort);
+  std::string where = fmt::format("iteration {} of `{}` ({})", top.iteration, loop.title, lineOf(loop.span, sources_));
+  enterBlock(cursor, loop.body, std::move(env), where, top.iteration);
+  return std::nullopt;
+}
+
 Advance ProgramWalker::next(Cursor& cursor, const State& state) {
   bool structural = false;
   auto segment = [&](gcl::Block block, Position position) {
@@ -237,38 +297,10 @@ Advance ProgramWalker::next(Cursor& cursor, const State& state) {
   while (!cursor.frames_.empty()) {
     Frame& top = cursor.frames_.back();
     switch (top.kind) {
-      case Frame::Kind::Block: {
-        if (top.index >= top.block->size()) {
-          cursor.frames_.pop_back();
-          break;
-        }
-        const ProgramNode& node = (*top.block)[top.index++];
-        if (const auto* steps = std::get_if<StepsNode>(&node.node)) {
-          Frame parent = top;
-          enterSteps(cursor, *steps, parent);
-        } else if (const auto* loop = std::get_if<ForeachNode>(&node.node)) {
-          GroundQuery q = queries_.make(state);
-          std::size_t total = 0;
-          for (const auto& e : queries_.view().entities(loop->sort.base)) {
-            q.bindVar(loop->var, e);
-            if (q.evaluate(loop->where).isTrue()) ++total;
-          }
-          if (!loop->staticSet) structural = true;
-          Frame f;
-          f.kind = Frame::Kind::Foreach;
-          f.foreach = loop;
-          f.total = total;
-          f.env = top.env;
-          cursor.frames_.push_back(std::move(f));
-        } else {
-          Frame f;
-          f.kind = Frame::Kind::While;
-          f.loop = &std::get<WhileNode>(node.node);
-          f.env = top.env;
-          cursor.frames_.push_back(std::move(f));
-        }
+      case Frame::Kind::Block:
+        if (top.index >= top.block->size()) cursor.frames_.pop_back();
+        else enterNode(cursor, state, structural);
         break;
-      }
       case Frame::Kind::Items: {
         if (top.index >= top.items->size()) {
           cursor.frames_.pop_back();
@@ -295,34 +327,10 @@ Advance ProgramWalker::next(Cursor& cursor, const State& state) {
         startIteration(cursor, top);
         break;
       }
-      case Frame::Kind::While: {
-        const WhileNode& loop = *top.loop;
-        // The loop goes on while its condition has a solution on this state.
-        GroundQuery q = queries_.make(state);
-        Renaming probe = top.env;
-        for (const auto& h : loop.holes) {
-          q.addHole(h.name, h.sort);
-          probe.holes.erase(h.name);
-        }
-        q.addConjunct(rename(loop.condition, probe), 0);
+      case Frame::Kind::While:
+        if (auto undecided = continueWhile(cursor, state)) return Advance{Advance::Kind::Undecided, {}, *undecided};
         structural = true;
-        auto answer = solver_.solve(q);
-        if (answer.status == smt::Status::Unknown) return Advance{Advance::Kind::Undecided, {}, answer.reason};
-        if (answer.status == smt::Status::Unsat) {
-          cursor.frames_.pop_back();
-          break;
-        }
-        if (top.iteration >= whileLimit_)
-          return Advance{Advance::Kind::Undecided, {},
-                         fmt::format("`{}` did not end after {} iterations", loop.title, whileLimit_)};
-        ++top.iteration;
-        Renaming env = top.env;
-        std::string suffix = holeSuffix(positionOf(cursor));
-        for (const auto& h : loop.holes) env.holes[h.name] = wp::hole(h.name + suffix, h.sort);
-        std::string where = fmt::format("iteration {} of `{}` ({})", top.iteration, loop.title, lineOf(loop.span, sources_));
-        enterBlock(cursor, loop.body, std::move(env), where, top.iteration);
         break;
-      }
     }
   }
   if (!cursor.prologue_.empty()) return segment({}, Position::end());  // a foreach iteration with no steps still chooses its element

@@ -122,7 +122,9 @@ class ProgramWalker {
   void enterBlock(Cursor& cursor, const ProgramBlock& block, Renaming env, std::string where,
                   std::optional<std::uint64_t> iteration) const;
   void enterSteps(Cursor& cursor, const StepsNode& steps, const Cursor::Frame& parent);
+  void enterNode(Cursor& cursor, const State& state, bool& structural);
   void startIteration(Cursor& cursor, Cursor::Frame& top);
+  std::optional<std::string> continueWhile(Cursor& cursor, const State& state);
   Position positionOf(const Cursor& cursor) const;
   std::string holeSuffix(const Position& position);
 

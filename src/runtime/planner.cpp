@@ -48,7 +48,7 @@ class Search {
         queries_(view, bindings), walker_(program, queries_, solver_, sources, options.whileLimit),
         model_(initial, view), refuter_(queries_, solver_, model_.invariants(program, initial)),
         context_{program, sources, queries_, walker_, asserts_, labels_, refuter_},
-        analysis_(refuter_, queries_, labels_, sources), cursor_(walker_.start()), state_(initial),
+        analysis_(refuter_, queries_, labels_, sources, options.nogoods), cursor_(walker_.start()), state_(initial),
         finalDone_(program.final.isTrue()), started_(std::chrono::steady_clock::now()) {
     plan_.outline = program.name;
     plan_.strategy = "incremental";
@@ -226,7 +226,9 @@ smt::SolveResult Search::solve(Node& node) {
 }
 
 std::optional<Nogood> Search::analyze(const Node& node, const std::vector<std::size_t>& core) {
-  return analysis_.analyze(Conflict{node.segment, node.state, node.base, learnedAt(node.segment.position), core});
+  auto nogood = analysis_.analyze(Conflict{node.segment, node.state, node.base, learnedAt(node.segment.position), core});
+  if (nogood) ++stats_.nogoods[static_cast<std::size_t>(nogood->kind)];
+  return nogood;
 }
 
 // At the first conflict (a plan found without one needs no such check): whether some segment

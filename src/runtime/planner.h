@@ -33,6 +33,7 @@
 // outline must reach fails on every state, or the least travel every plan must drive, a lower
 // bound summed over the loop iterations' cheapest choices, already breaks a `require always`
 // bound on it.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -49,12 +50,17 @@
 
 namespace tampc::runtime {
 
+// The kinds of nogood conflict analysis makes (conflict.h), strongest first.
+enum class NogoodKind { WholeSegment, StuckElement, Symmetric, CellByCell };
+inline constexpr std::size_t kNogoodKinds = 4;
+
 struct PlanOptions {
   std::optional<std::uint64_t> maxBacktracks;  // none = unlimited
   std::optional<double> timeoutSeconds;        // the whole search
   smt::SolverOptions solver;
   bool learn = true;                 // learn nogoods; false = blocking clauses only (for tests)
   bool boundTravel = true;           // a bound the least travel breaks ends the search; false = by search alone (for tests)
+  std::array<bool, kNogoodKinds> nogoods{true, true, true, true};  // by NogoodKind; off = not tried (for tests)
   std::size_t whileLimit = 10000;    // iterations of one `while exists` before giving up
 };
 
@@ -62,6 +68,7 @@ struct PlanStats {
   std::size_t segments = 0;    // queries answered sat and executed
   std::size_t backtracks = 0;
   std::size_t learned = 0;     // nogoods learned as requirements of earlier segments
+  std::array<std::size_t, kNogoodKinds> nogoods{};  // made, by NogoodKind (not printed; for tests)
   std::size_t queries = 0;     // one per segment tried
   std::size_t checks = 0;      // conflict analysis's satisfiability checks
   std::size_t z3Queries = 0;   // of both, those that reached Z3

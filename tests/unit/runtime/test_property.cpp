@@ -25,6 +25,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -254,9 +255,10 @@ struct PlannerAnswer {
   bool checkerAccepts = false;
   std::int64_t total = 0;
   std::string problems;  // diagnostics and checker violations, for the failure message
+  std::array<std::size_t, runtime::kNogoodKinds> nogoods{};
 };
 
-PlannerAnswer runPlanner(const RandomWorld& w, Outline which) {
+PlannerAnswer runPlanner(const RandomWorld& w, Outline which, runtime::PlanOptions options = {}) {
   PlannerAnswer answer;
   frontend::SourceManager sources;
   std::ostringstream err;
@@ -278,11 +280,11 @@ PlannerAnswer runPlanner(const RandomWorld& w, Outline which) {
     answer.problems = err.str();
     return answer;
   }
-  runtime::PlanOptions options;
   options.timeoutSeconds = 20;  // a hang is a failure with a message, not a stuck test
   auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                           options, sources);
   answer.kind = outcome.kind;
+  answer.nogoods = outcome.stats.nogoods;
   if (outcome.kind == runtime::PlanOutcome::Kind::Found) {
     auto report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
     answer.checkerAccepts = report.valid();
@@ -320,7 +322,54 @@ void checkOnRandomWorlds(Outline outline, std::uint64_t seed) {
   CHECK(found < kWorlds * 4 / 5);
 }
 
+// Each kind of nogood on its own, with the least travel off so that the search leans on its
+// nogoods: "no plan" still exactly where the brute force finds none, so learning that kind loses
+// no plan the brute force finds, and the kind is made at least once (else the check says
+// nothing about it). Every nogood is also checked, as it is made, to hold on the state of its
+// conflict (ConflictAnalysis::analyze).
+void checkEachNogoodKind(Outline outline, std::uint64_t seed, std::vector<runtime::NogoodKind> expected) {
+  constexpr int kWorlds = 60;
+  for (std::size_t kind = 0; kind < runtime::kNogoodKinds; ++kind) {
+    Rng rng(seed);
+    runtime::PlanOptions options;
+    options.boundTravel = false;
+    options.nogoods.fill(false);
+    options.nogoods[kind] = true;
+    std::size_t made = 0;
+    for (int i = 0; i < kWorlds; ++i) {
+      RandomWorld w = generate(rng);
+      bool exists = BruteForce(w, outline).planExists();
+      PlannerAnswer answer = runPlanner(w, outline, options);
+      CAPTURE(kind);
+      CAPTURE(i);
+      CAPTURE(w.text);
+      CAPTURE(answer.problems);
+      REQUIRE(answer.kind != runtime::PlanOutcome::Kind::Unknown);
+      CHECK((answer.kind == runtime::PlanOutcome::Kind::Found) == exists);
+      if (answer.kind == runtime::PlanOutcome::Kind::Found) CHECK(answer.checkerAccepts);
+      made += answer.nogoods[kind];
+      for (std::size_t other = 0; other < runtime::kNogoodKinds; ++other)
+        if (other != kind) CHECK(answer.nogoods[other] == 0);
+    }
+    CAPTURE(kind);
+    if (std::find(expected.begin(), expected.end(), static_cast<runtime::NogoodKind>(kind)) != expected.end())
+      CHECK(made > 0);
+  }
+}
+
 }  // namespace
+
+TEST_CASE("each nogood kind alone on random worlds (pack_process_store): no plan is lost") {
+  using K = runtime::NogoodKind;
+  checkEachNogoodKind(Outline::PackProcessStore, 20261217, {K::WholeSegment, K::StuckElement, K::Symmetric, K::CellByCell});
+}
+
+TEST_CASE("each nogood kind alone on random worlds (thesis.tp): no plan is lost") {
+  // No symmetric nogoods here: the size rule applies a world function to the loop's element, so
+  // the objects are not alike and that kind is not tried.
+  using K = runtime::NogoodKind;
+  checkEachNogoodKind(Outline::Thesis, 20261218, {K::WholeSegment, K::StuckElement, K::CellByCell});
+}
 
 TEST_CASE("pack_process_store on random worlds: plans pass the checker, verdicts agree with brute force") {
   checkOnRandomWorlds(Outline::PackProcessStore, 20261212);
