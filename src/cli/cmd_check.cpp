@@ -25,7 +25,8 @@ constexpr const char* kDefaultStorage = "skladiste";
 frontend::DiagKind diagnosticFor(runtime::Rule rule) {
   switch (rule) {
     case runtime::Rule::Bound: return frontend::DiagKind::PlanOverBound;
-    case runtime::Rule::Goal: return frontend::DiagKind::PlanGoalNotMet;
+    case runtime::Rule::Goal:
+    case runtime::Rule::Unsupported: return frontend::DiagKind::PlanGoalNotMet;
     case runtime::Rule::Move:
     case runtime::Rule::Length:
     case runtime::Rule::Pickup:

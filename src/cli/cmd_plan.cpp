@@ -3,6 +3,7 @@
 // plan with the incremental strategy (src/runtime/planner.h), replay the plan through the
 // checker, and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout, 4 the checker
 // rejected the plan (a bug in tampc, never printed as a plan).
+#include <algorithm>
 #include <charconv>
 #include <type_traits>
 #include <iostream>
@@ -107,8 +108,14 @@ int runPlan(const Args& args) {
   }
   runtime::CheckReport report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
   if (!report.valid()) {
-    std::cerr << "tampc: internal error: the plan found for outline `" << outline->name
-              << "` fails the checker; it is not printed:\n";
+    // A goal the checker cannot judge is a limit of the checker, not a wrong plan; either way the
+    // plan is not printed unchecked.
+    bool unjudged = std::any_of(report.violations.begin(), report.violations.end(),
+                                [](const runtime::Violation& v) { return v.rule == runtime::Rule::Unsupported; });
+    std::cerr << "tampc: internal error: "
+              << (unjudged ? "the checker cannot judge the plan found for outline `"
+                           : "the plan found for outline `")
+              << outline->name << (unjudged ? "`" : "` fails the checker") << "; it is not printed:\n";
     for (const auto& v : report.violations) std::cerr << "  " << v.describe() << "\n";
     return kExitInternal;
   }

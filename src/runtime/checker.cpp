@@ -15,6 +15,7 @@ const char* ruleName(Rule rule) {
     case Rule::Bound: return "bound";
     case Rule::Goal: return "goal";
     case Rule::Entity: return "entity";
+    case Rule::Unsupported: return "unsupported";
   }
   return "?";
 }
@@ -287,7 +288,10 @@ CheckReport checkPlan(const Plan& plan, const world::World& world, const CheckOp
     return report;
   }
   Replay replay(world.domain, *world.scene, options, report);
-  if (replay.run(plan) && options.goal)
+  if (!replay.run(plan)) return report;
+  for (const auto& reason : options.goalUnsupported)
+    report.violations.push_back({kFinalState, Rule::Unsupported, "cannot be judged: " + reason});
+  if (options.goalUnsupported.empty() && options.goal)
     for (auto& failure : options.goal(report.final))
       report.violations.push_back({kFinalState, Rule::Goal, std::move(failure)});
   return report;

@@ -16,7 +16,12 @@
 //   bound     the running total of travel stays below `maxLength` (`<` when `strict`, `<=`
 //             otherwise) after every move;
 //   goal      the final state satisfies the caller's goal;
-//   entity    every id in the plan names an entity of the world (a hand-built Plan may not).
+//   entity    every id in the plan names an entity of the world (a hand-built Plan may not);
+//   unsupported  the goal is one the checker cannot judge (goal.h: it reads state the replay
+//             does not track, or calls a function without a definition); the plan is then not
+//             accepted, since the checker never guesses.
+// An outline's `require final` is judged by the checker's own evaluator (goal.h), not by the
+// planner's grounding.
 // A run of a region has no precondition: it processes every object standing on a slot of that
 // region at that moment, as `run(m)` in stdlib/tamp.tp does.
 //
@@ -41,7 +46,7 @@
 
 namespace tampc::runtime {
 
-enum class Rule { Move, Length, Pickup, Place, Bound, Goal, Entity };
+enum class Rule { Move, Length, Pickup, Place, Bound, Goal, Entity, Unsupported };
 const char* ruleName(Rule rule);  // "move", "length", ...
 
 // The state the replay tracks, named as in stdlib/tamp.tp so that a goal built from an outline's
@@ -80,6 +85,9 @@ struct CheckOptions {
   world::EdgeFilter allowedPaths;
   // The final goal; empty = no goal is checked.
   GoalCheck goal;
+  // Why the goal cannot be judged (OutlineGoal::unsupported in goal.h); each reason is an
+  // `unsupported` violation of the final state, and `goal` is not called.
+  std::vector<std::string> goalUnsupported;
 };
 
 inline constexpr std::size_t kFinalState = 0;  // Violation::step of a violation of the goal

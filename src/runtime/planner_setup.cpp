@@ -5,7 +5,7 @@
 #include <charconv>
 
 #include "frontend/builtins.h"
-#include "wp/print.h"
+#include "runtime/goal.h"
 
 namespace tampc::runtime {
 
@@ -119,6 +119,18 @@ void findAvoided(const wp::Term& t, const std::map<std::string, Value>& bindings
   if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
 }
 
+// A parameter's value as the checker's evaluator holds it: the same tags and encoding.
+GoalValue goalValueOf(const Value& v) {
+  switch (v.tag) {
+    case Value::Tag::Undefined: return GoalValue::undefined();
+    case Value::Tag::None: return GoalValue::none();
+    case Value::Tag::Bool: return GoalValue::boolean(v.isTrue());
+    case Value::Tag::Int: return GoalValue::integer(v.v);
+    case Value::Tag::Entity: return GoalValue::entity(v.sort, v.index());
+  }
+  return GoalValue::undefined();
+}
+
 void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Value>& bindings,
                      std::vector<world::AreaId>& out) {
   for (const auto& c : block) {
@@ -210,25 +222,14 @@ CheckOptions checkOptionsFor(const PreparedOutline& prepared) {
   options.strict = prepared.strictBound;
   if (!prepared.avoided.empty()) options.allowedPaths = world::avoidingAreas(prepared.avoided);
   if (!prepared.program.final.isTrue()) {
-    const PreparedOutline* p = &prepared;
-    options.goal = [p](const ReplayedState& replayed) -> std::vector<std::string> {
-      // The replayed physical state, with every other state symbol as the initial state has it.
-      State state = p->initial;
-      auto set = [&](const char* name, std::span<const Value> args, Value v) {
-        if (auto id = state.symbolId(name)) state.write(*id, args, v);
-      };
-      set("robot", {}, Value::entity(wp::BaseSort::Base, replayed.robot.index));
-      set("holding", {}, replayed.holding ? Value::entity(wp::BaseSort::Object, replayed.holding->index) : Value::none());
-      set("traveled", {}, Value::integer(replayed.traveled));
-      for (std::uint32_t o = 0; o < replayed.loc.size(); ++o) {
-        Value object = Value::entity(wp::BaseSort::Object, o);
-        const auto& slot = replayed.loc[o];
-        set("loc", std::span<const Value>(&object, 1), slot ? Value::entity(wp::BaseSort::Slot, slot->index) : Value::none());
-        set("processed", std::span<const Value>(&object, 1), Value::boolean(replayed.processed(world::ObjectId{o})));
-      }
-      if (holdsOn(p->program.final, *p->view, state, p->bindings)) return {};
-      return {fmt::format("does not satisfy `require final` {}", wp::print(p->program.final))};
-    };
+    // The checker judges `require final` with its own evaluator (goal.h), never through the
+    // planner's grounding; only the parameter values cross over.
+    GoalParams params;
+    for (const auto& [name, value] : prepared.bindings) params[name] = goalValueOf(value);
+    OutlineGoal goal = outlineGoal(prepared.program.final, std::move(params), prepared.view->world(),
+                                   options.allowedPaths);
+    options.goal = std::move(goal.check);
+    options.goalUnsupported = std::move(goal.unsupported);
   }
   return options;
 }
