@@ -88,10 +88,12 @@ int runPlan(const Args& args) {
     outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                        options, sources);
   } catch (const smt::GroundError& e) {
-    diags.error(frontend::DiagKind::PlanUnsupported, outline->nameSpan, "the planner cannot run this outline: {}",
-                e.what());
+    // prepareOutline refuses what the grounder cannot evaluate (runtime/supported.h), so a
+    // GroundError here is a construct that check let through: a bug in tampc, not in the input.
     diags.flush();
-    return kExitBadInput;
+    std::cerr << "tampc: internal error: the planner cannot ground outline `" << outline->name << "`: " << e.what()
+              << "\n";
+    return kExitInternal;
   }
 
   if (args.has("stats")) {

@@ -43,7 +43,8 @@ struct PreparedOutline {
 // when several, with a note naming it).
 frontend::ast::Decl* findOutline(frontend::ast::Unit& unit, frontend::Diagnostics& diags);
 
-// Returns nothing after reporting errors (E0501, E0502, and grounding problems).
+// Returns nothing after reporting errors: E0501, E0502 (bindings), and
+// E0506-E0509 (constructs the planner cannot ground, src/runtime/supported.h).
 std::optional<PreparedOutline> prepareOutline(const frontend::ast::Unit& unit, const frontend::ast::Decl& outline,
                                               const world::World& world, const PlanRequest& request,
                                               frontend::Diagnostics& diags);
