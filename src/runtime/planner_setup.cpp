@@ -203,12 +203,8 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   prepared.routes = std::make_unique<world::Routes>(world::Routes::compute(
       world.domain, prepared.avoided.empty() ? world::EdgeFilter{} : world::avoidingAreas(prepared.avoided)));
   prepared.view = std::make_unique<smt::WorldView>(world, *prepared.routes);
-  std::string error;
-  auto initial = initialState(unit, *prepared.view, error);
-  if (!initial) {
-    diags.error(DiagKind::PlanUnboundParameter, outline.nameSpan, "{}", error);
-    return std::nullopt;
-  }
+  auto initial = initialState(unit, *prepared.view, diags);
+  if (!initial) return std::nullopt;
   for (const auto& symbol : program->synthetic)
     initial->add(symbol, *prepared.view, symbol.result.base == wp::BaseSort::Bool ? Value::boolean(false) : Value::none());
   // What the grounder cannot evaluate is refused here, at its source, rather than met mid-search.

@@ -43,7 +43,7 @@ struct PreparedOutline {
 // when several, with a note naming it).
 frontend::ast::Decl* findOutline(frontend::ast::Unit& unit, frontend::Diagnostics& diags);
 
-// Returns nothing after reporting errors: E0501, E0502 (bindings), and
+// Returns nothing after reporting errors: E0501, E0502 (bindings), E0510 (initial state) and
 // E0506-E0509 (constructs the planner cannot ground, src/runtime/supported.h).
 std::optional<PreparedOutline> prepareOutline(const frontend::ast::Unit& unit, const frontend::ast::Decl& outline,
                                               const world::World& world, const PlanRequest& request,

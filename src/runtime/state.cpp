@@ -55,8 +55,10 @@ void State::fill(std::size_t symbol, Value value) {
   for (std::size_t i = offsets_[symbol]; i < end; ++i) cells_[i] = value;
 }
 
-std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world, std::string& error) {
+std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world,
+                                  frontend::Diagnostics& diags) {
   State state;
+  bool ok = true;
   const auto& scene = *world.world().scene;
   for (const auto& module : unit.modules) {
     for (const auto& decl : module.decls) {
@@ -89,12 +91,16 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
             state.write(id, std::span<const Value>(&arg, 1), Value::integer(*v));
           }
       } else if (!zero.defined()) {
-        error = fmt::format("state `{}` of sort `{}` has no initial value in the scene", decl->name,
-                            frontend::ast::sortName(r));
-        return std::nullopt;
+        // Every such declaration is reported, so that one run names them all.
+        diags.error(frontend::DiagKind::PlanNoInitialValue, decl->nameSpan,
+                    "state `{}` has no initial value: the scene gives none and `{}` has no zero; "
+                    "declare it `{}?` to start at `none`",
+                    decl->name, frontend::ast::sortName(r), frontend::ast::sortName(r));
+        ok = false;
       }
     }
   }
+  if (!ok) return std::nullopt;
   return state;
 }
 

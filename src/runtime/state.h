@@ -9,7 +9,7 @@
 // object's slot), and an `Object -> Int` function named like an object attribute (`weight`)
 // takes that attribute. Everything else starts at its sort's zero: 0, false, none; a state of a
 // plain entity sort (`state here: Base;` that is not `robot`) has no sensible zero and is
-// reported by `initialState` as an error message.
+// reported by `initialState` as E0510 at the declaration.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "frontend/ast.h"
+#include "frontend/diagnostics.h"
 #include "smt/ground.h"
 #include "world/world.h"
 
@@ -56,8 +57,9 @@ class State : public smt::StateView {
   std::unordered_map<std::string, std::size_t> ids_;
 };
 
-// The scene's initial state for the unit's `state` declarations. On a declaration with no
-// sensible initial value, returns nothing and sets `error`.
-std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world, std::string& error);
+// The scene's initial state for the unit's `state` declarations. Reports every declaration with
+// no sensible initial value (E0510, at its name) and then returns nothing.
+std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world,
+                                  frontend::Diagnostics& diags);
 
 }  // namespace tampc::runtime
