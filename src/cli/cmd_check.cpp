@@ -13,14 +13,13 @@
 #include "frontend/frontend.h"
 #include "runtime/checker.h"
 #include "runtime/plan_reader.h"
+#include "runtime/stdlib_symbols.h"
 #include "world/loader.h"
 
 namespace tampc::cli {
 namespace {
 
 // The thesis's region names (thesis-configs/README.md), which its files use unchanged.
-constexpr const char* kDefaultMachine = "masina_za_obradu";
-constexpr const char* kDefaultStorage = "skladiste";
 
 frontend::DiagKind diagnosticFor(runtime::Rule rule) {
   switch (rule) {
@@ -37,9 +36,10 @@ frontend::DiagKind diagnosticFor(runtime::Rule rule) {
 }
 
 // The region an option names (or its default), or nothing after saying what is wrong.
-std::optional<world::RegionId> regionOption(const Args& args, const char* option, const char* fallback,
-                                            const char* role, const world::Domain& domain) {
-  std::string name = args.value(option).value_or(fallback);
+// The default is the thesis's name for the region (stdlib_symbols.h).
+std::optional<world::RegionId> regionOption(const Args& args, const char* option, const char* role,
+                                            const world::Domain& domain) {
+  std::string name = args.value(option).value_or(std::string(runtime::thesisRegionName(option).value_or("")));
   if (auto region = domain.findRegion(name)) return region;
   std::cerr << "tampc: error: domain `" << domain.name() << "` has no region `" << name << "` to serve as the "
             << role << "; name one with `--" << option << "` [E0601]\n";
@@ -76,8 +76,8 @@ int runCheck(const Args& args) {
   auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath}, sources, diags);
   diags.flush();
   if (!world) return kExitBadInput;
-  auto machine = regionOption(args, "machine", kDefaultMachine, "machine", world->domain);
-  auto storage = regionOption(args, "storage", kDefaultStorage, "storage", world->domain);
+  auto machine = regionOption(args, "machine", "machine", world->domain);
+  auto storage = regionOption(args, "storage", "storage", world->domain);
   if (!machine || !storage) return kExitBadInput;
 
   auto file = frontend::readSource(args.positional.front(), sources, diags);

@@ -1,5 +1,7 @@
 #include "runtime/goal.h"
 
+#include "runtime/stdlib_symbols.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,33 +19,13 @@ using wp::Term;
 
 namespace {
 
-// A replayed state symbol: the stdlib's declaration it stands for (name and signature), so that
-// an outline's own `state loc: Object -> Int` is not mistaken for the replayed one.
-struct Replayed {
-  const char* name;
-  std::vector<wp::Sort> args;
-  wp::Sort result;
-};
-
-const std::vector<Replayed>& replayedSymbols() {
-  static const std::vector<Replayed> symbols = {
-      {"robot", {}, {BaseSort::Base, false}},
-      {"holding", {}, {BaseSort::Object, true}},
-      {"loc", {{BaseSort::Object, false}}, {BaseSort::Slot, true}},
-      {"processed", {{BaseSort::Object, false}}, {BaseSort::Bool, false}},
-      {"traveled", {}, {BaseSort::Int, false}},
-  };
-  return symbols;
-}
-
+// A state application the checker replays: one of the stdlib's physical symbols, by name and
+// signature (stdlib_symbols.h), so an outline's own `state loc: Object -> Int` is not mistaken
+// for the replayed one.
 bool replayed(const Term& app) {
-  for (const auto& r : replayedSymbols()) {
-    if (app.name() != r.name || app.arity() != r.args.size() || app.sort() != r.result) continue;
-    bool same = true;
-    for (std::size_t i = 0; i < r.args.size(); ++i) same = same && app.arg(i).sort().base == r.args[i].base;
-    if (same) return true;
-  }
-  return false;
+  std::vector<wp::Sort> args;
+  for (const auto& a : app.args()) args.push_back(a.sort());
+  return physicalSymbol(app.name(), args, app.sort()).has_value();
 }
 
 // The language's comparison: an atom over an undefined value is false; entities are equal when

@@ -1,5 +1,7 @@
 #include "runtime/planner_setup.h"
 
+#include "runtime/stdlib_symbols.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -70,12 +72,6 @@ std::optional<Value> entityNamed(const std::string& text, ast::Sort sort, const 
   }
 }
 
-const char* thesisDefault(const std::string& param) {
-  if (param == "machine") return "masina_za_obradu";
-  if (param == "storage") return "skladiste";
-  return nullptr;
-}
-
 // The travel bound of a `require always traveled < X` (or `<=`) with X a parameter or literal.
 void findBound(const ast::OutlineDecl& outline, const std::map<std::string, Value>& bindings,
                std::optional<std::int64_t>& bound, bool& strict) {
@@ -84,7 +80,7 @@ void findBound(const ast::OutlineDecl& outline, const std::map<std::string, Valu
     const auto* b = std::get_if<ast::Binary>(&r.condition->node);
     if (!b || (b->op != ast::BinaryOp::Lt && b->op != ast::BinaryOp::Le)) continue;
     const auto* lhs = std::get_if<ast::NameRef>(&b->lhs->node);
-    if (!lhs || lhs->name != "traveled" || lhs->ref != ast::RefKind::State) continue;
+    if (!lhs || lhs->name != physicalSymbol(Physical::Traveled).name || lhs->ref != ast::RefKind::State) continue;
     std::optional<std::int64_t> value;
     if (const auto* n = std::get_if<ast::NameRef>(&b->rhs->node)) {
       auto it = bindings.find(n->name);
@@ -176,8 +172,8 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
       continue;
     } else if (entityNamed(p.name, sort, world)) {
       text = p.name;
-    } else if (const char* fallback = thesisDefault(p.name); fallback && entityNamed(fallback, sort, world)) {
-      text = fallback;
+    } else if (auto fallback = thesisRegionName(p.name); fallback && entityNamed(std::string(*fallback), sort, world)) {
+      text = std::string(*fallback);
     } else {
       diags.error(DiagKind::PlanUnboundParameter, p.span,
                   "parameter `{}: {}` has no value; give one with `--bind {}=...`{}", p.name,

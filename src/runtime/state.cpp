@@ -1,5 +1,7 @@
 #include "runtime/state.h"
 
+#include "runtime/stdlib_symbols.h"
+
 #include <fmt/format.h>
 
 namespace tampc::runtime {
@@ -73,11 +75,12 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
       else if (r.base == BaseSort::Bool) zero = Value::boolean(false);
       bool objectFunction = symbol.args.size() == 1 && symbol.args[0].base == BaseSort::Object;
       std::size_t id = state.add(symbol, world, zero);
-      if (symbol.args.empty() && decl->name == "robot" && r.base == BaseSort::Base) {
+      auto physical = physicalSymbol(symbol.name, symbol.args, r);
+      if (physical == Physical::Robot) {
         state.write(id, {}, Value::entity(BaseSort::Base, scene.robot().index));
-      } else if (symbol.args.empty() && decl->name == "holding" && r.base == BaseSort::Object && r.optional) {
+      } else if (physical == Physical::Holding) {
         if (auto held = scene.held()) state.write(id, {}, Value::entity(BaseSort::Object, held->index));
-      } else if (objectFunction && decl->name == "loc" && r.base == BaseSort::Slot && r.optional) {
+      } else if (physical == Physical::Loc) {
         for (std::uint32_t o = 0; o < scene.objects().size(); ++o) {
           Value arg = Value::entity(BaseSort::Object, o);
           const auto& slot = scene.objects()[o].slot;

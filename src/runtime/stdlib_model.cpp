@@ -74,21 +74,17 @@ bool updates(const gcl::Block& block, const std::string& name) {
 }  // namespace
 
 StdlibModel::StdlibModel(const State& state, const smt::WorldView& view) : view_(view) {
-  using wp::BaseSort;
-  robot_ = find(state, "robot", {}, wp::Sort{BaseSort::Base, false});
-  holding_ = find(state, "holding", {}, wp::Sort{BaseSort::Object, true});
-  loc_ = find(state, "loc", {BaseSort::Object}, wp::Sort{BaseSort::Slot, true});
-  processed_ = find(state, "processed", {BaseSort::Object}, wp::Sort{BaseSort::Bool, false});
+  robot_ = find(state, Physical::Robot);
+  holding_ = find(state, Physical::Holding);
+  loc_ = find(state, Physical::Loc);
+  processed_ = find(state, Physical::Processed);
 }
 
-std::optional<std::size_t> StdlibModel::find(const State& state, const char* name, std::vector<wp::BaseSort> args,
-                                              wp::Sort result) const {
-  auto id = state.symbolId(name);
+std::optional<std::size_t> StdlibModel::find(const State& state, Physical which) {
+  auto id = state.symbolId(std::string(physicalSymbol(which).name));
   if (!id) return std::nullopt;
   const StateSymbol& sym = state.symbols()[*id];
-  if (!(sym.result == result) || sym.args.size() != args.size()) return std::nullopt;
-  for (std::size_t i = 0; i < args.size(); ++i)
-    if (sym.args[i].base != args[i] || sym.args[i].optional) return std::nullopt;
+  if (physicalSymbol(sym.name, sym.args, sym.result) != which) return std::nullopt;
   return id;
 }
 

@@ -1,17 +1,20 @@
 #pragma once
-// The physics of the standard library (stdlib/tamp.tp): the one place where the runtime gives
-// meaning to particular state symbols, instead of treating every `state` declaration alike.
+// The planner's model of the standard library's physics (stdlib/tamp.tp; the symbols are named in
+// stdlib_symbols.h): the one place where the search gives meaning to particular state symbols,
+// instead of treating every `state` declaration alike.
 //
-//   robot: Base          the robot's base; a change is a drive along the shortest route
-//   holding: Object?     what the robot holds; a change is a pickup and/or a place
-//   loc: Object -> Slot? where each object stands; read for a pickup's or a place's slot
-//   processed: Object -> Bool
-//                        a call that updates it, with a Region argument, is a `run` of that region
+//   robot      a change is a drive along the shortest route
+//   holding    a change is a pickup and/or a place
+//   loc        read for a pickup's or a place's slot
+//   processed  a call that updates it, with a Region argument, is a `run` of that region
+//   blocking   the slot preference of the thesis (a value order, never a requirement)
+//   routes     a Base variable that only moves along routes stays in its part of the graph
 //
 // Expects: the state of a prepared outline (state.h), its symbols already declared. Guarantees:
-// each symbol is resolved once, by name *and* sort; a symbol of that name with another sort is
-// not the stdlib's and is never read as such (so a user's `state loc: Object -> Int` cannot be
-// misread as a slot). Everything here is a consequence of the physics or a preference; none of it
+// each symbol is resolved once, by name *and* signature; a symbol of that name with another
+// sort is not the stdlib's and is never read as such (so a user's `state loc: Object -> Int`
+// cannot be misread as a slot). An outline without them plans all the same, with no physical
+// steps from them. Everything here is a consequence of the physics or a preference; none of it
 // decides whether a plan exists.
 #include <cstddef>
 #include <map>
@@ -20,6 +23,7 @@
 
 #include "runtime/plan.h"
 #include "runtime/state.h"
+#include "runtime/stdlib_symbols.h"
 #include "runtime/unroll.h"
 #include "smt/ground.h"
 #include "wp/gcl.h"
@@ -47,8 +51,7 @@ class StdlibModel {
   std::map<std::size_t, std::vector<smt::Value>> invariants(const OutlineProgram& program, const State& initial) const;
 
  private:
-  std::optional<std::size_t> find(const State& state, const char* name, std::vector<wp::BaseSort> args,
-                                  wp::Sort result) const;
+  static std::optional<std::size_t> find(const State& state, Physical which);
 
   const smt::WorldView& view_;
   std::optional<std::size_t> robot_, holding_, loc_, processed_;
