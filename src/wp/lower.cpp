@@ -1,3 +1,5 @@
+// Lowering the checked AST to guarded commands (lower.h). Expects a unit frontend::checkUnit
+// accepted; guarantees for every outline what wp/outline.h promises of its pieces and tree.
 #include "wp/lower.h"
 
 #include <algorithm>
@@ -70,25 +72,39 @@ class Lowerer {
   }
 
   LoweredOutline outline(const ast::Decl& decl, const ast::OutlineDecl& o) {
-    LoweredOutline out{decl.name, signature(decl.name, o.params), decl.span, {}};
+    LoweredOutline out;
+    out.name = decl.name;
+    out.signature = signature(decl.name, o.params);
+    out.span = decl.span;
+    for (const auto& p : o.params) out.params.push_back(OutlineParam{p.name, p.isOut, p.isHole, p.sort.sort, p.span});
     always_.clear();
     paths_.clear();
     std::vector<Term> finals;
     for (const auto& r : o.requirements) {
       Term c = expr(*r.condition, Sort{BaseSort::Bool, false});
-      if (r.kind == ast::RequireKind::Always) always_.push_back({c, r.span});
-      else if (r.kind == ast::RequireKind::Path) paths_.push_back({c, r.span});
-      else finals.push_back(c);
+      if (r.kind == ast::RequireKind::Always) {
+        always_.push_back({c, r.span});
+      } else if (r.kind == ast::RequireKind::Path) {
+        paths_.push_back({c, r.span});
+      } else {
+        finals.push_back(c);
+        if (!out.finalSpan.valid()) out.finalSpan = r.span;
+      }
     }
+    out.final = mkAnd(std::move(finals));
     loopIndex_ = 0;
-    pieces(o.body, {}, "", true, mkAnd(std::move(finals)), out.pieces);
+    pieces(o.body, {}, "", true, out.final, out.pieces, out.body);
     for (const auto& h : o.handlers) {
+      OutlineHandler handler{h.when, h.action, {}, {}};
       std::string title = std::string(h.when == ast::HandlerWhen::Before ? "before " : "after ") + h.action + "(";
-      for (std::size_t i = 0; i < h.patterns.size(); ++i)
-        title += (i > 0 ? ", " : "") + std::string(h.patterns[i].isHole ? "?" : "") + h.patterns[i].name;
+      for (const auto& p : h.patterns) {
+        title += (handler.patterns.empty() ? "" : ", ") + std::string(p.isHole ? "?" : "") + p.name;
+        handler.patterns.push_back(OutlinePattern{p.name, p.wildcard, p.isHole, p.span});
+      }
       title += ")";
       loopIndex_ = 0;
-      pieces(h.body, {}, title, false, trueTerm(), out.pieces);
+      pieces(h.body, {}, title, false, trueTerm(), out.pieces, handler.body);
+      out.handlers.push_back(std::move(handler));
     }
     always_.clear();
     paths_.clear();
@@ -420,51 +436,63 @@ class Lowerer {
     return "line " + std::to_string(diags_.sources().file(span.file).lineCol(span.begin).line);
   }
 
-  // Cuts `b` at its loops. `prefix` starts the first piece (a `while exists` iteration's holes
-  // and condition); `context` names the enclosing loop or handler.
+  // Cuts `b` at its loops into `out`, and records in `tree` the steps (by their index in `out`)
+  // and the loops. `prefix` starts the first piece (a `while exists` iteration's holes and
+  // condition); `context` names the enclosing loop or handler.
   void pieces(const ast::Block& b, gcl::Block prefix, const std::string& context, bool top, const Term& finalPost,
-              std::vector<OutlinePiece>& out) {
+              std::vector<OutlinePiece>& out, OutlineBlock& tree) {
     gcl::Block current = std::move(prefix);
     Span currentSpan;
     auto titled = [&](const std::string& what) { return context.empty() ? what : context + ", " + what; };
     auto flush = [&](bool last) {
-      // After a final loop, `require final` still has to hold: it gets a piece of its own.
+      // After a final loop, `require final` still has to hold: it gets a piece of its own, for
+      // the wp report (the tree carries `final` itself, so the piece is not in it).
       if (current.empty() && top && last && !finalPost.isTrue()) {
         out.push_back(OutlinePiece{"at the end", Span{}, {}, finalPost});
         return;
       }
       if (current.empty()) return;
+      tree.push_back(OutlineStmt{OutlineSteps{out.size()}});
       std::string what = top ? "steps from " + lineOf(currentSpan) : context.empty() ? "body" : "";
       out.push_back(OutlinePiece{what.empty() ? context : titled(what), currentSpan, std::move(current),
                                  top && last ? finalPost : trueTerm()});
       current.clear();
       currentSpan = Span{};
     };
+    // The wp report's name of a loop's pieces: its number in the outline or handler, its line,
+    // then the loop's one title.
+    auto heading = [&](const ast::Stmt& s, const std::string& title) {
+      return titled("loop " + std::to_string(++loopIndex_) + " (" + lineOf(s.span) + "): " + title);
+    };
+    // Loops are built in place: moving a filled loop into the variant trips GCC 12's
+    // -Wmaybe-uninitialized (a false positive in <variant>).
     for (const auto& s : b) {
       if (const auto* f = std::get_if<ast::Foreach>(&s->node)) {
         flush(false);
-        int index = ++loopIndex_;
+        auto& loop = std::get<OutlineForeach>(tree.emplace_back(OutlineStmt{OutlineForeach{}}).node);
         std::vector<Binder> bound = bind({f->var});
-        std::string title = "loop " + std::to_string(index) + " (" + lineOf(s->span) + "): foreach " +
-                            bound.front().name + ": " + printSort(bound.front().sort);
-        if (f->where) title += " where " + print(expr(*f->where, Sort{BaseSort::Bool, false}));
-        pieces(f->body, {}, titled(title), false, trueTerm(), out);
+        loop.var = bound.front().name;  // what the body's terms call the element
+        loop.sort = bound.front().sort;
+        loop.where = f->where ? expr(*f->where, Sort{BaseSort::Bool, false}) : trueTerm();
+        loop.title = "foreach " + loop.var + " in " + printSort(loop.sort) + (f->where ? " where " + print(loop.where) : "");
+        loop.span = s->span;
+        pieces(f->body, {}, heading(*s, loop.title), false, trueTerm(), out, loop.body);
         unbind(1);
       } else if (const auto* w = std::get_if<ast::WhileExists>(&s->node)) {
         flush(false);
-        int index = ++loopIndex_;
-        std::vector<NameSort> hs;
+        auto& loop = std::get<OutlineWhile>(tree.emplace_back(OutlineStmt{OutlineWhile{}}).node);
         std::string binders;
         for (const auto& h : w->holes) {
-          hs.push_back({h.name, h.sort.sort});
-          binders += (binders.empty() ? "?" : ", ?") + h.name + ": " + ast::sortName(h.sort.sort);
+          loop.holes.push_back({h.name, h.sort.sort});
+          binders += (binders.empty() ? "?" : ", ?") + h.name + ": " + printSort(h.sort.sort);
         }
-        Term condition = expr(*w->condition, Sort{BaseSort::Bool, false});
-        gcl::Block start{{s->span, gcl::HoleIntro{hs}},
-                         {w->condition->span, gcl::Assert{gcl::AssertKind::LoopCondition, condition, "loop condition"}}};
-        std::string title =
-            "loop " + std::to_string(index) + " (" + lineOf(s->span) + "): while exists " + binders + ". " + print(condition);
-        pieces(w->body, std::move(start), titled(title), false, trueTerm(), out);
+        loop.condition = expr(*w->condition, Sort{BaseSort::Bool, false});
+        loop.title = "while exists " + binders + ". " + print(loop.condition);
+        loop.span = s->span;
+        gcl::Block start{
+            {s->span, gcl::HoleIntro{loop.holes}},
+            {w->condition->span, gcl::Assert{gcl::AssertKind::LoopCondition, loop.condition, "loop condition"}}};
+        pieces(w->body, std::move(start), heading(*s, loop.title), false, trueTerm(), out, loop.body);
       } else {
         if (!currentSpan.valid()) currentSpan = s->span;
         stmt(*s, current);

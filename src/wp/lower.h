@@ -10,6 +10,8 @@
 // - Outlines are cut into pieces the runtime treats one at a time: the straight-line steps
 //   between loops, each `foreach` and `while exists` body (one iteration), each handler body.
 //   A piece never contains a loop. Handlers are not inlined at calls; the runtime runs them.
+//   The pieces come with the outline's statement tree, params, handlers and `require final`
+//   (outline.h says what that tree guarantees), so the runtime needs nothing of the AST.
 // - Programs keep their `do` loops (with invariant and bound) for obligations.h.
 // Constructs that cannot be lowered are reported as E04xx and left out.
 #include <string>
@@ -19,6 +21,7 @@
 #include "frontend/diagnostics.h"
 #include "wp/gcl.h"
 #include "wp/obligations.h"
+#include "wp/outline.h"
 
 namespace tampc::wp {
 
@@ -27,21 +30,6 @@ struct LoweredAction {
   std::string signature;  // `pickup(o: Object, out ?p: Path)`
   Span span;
   gcl::Block body;        // out holes, requires, effects
-};
-
-// One piece of an outline: wp(body, post) is what must hold before it runs.
-struct OutlinePiece {
-  std::string title;  // `loop 1: foreach o: Object where waiting0(o)`, `steps before loop 2`, ...
-  Span span;
-  gcl::Block body;
-  Term post;          // `require final` for the last steps, else true (always is asserted per step)
-};
-
-struct LoweredOutline {
-  std::string name;
-  std::string signature;
-  Span span;
-  std::vector<OutlinePiece> pieces;
 };
 
 struct LoweredProgram {
