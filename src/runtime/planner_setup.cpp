@@ -1,10 +1,15 @@
+// Preparing a checked outline for the planner (planner_setup.h). The program is built from the
+// outline's lowered IR alone (unroll.h); the parameters are bound from the outline's AST.
 #include "runtime/planner_setup.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <stdexcept>
 
 #include "frontend/builtins.h"
+#include "wp/lower.h"
 #include "wp/print.h"
 
 namespace tampc::runtime {
@@ -182,11 +187,16 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   }
   if (!ok) return std::nullopt;
 
-  auto program = buildProgram(unit, outline, diags);
-  if (!program) return std::nullopt;
+  // lowerUnit lowers the whole root module; the program is built from this outline's IR alone.
+  wp::LoweredUnit lowered = wp::lowerUnit(unit, diags);
+  if (diags.hasErrors()) return std::nullopt;
+  auto ir = std::find_if(lowered.outlines.begin(), lowered.outlines.end(),
+                         [&](const wp::LoweredOutline& o) { return o.name == outline.name; });
+  if (ir == lowered.outlines.end()) throw std::logic_error("an outline of the unit that lowering left out");
+  OutlineProgram program = buildProgram(std::move(*ir));
   PreparedOutline prepared;
   prepared.bindings = std::move(bindings);
-  for (const auto& piece : program->lowered.pieces) scanPathAsserts(piece.body, prepared.bindings, prepared.avoided);
+  for (const auto& piece : program.lowered.pieces) scanPathAsserts(piece.body, prepared.bindings, prepared.avoided);
   prepared.routes = std::make_unique<world::Routes>(world::Routes::compute(
       world.domain, prepared.avoided.empty() ? world::EdgeFilter{} : world::avoidingAreas(prepared.avoided)));
   prepared.view = std::make_unique<smt::WorldView>(world, *prepared.routes);
@@ -196,11 +206,11 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
     diags.error(DiagKind::PlanUnboundParameter, outline.nameSpan, "{}", error);
     return std::nullopt;
   }
-  for (const auto& symbol : program->synthetic)
+  for (const auto& symbol : program.synthetic)
     initial->add(symbol, *prepared.view, symbol.result.base == wp::BaseSort::Bool ? Value::boolean(false) : Value::none());
   prepared.initial = std::move(*initial);
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
-  prepared.program = std::move(*program);
+  prepared.program = std::move(program);
   return prepared;
 }
 

@@ -1,17 +1,19 @@
+// The runtime's program of one lowered outline (unroll.h). Expects the IR of wp/outline.h and
+// reads nothing else: no AST, no second lowering. Adds what only the runtime needs (the
+// `#remaining` sets, the carriers of cut pieces and loop elements), numbered in source order.
 #include "runtime/unroll.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <set>
 
-#include "wp/print.h"
 #include "wp/subst.h"
 
 namespace tampc::runtime {
 
-namespace ast = frontend::ast;
 using wp::Term;
 namespace gcl = wp::gcl;
 
@@ -26,24 +28,15 @@ bool readsState(const Term& t) {
   return found;
 }
 
+// Walks the IR's tree once, in source order (the outline's body, then each handler's), so loops
+// and carriers are numbered as the pieces are.
 struct Builder {
   OutlineProgram& program;
-  frontend::Diagnostics& diags;
   std::set<std::string> handled = {};  // actions with a handler
-  std::size_t pieceIndex = 0;
   std::size_t loops = 0;  // foreach loops so far, which number their synthetic state
-  bool failed = false;
   // Per enclosing hole scope (the outline or handler body, each loop body): the holes first
   // used there, with the piece that uses them first.
   std::vector<std::map<std::string, std::size_t>> scopes = {{}};
-
-  const wp::OutlinePiece* nextPiece() {
-    if (pieceIndex >= program.lowered.pieces.size()) {
-      failed = true;
-      return nullptr;
-    }
-    return &program.lowered.pieces[pieceIndex++];
-  }
 
   std::string carrierOf(std::size_t piece, const wp::NameSort& hole) {
     auto& carriers = program.carriers[piece];
@@ -54,9 +47,8 @@ struct Builder {
 
   // A piece is cut when one of its calls has a handler (calls inside handlers are never cut);
   // every hole of a cut piece is carried, since any later segment of it may use it.
-  StepsNode steps(bool inHandler) {
-    StepsNode node{nextPiece(), pieceIndex - 1, inHandler, {}, {}};
-    if (!node.piece) return node;
+  StepsNode steps(const wp::OutlineSteps& s, bool inHandler) {
+    StepsNode node{&program.lowered.pieces[s.piece], s.piece, inHandler, {}, {}};
     node.holes = introducedHoles(node.piece->body);
     bool cut = !inHandler && std::any_of(node.piece->body.begin(), node.piece->body.end(), [&](const gcl::Command& c) {
       const auto* call = std::get_if<gcl::Call>(&c.node);
@@ -83,54 +75,46 @@ struct Builder {
     return steps && !program.carriers.count(steps->index);
   }
 
-  void walk(const ast::Block& block, bool hasPrefix, ProgramBlock& out, bool inHandler, bool top = false) {
-    bool pending = hasPrefix;
-    auto flush = [&] {
-      if (pending) out.push_back(ProgramNode{steps(inHandler)});
-      pending = false;
-    };
-    for (const auto& s : block) {
-      if (const auto* f = std::get_if<ast::Foreach>(&s->node)) {
-        flush();
-        ForeachNode node;
-        node.var = f->var.name;
-        node.sort = f->var.sort.sort;
-        node.where = f->where ? wp::lowerExpression(*f->where, diags) : wp::trueTerm();
-        node.staticSet = !readsState(node.where);
-        std::size_t number = ++loops;
-        node.remaining = fmt::format("#remaining{}", number);
-        node.title = fmt::format("foreach {} in {}{}", f->var.name, ast::sortName(node.sort),
-                                 f->where ? " where " + wp::print(node.where) : "");
-        node.span = s->span;
-        program.synthetic.push_back(StateSymbol{node.remaining, {node.sort}, wp::boolSort()});
-        scopes.emplace_back();
-        walk(f->body, false, node.body, inHandler);
-        scopes.pop_back();
-        if (!oneSegment(node.body)) {
-          node.carrier = fmt::format("#element{}", number);
-          program.synthetic.push_back(StateSymbol{node.carrier, {}, wp::Sort{node.sort.base, true}});
-        }
-        out.push_back(ProgramNode{std::move(node)});
-      } else if (const auto* w = std::get_if<ast::WhileExists>(&s->node)) {
-        flush();
-        // Built in place: moving a filled WhileNode into the variant trips GCC 12's
-        // -Wmaybe-uninitialized (a false positive in <variant>).
-        auto& node = std::get<WhileNode>(out.emplace_back(ProgramNode{WhileNode{}}).node);
-        node.span = s->span;
-        for (const auto& h : w->holes) node.holes.push_back({h.name, h.sort.sort});
-        node.condition = wp::lowerExpression(*w->condition, diags);
-        std::string binders;
-        for (const auto& h : node.holes) binders += (binders.empty() ? "?" : ", ?") + h.name;
-        node.title = fmt::format("while exists {}. {}", binders, wp::print(node.condition));
-        scopes.emplace_back();
-        walk(w->body, true, node.body, inHandler);
-        scopes.pop_back();
-      } else {
-        pending = true;
-      }
+  void foreachLoop(const wp::OutlineForeach& f, ProgramBlock& out, bool inHandler) {
+    ForeachNode node;
+    node.var = f.var;
+    node.sort = f.sort;
+    node.where = f.where;
+    node.staticSet = !readsState(node.where);
+    std::size_t number = ++loops;
+    node.remaining = fmt::format("#remaining{}", number);
+    node.title = f.title;
+    node.span = f.span;
+    program.synthetic.push_back(StateSymbol{node.remaining, {node.sort}, wp::boolSort()});
+    scopes.emplace_back();
+    walk(f.body, node.body, inHandler);
+    scopes.pop_back();
+    if (!oneSegment(node.body)) {
+      node.carrier = fmt::format("#element{}", number);
+      program.synthetic.push_back(StateSymbol{node.carrier, {}, wp::Sort{node.sort.base, true}});
     }
-    if (top && !pending && !program.final.isTrue()) nextPiece();
-    flush();
+    out.push_back(ProgramNode{std::move(node)});
+  }
+
+  void whileLoop(const wp::OutlineWhile& w, ProgramBlock& out, bool inHandler) {
+    // Built in place: moving a filled WhileNode into the variant trips GCC 12's
+    // -Wmaybe-uninitialized (a false positive in <variant>).
+    auto& node = std::get<WhileNode>(out.emplace_back(ProgramNode{WhileNode{}}).node);
+    node.title = w.title;
+    node.span = w.span;
+    node.condition = w.condition;
+    node.holes = w.holes;
+    scopes.emplace_back();
+    walk(w.body, node.body, inHandler);
+    scopes.pop_back();
+  }
+
+  void walk(const wp::OutlineBlock& block, ProgramBlock& out, bool inHandler) {
+    for (const auto& s : block) {
+      if (const auto* piece = std::get_if<wp::OutlineSteps>(&s.node)) out.push_back(ProgramNode{steps(*piece, inHandler)});
+      else if (const auto* f = std::get_if<wp::OutlineForeach>(&s.node)) foreachLoop(*f, out, inHandler);
+      else whileLoop(std::get<wp::OutlineWhile>(s.node), out, inHandler);
+    }
   }
 };
 
@@ -154,35 +138,23 @@ gcl::Block renameBlock(const gcl::Block& block, const Renaming& r, const wp::Sub
 
 Term rename(const Term& t, const Renaming& r) { return applyTo(t, substitutionOf(r)); }
 
-std::optional<OutlineProgram> buildProgram(const ast::Unit& unit, const ast::Decl& outline, frontend::Diagnostics& diags) {
-  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
+OutlineProgram buildProgram(wp::LoweredOutline outline) {
   OutlineProgram program;
   program.name = outline.name;
-  for (const auto& p : decl.params) program.params.push_back(ast::Param{p.name, p.isOut, p.isHole, p.sort, p.span});
-  // The lowered pieces of this outline (lowerUnit lowers the whole root module).
-  wp::LoweredUnit lowered = wp::lowerUnit(unit, diags);
-  if (diags.hasErrors()) return std::nullopt;
-  for (auto& o : lowered.outlines)
-    if (o.name == outline.name) program.lowered = std::move(o);
-  std::vector<Term> finals;
-  for (const auto& r : decl.requirements)
-    if (r.kind == ast::RequireKind::Final) {
-      finals.push_back(wp::lowerExpression(*r.condition, diags));
-      if (!program.finalSpan.valid()) program.finalSpan = r.span;
-    }
-  program.final = wp::mkAnd(std::move(finals));
-  Builder builder{program, diags};
-  for (const auto& h : decl.handlers) builder.handled.insert(h.action);
-  builder.walk(decl.body, false, program.body, false, true);
-  for (const auto& h : decl.handlers) {
-    HandlerProgram handler{h.when, h.action, {}, {}};
-    for (const auto& p : h.patterns) handler.patterns.push_back(p);
+  program.params = outline.params;
+  program.final = outline.final;
+  program.finalSpan = outline.finalSpan;
+  program.lowered = std::move(outline);
+  const wp::LoweredOutline& ir = program.lowered;
+  Builder builder{program};
+  for (const auto& h : ir.handlers) builder.handled.insert(h.action);
+  builder.walk(ir.body, program.body, false);
+  for (const auto& h : ir.handlers) {
+    HandlerProgram handler{h.when, h.action, h.patterns, {}};
     builder.scopes = {{}};  // a handler sees the outline's holes only through its patterns
-    builder.walk(h.body, false, handler.body, true);
+    builder.walk(h.body, handler.body, true);
     program.handlers.push_back(std::move(handler));
   }
-  if (builder.failed || builder.pieceIndex != program.lowered.pieces.size())
-    throw std::logic_error("the outline's lowered pieces do not match its statements");
   return program;
 }
 

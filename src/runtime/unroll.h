@@ -3,6 +3,9 @@
 // straight-line pieces (wp/lower.h) at its leaves, and a cursor that walks it on a concrete
 // state, yielding one *segment* at a time: the guarded commands the planner solves as one query.
 //
+// Expects: a wp::LoweredOutline (wp/outline.h), the only input; the runtime reads no AST, and
+// every term (loop conditions, `require final`) is the one wp lowered. Guarantees: the program's
+// tree has the IR tree's shape and titles, with what only the runtime needs added:
 //   - A piece (straight-line calls) is one segment, cut before every call that has a `before`
 //     handler and after every call that has an `after` handler; the handler's body runs in
 //     between with its patterns bound to the call's arguments (calls inside handlers do not
@@ -25,16 +28,14 @@
 #include <cstddef>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "frontend/ast.h"
-#include "frontend/diagnostics.h"
+#include "frontend/source.h"
 #include "runtime/state.h"
 #include "wp/gcl.h"
-#include "wp/lower.h"
+#include "wp/outline.h"
 #include "wp/subst.h"
 
 namespace tampc::runtime {
@@ -58,12 +59,12 @@ struct ForeachNode {
   bool staticSet = true;  // the set depends on no state, so its size is fixed
   std::string remaining;  // the synthetic state symbol
   std::string carrier;    // the element's synthetic state variable when the body is cut, else ""
-  std::string title;      // `foreach o in Object where waiting0(o)`
+  std::string title;      // `foreach o in Object where waiting0(o)` (the IR's)
   frontend::Span span;
   ProgramBlock body;
 };
 struct WhileNode {
-  std::string title;
+  std::string title;   // `while exists ?x: Object. blocks(loc(?x), loc(o))` (the IR's)
   frontend::Span span;
   wp::Term condition;  // for the exit test, over the loop's own (unrenamed) holes
   std::vector<wp::NameSort> holes;
@@ -74,15 +75,15 @@ struct ProgramNode {
 };
 
 struct HandlerProgram {
-  frontend::ast::HandlerWhen when;
+  wp::HandlerWhen when = wp::HandlerWhen::Before;
   std::string action;
-  std::vector<frontend::ast::Pattern> patterns;
+  std::vector<wp::OutlinePattern> patterns;
   ProgramBlock body;
 };
 
 struct OutlineProgram {
   std::string name;
-  std::vector<frontend::ast::Param> params;
+  std::vector<wp::OutlineParam> params;
   wp::LoweredOutline lowered;  // owns the pieces the nodes point to
   ProgramBlock body;
   std::vector<HandlerProgram> handlers;
@@ -94,10 +95,9 @@ struct OutlineProgram {
   std::map<std::size_t, std::map<std::string, std::string>> carriers;
 };
 
-// Builds the program of `outline` (a decl of the checked `unit`). Returns nothing after
-// reporting errors.
-std::optional<OutlineProgram> buildProgram(const frontend::ast::Unit& unit, const frontend::ast::Decl& outline,
-                                           frontend::Diagnostics& diags);
+// Builds the program of one lowered outline (wp::lowerUnit ran without errors). It cannot fail:
+// the IR names every piece it uses.
+OutlineProgram buildProgram(wp::LoweredOutline outline);
 
 // Replaces variables and holes in every term of a block (the instance renaming).
 struct Renaming {

@@ -527,8 +527,4 @@ LoweredUnit lowerUnit(const ast::Unit& unit, frontend::Diagnostics& diags) {
   return out;
 }
 
-Term lowerExpression(const ast::Expr& expr, frontend::Diagnostics& diags) {
-  return Lowerer(diags).expr(expr, Sort{BaseSort::Bool, false});
-}
-
 }  // namespace tampc::wp

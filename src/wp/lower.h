@@ -48,8 +48,4 @@ struct LoweredUnit {
 
 LoweredUnit lowerUnit(const frontend::ast::Unit& unit, frontend::Diagnostics& diags);
 
-// One checked Bool expression of the unit outside any declaration's body (a `foreach` condition,
-// a `require final`): its names keep their checked references.
-Term lowerExpression(const frontend::ast::Expr& expr, frontend::Diagnostics& diags);
-
 }  // namespace tampc::wp
