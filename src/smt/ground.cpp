@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "frontend/builtins.h"
+#include "wp/arith.h"
 
 namespace tampc::smt {
 
@@ -129,8 +130,9 @@ Value arithmetic(GKind kind, Value a, Value b) {  // Add, Sub, Mul
 }
 
 Value negated(Value a) {
-  if (a.tag != Value::Tag::Int || a.v == INT64_MIN) return Value::undefined();
-  return Value::integer(-a.v);
+  if (a.tag != Value::Tag::Int) return Value::undefined();
+  auto r = wp::checkedNeg(a.v);
+  return r ? Value::integer(*r) : Value::undefined();
 }
 
 // The values of an application's arguments: on the stack for up to four (every builtin and state

@@ -270,17 +270,4 @@ std::vector<SymbolUse> symbols(const Term& t) {
   return out;
 }
 
-std::optional<std::int64_t> checkedArith(Kind op, std::int64_t a, std::int64_t b) {
-  std::int64_t r = 0;
-  bool overflow = false;
-  switch (op) {
-    case Kind::Add: overflow = __builtin_add_overflow(a, b, &r); break;
-    case Kind::Sub: overflow = __builtin_sub_overflow(a, b, &r); break;
-    case Kind::Mul: overflow = __builtin_mul_overflow(a, b, &r); break;
-    default: return std::nullopt;
-  }
-  if (overflow) return std::nullopt;
-  return r;
-}
-
 }  // namespace tampc::wp

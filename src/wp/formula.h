@@ -187,10 +187,6 @@ std::vector<SymbolUse> symbols(const Term& t);
 // Calls `visit` on every subterm in pre-order; a false return skips that subterm's children.
 void walk(const Term& t, const std::function<bool(const Term&)>& visit);
 
-std::size_t termSize(const Term& t);
-
-// `a op b` for op Add, Sub or Mul in 64 bits; nothing when it overflows (the simplifier then
-// leaves the term alone, the grounder makes it undefined).
-std::optional<std::int64_t> checkedArith(Kind op, std::int64_t a, std::int64_t b);  // number of nodes in the tree (shared nodes counted again)
+std::size_t termSize(const Term& t);  // number of nodes in the tree (shared nodes counted again)
 
 }  // namespace tampc::wp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <optional>
 
+#include "wp/arith.h"
+
 namespace tampc::wp {
 
 namespace {
@@ -249,7 +251,8 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     }
     case Kind::Neg: {
       const Term& a = args[0];
-      if (a.kind() == Kind::IntConst && a.intValue() != INT64_MIN) return intConst(-a.intValue());
+      if (a.kind() == Kind::IntConst)
+        if (auto r = checkedNeg(a.intValue())) return intConst(*r);
       if (a.kind() == Kind::Neg) return a.arg(0);
       return neg(a);
     }
