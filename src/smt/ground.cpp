@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "frontend/builtins.h"
+#include "smt/tuples.h"
 #include "wp/arith.h"
 
 namespace tampc::smt {
@@ -316,23 +317,17 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
       bool finite = true;
       for (const auto& b : binders) finite = finite && world_.finite(b.sort.base);
       if (!finite) break;
-      std::vector<std::size_t> at(binders.size(), 0);
-      auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
-      for (std::size_t i = 0; i < binders.size(); ++i)
-        if (domain(i).empty()) return Value::boolean(isForall);
-      std::size_t mark = env.bound.size();
+      const std::size_t mark = env.bound.size();
       Value result = Value::boolean(isForall);
-      while (true) {  // like ground(), the instance that decides is the value
+      // Like ground(), the instance that decides is the value.
+      forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
         env.bound.resize(mark);
-        for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
-        if (Value v = valueOf(t.body(), env); v.isTrue() != isForall) {
-          result = v;
-          break;
-        }
-        std::size_t i = binders.size();
-        while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
-        if (i == 0) break;
-      }
+        for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
+        Value v = valueOf(t.body(), env);
+        if (v.isTrue() == isForall) return true;
+        result = v;
+        return false;
+      });
       env.bound.resize(mark);
       return result;
     }
@@ -606,32 +601,26 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
     if (!world_.finite(b.sort.base))
       throw GroundError(fmt::format("a quantifier over `{}` cannot be expanded", b.name));
   const std::size_t partsMark = env.args.size();  // the undecided instances
-  // Odometer over the binders' domains; stops as soon as the result is decided.
-  std::vector<std::size_t> at(binders.size(), 0);
-  auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
-  for (std::size_t i = 0; i < binders.size(); ++i)
-    if (domain(i).empty()) return isForall ? true_ : false_;
-  std::size_t mark = env.bound.size();
-  while (true) {
+  const std::size_t mark = env.bound.size();
+  // Every instance, in odometer order; stops as soon as one decides the result. Over an empty
+  // domain there is none, and the empty And/Or below is true/false.
+  std::optional<GId> decided;
+  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
     env.bound.resize(mark);
-    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
     GId g = ground(t.body(), env);
-    if (nodes_[g].kind == GKind::Const) {
-      if (nodes_[g].value.isTrue() != isForall) {
-        env.bound.resize(mark);
-        env.args.resize(partsMark);
-        return g;
-      }
-    } else {
+    if (nodes_[g].kind != GKind::Const) {
       env.args.push_back(g);
+    } else if (nodes_[g].value.isTrue() != isForall) {
+      decided = g;
+      return false;
     }
-    std::size_t i = binders.size();
-    while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
-    if (i == 0) break;
-  }
+    return true;
+  });
   env.bound.resize(mark);
-  GId result = make(isForall ? GKind::And : GKind::Or,
-                    std::span<const GId>(env.args.data() + partsMark, env.args.size() - partsMark));
+  GId result = decided ? *decided
+                       : make(isForall ? GKind::And : GKind::Or,
+                              std::span<const GId>(env.args.data() + partsMark, env.args.size() - partsMark));
   env.args.resize(partsMark);
   return result;
 }

@@ -90,6 +90,14 @@ class WorldView {
   std::vector<std::vector<Value>> entities_;  // by BaseSort
 };
 
+// The domains of a list of binders (a quantifier's, a ForallUpdate's) for forEachTuple
+// (smt/tuples.h): binder i ranges over its sort's entities. Every binder's sort must be finite.
+struct BinderDomains {
+  const WorldView& world;
+  const std::vector<wp::Binder>& binders;
+  const std::vector<Value>& operator()(std::size_t i) const { return world.entities(binders[i].sort.base); }
+};
+
 // The concrete state as the grounder reads it; implemented by runtime::State.
 class StateView {
  public:

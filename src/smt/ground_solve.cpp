@@ -5,6 +5,8 @@
 #include <optional>
 #include <unordered_map>
 
+#include "smt/tuples.h"
+
 namespace tampc::smt {
 namespace {
 
@@ -66,17 +68,16 @@ GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
   if (w.q.node(current).kind != GKind::Const && !hs.empty() && hs.size() <= 2 && product <= 64) {
     std::vector<std::optional<Value>> assignment(w.domains.size());
     std::optional<Value> common;
-    bool same = true;
-    std::vector<std::size_t> at(hs.size(), 0);
-    for (bool more = product > 0; more && same;) {
-      for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = w.domains[hs[i]][at[i]];
-      auto v = w.q.eval(current, assignment);
-      if (!v || (common && !(*v == *common))) same = false;
-      else common = v;
-      std::size_t i = hs.size();
-      while (i > 0 && ++at[i - 1] == w.domains[hs[i - 1]].size()) at[--i] = 0;
-      more = i > 0;
-    }
+    // Over an empty domain there is no assignment, so no common value.
+    bool same = forEachTuple(
+        hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]]; },
+        [&](std::span<const Value> tuple) {
+          for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = tuple[i];
+          auto v = w.q.eval(current, assignment);
+          if (!v || (common && !(*v == *common))) return false;
+          common = v;
+          return true;
+        });
     if (same && common) current = w.q.constant(*common);
   }
   done[id] = current;

@@ -2,7 +2,6 @@
 #include <z3++.h>
 
 #include <algorithm>
-#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -10,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "smt/tuples.h"
 #include "smt/z3/module.h"
 
 namespace tampc::smt {
@@ -18,26 +18,17 @@ namespace {
 
 // Every assignment of `holes` (over their domains) in odometer order; false when there are
 // more than `limit`.
+template <typename Visit>
 bool forEachAssignment(const GroundQuery& query, const std::vector<std::vector<Value>>& domains,
-                       std::span<const std::uint32_t> holes, std::size_t limit,
-                       const std::function<void(const std::vector<std::size_t>&,
-                                                const std::vector<std::optional<Value>>&)>& visit) {
-  std::size_t product = 1;
-  for (auto h : holes) {
-    std::size_t size = domains[h].size();
-    if (size == 0) return true;
-    if (product > limit / size) return false;
-    product *= size;
-  }
-  std::vector<std::size_t> at(holes.size(), 0);
+                       std::span<const std::uint32_t> holes, std::size_t limit, Visit&& visit) {
+  auto sizeOf = [&](std::size_t i) { return domains[holes[i]].size(); };
+  if (!tupleCount(holes.size(), sizeOf, limit)) return false;
   std::vector<std::optional<Value>> assignment(query.holes().size());
-  while (true) {
+  forEachIndexTuple(holes.size(), sizeOf, [&](std::span<const std::size_t> at) {
     for (std::size_t i = 0; i < holes.size(); ++i) assignment[holes[i]] = domains[holes[i]][at[i]];
     visit(at, assignment);
-    std::size_t i = holes.size();
-    while (i > 0 && ++at[i - 1] == domains[holes[i - 1]].size()) at[--i] = 0;
-    if (i == 0) return true;
-  }
+  });
+  return true;
 }
 
 // The ground DAG as a Z3 formula, node by node, for a conjunct whose table over its holes would
@@ -209,18 +200,19 @@ class StructuralEncoder {
     // A Lookup: over the product of its arguments' value sets. (No world or state function
     // takes an Int, so arithmetic never stands as an argument.)
     if (n.kind != GKind::Lookup) return std::nullopt;
-    auto tuples = argumentTuples(n);
-    if (!tuples) return std::nullopt;
-    for (const auto& tuple : *tuples) {
+    auto sets = argumentSets(n);
+    if (!sets) return std::nullopt;
+    bool fits = forEachTuple(*sets, [&](std::span<const Value> tuple) {
       if (auto open = query_.openCellHole(n.a, tuple)) {
         auto cell = holeValues(*open);
-        if (!cell) return std::nullopt;
+        if (!cell) return false;
         for (const Value& v : *cell) add(v);
       } else {
         add(query_.lookup(n.a, tuple));
       }
-      if (out.size() > limit_) return std::nullopt;
-    }
+      return out.size() <= limit_;
+    });
+    if (!fits) return std::nullopt;
     return out;
   }
 
@@ -229,7 +221,9 @@ class StructuralEncoder {
     return residual_.domains[h];
   }
 
-  std::optional<std::vector<std::vector<Value>>> argumentTuples(const GNode& n) {
+  // The value sets of a Lookup's arguments, whose product is the tuples it can be read at;
+  // nothing when an argument has no value set or the product exceeds `limit`.
+  std::optional<std::vector<std::vector<Value>>> argumentSets(const GNode& n) {
     std::vector<std::vector<Value>> sets;
     std::size_t product = 1;
     for (GId a : n.args) {
@@ -238,23 +232,14 @@ class StructuralEncoder {
       product *= v->size();
       sets.push_back(std::move(*v));
     }
-    std::vector<std::vector<Value>> out;
-    std::vector<std::size_t> at(sets.size(), 0);
-    while (true) {
-      std::vector<Value> tuple;
-      for (std::size_t i = 0; i < sets.size(); ++i) tuple.push_back(sets[i][at[i]]);
-      out.push_back(std::move(tuple));
-      std::size_t i = sets.size();
-      while (i > 0 && ++at[i - 1] == sets[i - 1].size()) at[--i] = 0;
-      if (i == 0) return out;
-    }
+    return sets;
   }
 
   // The table as an uninterpreted function with its definedness, defined on every tuple the
   // arguments can take.
   std::optional<Encoded> lookup(const GNode& n) {
-    auto tuples = argumentTuples(n);
-    if (!tuples) return std::nullopt;
+    auto sets = argumentSets(n);
+    if (!sets) return std::nullopt;
     std::vector<Encoded> args;
     for (GId a : n.args) {
       auto e = encode(a);
@@ -262,13 +247,15 @@ class StructuralEncoder {
       args.push_back(*e);
     }
     std::vector<std::pair<std::vector<Value>, Encoded>> rows;
-    for (const auto& tuple : *tuples) {
-      if (std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); })) continue;
+    bool encoded = forEachTuple(*sets, [&](std::span<const Value> tuple) {
+      if (std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); })) return true;
       auto open = query_.openCellHole(n.a, tuple);
       std::optional<Encoded> row = open ? hole(*open) : constant(query_.lookup(n.a, tuple));
-      if (!row) return std::nullopt;
-      rows.emplace_back(tuple, *row);
-    }
+      if (!row) return false;
+      rows.emplace_back(std::vector<Value>(tuple.begin(), tuple.end()), *row);
+      return true;
+    });
+    if (!encoded) return std::nullopt;
     bool boolean = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.second.boolean; });
     std::string key = fmt::format("f{}_{}", n.a, boolean ? "b" : "i");
     z3::sort_vector domain(ctx_);
@@ -371,7 +358,7 @@ class Z3Session final : public Z3ResidualSolver {
         table = ctx.bool_val(root.value.isTrue());
       } else {
         z3::expr_vector rows(ctx);
-        auto addRow = [&](const std::vector<std::size_t>& at, const std::vector<std::optional<Value>>& a) {
+        auto addRow = [&](std::span<const std::size_t> at, const std::vector<std::optional<Value>>& a) {
           auto v = query.eval(rootId, a);
           if (!v || !v->isTrue()) return;
           z3::expr row = ctx.bool_val(true);
