@@ -5,6 +5,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "smt/minimize.h"
 #include "smt/tuples.h"
 
 namespace tampc::smt {
@@ -345,11 +346,9 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
 }
 
 std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit) {
-  for (std::size_t k = subset.size(); k-- > 0;) {
-    std::vector<std::size_t> trial = subset;
-    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
-    if (decideGround(query, trial, effortLimit).status == GroundAnswer::Status::Unsat) subset = std::move(trial);
-  }
+  minimizeByDeletion(subset, [&](const std::vector<std::size_t>& trial) {
+    return decideGround(query, trial, effortLimit).status == GroundAnswer::Status::Unsat;
+  });
   return subset;
 }
 
