@@ -312,24 +312,10 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
     case Kind::Neg: return negated(valueOf(t.arg(0), env));
     case Kind::Forall:
     case Kind::Exists: {
-      bool isForall = t.kind() == Kind::Forall;
-      const auto& binders = t.binders();
       bool finite = true;
-      for (const auto& b : binders) finite = finite && world_.finite(b.sort.base);
+      for (const auto& b : t.binders()) finite = finite && world_.finite(b.sort.base);
       if (!finite) break;
-      const std::size_t mark = env.bound.size();
-      Value result = Value::boolean(isForall);
-      // Like ground(), the instance that decides is the value.
-      forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
-        env.bound.resize(mark);
-        for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
-        Value v = valueOf(t.body(), env);
-        if (v.isTrue() == isForall) return true;
-        result = v;
-        return false;
-      });
-      env.bound.resize(mark);
-      return result;
+      return quantifierValue(t, env);
     }
   }
   // What has no value here (an open hole or cell, a function without a definition): grounding
@@ -337,6 +323,26 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
   GId g = ground(t, env);
   if (nodes_[g].kind != GKind::Const) throw GroundError("a term with an open hole where a value is needed");
   return nodes_[g].value;
+}
+
+// valueOf() of a quantifier over finite sorts. Not inlined there: valueOf recurses through
+// every subterm, and each level would pay for this loop's stack space.
+[[gnu::noinline]] Value GroundQuery::quantifierValue(const Term& t, Env& env) {
+  const bool isForall = t.kind() == Kind::Forall;
+  const auto& binders = t.binders();
+  const std::size_t mark = env.bound.size();
+  Value result = Value::boolean(isForall);
+  // Like ground(), the instance that decides is the value.
+  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+    env.bound.resize(mark);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
+    Value v = valueOf(t.body(), env);
+    if (v.isTrue() == isForall) return true;
+    result = v;
+    return false;
+  });
+  env.bound.resize(mark);
+  return result;
 }
 
 GId GroundQuery::constant(Value value) {

@@ -236,6 +236,7 @@ class GroundQuery {
   struct Env;
   GId ground(const wp::Term& t, Env& env);
   Value valueOf(const wp::Term& t, Env& env);
+  Value quantifierValue(const wp::Term& t, Env& env);
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;

@@ -46,6 +46,26 @@ void eliminateDefinitions(Work& w) {
   }
 }
 
+// The one value node `id` takes under every assignment of `hs` from their domains, if there is
+// one. Not inlined into foldOverDomains, which recurses and would carry this loop's stack space
+// on every level.
+[[gnu::noinline]] std::optional<Value> commonValue(Work& w, GId id, std::span<const std::uint32_t> hs) {
+  std::vector<std::optional<Value>> assignment(w.domains.size());
+  std::optional<Value> common;
+  // Over an empty domain there is no assignment, so no common value.
+  bool same = forEachTuple(
+      hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]]; },
+      [&](std::span<const Value> tuple) {
+        for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = tuple[i];
+        auto v = w.q.eval(id, assignment);
+        if (!v || (common && !(*v == *common))) return false;
+        common = v;
+        return true;
+      });
+  if (!same) return std::nullopt;
+  return common;
+}
+
 // After unary facts narrowed the domains, a subterm over a few holes may take one value on all
 // of them (`base(?slot)` when every remaining slot is in the machine): it becomes that value,
 // so the holes drop out of the conjuncts that only used them there.
@@ -67,19 +87,7 @@ GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
   std::size_t product = 1;
   for (auto h : hs) product *= std::max<std::size_t>(w.domains[h].size(), 1);
   if (w.q.node(current).kind != GKind::Const && !hs.empty() && hs.size() <= 2 && product <= 64) {
-    std::vector<std::optional<Value>> assignment(w.domains.size());
-    std::optional<Value> common;
-    // Over an empty domain there is no assignment, so no common value.
-    bool same = forEachTuple(
-        hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]]; },
-        [&](std::span<const Value> tuple) {
-          for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = tuple[i];
-          auto v = w.q.eval(current, assignment);
-          if (!v || (common && !(*v == *common))) return false;
-          common = v;
-          return true;
-        });
-    if (same && common) current = w.q.constant(*common);
+    if (auto common = commonValue(w, current, hs)) current = w.q.constant(*common);
   }
   done[id] = current;
   return current;

@@ -25,12 +25,12 @@
 //     of every quantifier.
 #include <array>
 #include <cstddef>
+#include <iterator>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <type_traits>
-#include <utility>
-#include <vector>
 
 namespace tampc::smt {
 
@@ -38,23 +38,22 @@ inline constexpr std::size_t kInlineArity = 8;
 
 namespace tuples_detail {
 
-// n elements on the stack up to kInlineArity, else on the heap.
+// n elements on the stack up to kInlineArity, else on the heap. Small, since the callers' frames
+// hold one or two of these and some callers recurse.
 template <typename T>
 class Buffer {
  public:
   explicit Buffer(std::size_t n)
-      : heap_(n > kInlineArity ? n : 0), data_(n > kInlineArity ? heap_.data() : inline_.data()), size_(n) {}
+      : heap_(n > kInlineArity ? std::make_unique<T[]>(n) : nullptr), data_(heap_ ? heap_.get() : inline_.data()) {}
   Buffer(const Buffer&) = delete;  // data_ may point into this object
   Buffer& operator=(const Buffer&) = delete;
 
-  T& operator[](std::size_t i) { return data_[i]; }
-  std::span<const T> all() const { return {data_, size_}; }
+  T* data() { return data_; }
 
  private:
   std::array<T, kInlineArity> inline_{};
-  std::vector<T> heap_;
+  std::unique_ptr<T[]> heap_;
   T* data_;
-  std::size_t size_;
 };
 
 // Calls visit and says whether to go on: a void visit always goes on.
@@ -69,19 +68,20 @@ bool proceed(Visit& visit, Arg arg) {
 }
 
 // The odometer itself. `moved(i, index)` is told each position's new index before the visit that
-// sees it, so that callers keep their own view of the tuple up to date incrementally.
+// sees it, so that callers keep their own view of the tuple up to date incrementally. Sizes are
+// asked for again rather than stored: sizeOf is cheap for every caller, stack space is not.
 template <typename SizeOf, typename Moved, typename Visit>
 bool odometer(std::size_t n, SizeOf& sizeOf, Moved&& moved, Visit&& visit) {
-  Buffer<std::size_t> size(n), at(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    size[i] = static_cast<std::size_t>(sizeOf(i));
-    if (size[i] == 0) return true;
-  }
-  for (std::size_t i = 0; i < n; ++i) moved(i, std::size_t{0});
+  auto size = [&](std::size_t i) { return static_cast<std::size_t>(sizeOf(i)); };
+  for (std::size_t i = 0; i < n; ++i)
+    if (size(i) == 0) return true;
+  Buffer<std::size_t> buffer(n);
+  std::size_t* at = buffer.data();
+  for (std::size_t i = 0; i < n; ++i) moved(i, at[i] = 0);
   while (true) {
-    if (!visit(at.all())) return false;
+    if (!visit(std::span<const std::size_t>(at, n))) return false;
     std::size_t i = n;
-    while (i > 0 && at[i - 1] + 1 == size[i - 1]) --i;  // the positions about to wrap
+    while (i > 0 && at[i - 1] + 1 == size(i - 1)) --i;  // the positions about to wrap
     if (i == 0) return true;
     moved(i - 1, ++at[i - 1]);
     for (std::size_t j = i; j < n; ++j) moved(j, at[j] = 0);
@@ -102,11 +102,12 @@ bool forEachIndexTuple(std::size_t n, SizeOf&& sizeOf, Visit&& visit) {
 template <typename DomainOf, typename Visit>
 bool forEachTuple(std::size_t n, DomainOf&& domainOf, Visit&& visit) {
   using T = std::remove_cvref_t<decltype(domainOf(std::size_t{0})[0])>;
-  tuples_detail::Buffer<T> tuple(n);
+  tuples_detail::Buffer<T> buffer(n);
+  T* tuple = buffer.data();
   auto sizeOf = [&](std::size_t i) { return std::size(domainOf(i)); };
   return tuples_detail::odometer(
       n, sizeOf, [&](std::size_t i, std::size_t index) { tuple[i] = domainOf(i)[index]; },
-      [&](std::span<const std::size_t>) { return tuples_detail::proceed(visit, tuple.all()); });
+      [&](std::span<const std::size_t>) { return tuples_detail::proceed(visit, std::span<const T>(tuple, n)); });
 }
 
 // The same over a random-access container of domains (std::vector<std::vector<Value>>, ...).
