@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "frontend/builtins.h"
+#include "smt/tuples.h"
+#include "wp/arith.h"
 
 namespace tampc::smt {
 
@@ -129,8 +131,9 @@ Value arithmetic(GKind kind, Value a, Value b) {  // Add, Sub, Mul
 }
 
 Value negated(Value a) {
-  if (a.tag != Value::Tag::Int || a.v == INT64_MIN) return Value::undefined();
-  return Value::integer(-a.v);
+  if (a.tag != Value::Tag::Int) return Value::undefined();
+  auto r = wp::checkedNeg(a.v);
+  return r ? Value::integer(*r) : Value::undefined();
 }
 
 // The values of an application's arguments: on the stack for up to four (every builtin and state
@@ -309,30 +312,10 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
     case Kind::Neg: return negated(valueOf(t.arg(0), env));
     case Kind::Forall:
     case Kind::Exists: {
-      bool isForall = t.kind() == Kind::Forall;
-      const auto& binders = t.binders();
       bool finite = true;
-      for (const auto& b : binders) finite = finite && world_.finite(b.sort.base);
+      for (const auto& b : t.binders()) finite = finite && world_.finite(b.sort.base);
       if (!finite) break;
-      std::vector<std::size_t> at(binders.size(), 0);
-      auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
-      for (std::size_t i = 0; i < binders.size(); ++i)
-        if (domain(i).empty()) return Value::boolean(isForall);
-      std::size_t mark = env.bound.size();
-      Value result = Value::boolean(isForall);
-      while (true) {  // like ground(), the instance that decides is the value
-        env.bound.resize(mark);
-        for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
-        if (Value v = valueOf(t.body(), env); v.isTrue() != isForall) {
-          result = v;
-          break;
-        }
-        std::size_t i = binders.size();
-        while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
-        if (i == 0) break;
-      }
-      env.bound.resize(mark);
-      return result;
+      return quantifierValue(t, env);
     }
   }
   // What has no value here (an open hole or cell, a function without a definition): grounding
@@ -340,6 +323,26 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
   GId g = ground(t, env);
   if (nodes_[g].kind != GKind::Const) throw GroundError("a term with an open hole where a value is needed");
   return nodes_[g].value;
+}
+
+// valueOf() of a quantifier over finite sorts. Not inlined there: valueOf recurses through
+// every subterm, and each level would pay for this loop's stack space.
+[[gnu::noinline]] Value GroundQuery::quantifierValue(const Term& t, Env& env) {
+  const bool isForall = t.kind() == Kind::Forall;
+  const auto& binders = t.binders();
+  const std::size_t mark = env.bound.size();
+  Value result = Value::boolean(isForall);
+  // Like ground(), the instance that decides is the value.
+  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+    env.bound.resize(mark);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
+    Value v = valueOf(t.body(), env);
+    if (v.isTrue() == isForall) return true;
+    result = v;
+    return false;
+  });
+  env.bound.resize(mark);
+  return result;
 }
 
 GId GroundQuery::constant(Value value) {
@@ -604,32 +607,26 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
     if (!world_.finite(b.sort.base))
       throw GroundError(fmt::format("a quantifier over `{}` cannot be expanded", b.name));
   const std::size_t partsMark = env.args.size();  // the undecided instances
-  // Odometer over the binders' domains; stops as soon as the result is decided.
-  std::vector<std::size_t> at(binders.size(), 0);
-  auto domain = [&](std::size_t i) -> const std::vector<Value>& { return world_.entities(binders[i].sort.base); };
-  for (std::size_t i = 0; i < binders.size(); ++i)
-    if (domain(i).empty()) return isForall ? true_ : false_;
-  std::size_t mark = env.bound.size();
-  while (true) {
+  const std::size_t mark = env.bound.size();
+  // Every instance, in odometer order; stops as soon as one decides the result. Over an empty
+  // domain there is none, and the empty And/Or below is true/false.
+  std::optional<GId> decided;
+  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
     env.bound.resize(mark);
-    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, domain(i)[at[i]]);
+    for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
     GId g = ground(t.body(), env);
-    if (nodes_[g].kind == GKind::Const) {
-      if (nodes_[g].value.isTrue() != isForall) {
-        env.bound.resize(mark);
-        env.args.resize(partsMark);
-        return g;
-      }
-    } else {
+    if (nodes_[g].kind != GKind::Const) {
       env.args.push_back(g);
+    } else if (nodes_[g].value.isTrue() != isForall) {
+      decided = g;
+      return false;
     }
-    std::size_t i = binders.size();
-    while (i > 0 && ++at[i - 1] == domain(i - 1).size()) at[--i] = 0;
-    if (i == 0) break;
-  }
+    return true;
+  });
   env.bound.resize(mark);
-  GId result = make(isForall ? GKind::And : GKind::Or,
-                    std::span<const GId>(env.args.data() + partsMark, env.args.size() - partsMark));
+  GId result = decided ? *decided
+                       : make(isForall ? GKind::And : GKind::Or,
+                              std::span<const GId>(env.args.data() + partsMark, env.args.size() - partsMark));
   env.args.resize(partsMark);
   return result;
 }

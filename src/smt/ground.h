@@ -90,6 +90,14 @@ class WorldView {
   std::vector<std::vector<Value>> entities_;  // by BaseSort
 };
 
+// The domains of a list of binders (a quantifier's, a ForallUpdate's) for forEachTuple
+// (smt/tuples.h): binder i ranges over its sort's entities. Every binder's sort must be finite.
+struct BinderDomains {
+  const WorldView& world;
+  const std::vector<wp::Binder>& binders;
+  const std::vector<Value>& operator()(std::size_t i) const { return world.entities(binders[i].sort.base); }
+};
+
 // The concrete state as the grounder reads it; implemented by runtime::State.
 class StateView {
  public:
@@ -228,6 +236,7 @@ class GroundQuery {
   struct Env;
   GId ground(const wp::Term& t, Env& env);
   Value valueOf(const wp::Term& t, Env& env);
+  Value quantifierValue(const wp::Term& t, Env& env);
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;

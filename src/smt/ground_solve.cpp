@@ -5,6 +5,9 @@
 #include <optional>
 #include <unordered_map>
 
+#include "smt/minimize.h"
+#include "smt/tuples.h"
+
 namespace tampc::smt {
 namespace {
 
@@ -43,6 +46,26 @@ void eliminateDefinitions(Work& w) {
   }
 }
 
+// The one value node `id` takes under every assignment of `hs` from their domains, if there is
+// one. Not inlined into foldOverDomains, which recurses and would carry this loop's stack space
+// on every level.
+[[gnu::noinline]] std::optional<Value> commonValue(Work& w, GId id, std::span<const std::uint32_t> hs) {
+  std::vector<std::optional<Value>> assignment(w.domains.size());
+  std::optional<Value> common;
+  // Over an empty domain there is no assignment, so no common value.
+  bool same = forEachTuple(
+      hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]]; },
+      [&](std::span<const Value> tuple) {
+        for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = tuple[i];
+        auto v = w.q.eval(id, assignment);
+        if (!v || (common && !(*v == *common))) return false;
+        common = v;
+        return true;
+      });
+  if (!same) return std::nullopt;
+  return common;
+}
+
 // After unary facts narrowed the domains, a subterm over a few holes may take one value on all
 // of them (`base(?slot)` when every remaining slot is in the machine): it becomes that value,
 // so the holes drop out of the conjuncts that only used them there.
@@ -64,20 +87,7 @@ GId foldOverDomains(Work& w, GId id, std::unordered_map<GId, GId>& done) {
   std::size_t product = 1;
   for (auto h : hs) product *= std::max<std::size_t>(w.domains[h].size(), 1);
   if (w.q.node(current).kind != GKind::Const && !hs.empty() && hs.size() <= 2 && product <= 64) {
-    std::vector<std::optional<Value>> assignment(w.domains.size());
-    std::optional<Value> common;
-    bool same = true;
-    std::vector<std::size_t> at(hs.size(), 0);
-    for (bool more = product > 0; more && same;) {
-      for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = w.domains[hs[i]][at[i]];
-      auto v = w.q.eval(current, assignment);
-      if (!v || (common && !(*v == *common))) same = false;
-      else common = v;
-      std::size_t i = hs.size();
-      while (i > 0 && ++at[i - 1] == w.domains[hs[i - 1]].size()) at[--i] = 0;
-      more = i > 0;
-    }
-    if (same && common) current = w.q.constant(*common);
+    if (auto common = commonValue(w, current, hs)) current = w.q.constant(*common);
   }
   done[id] = current;
   return current;
@@ -344,11 +354,9 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
 }
 
 std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit) {
-  for (std::size_t k = subset.size(); k-- > 0;) {
-    std::vector<std::size_t> trial = subset;
-    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
-    if (decideGround(query, trial, effortLimit).status == GroundAnswer::Status::Unsat) subset = std::move(trial);
-  }
+  minimizeByDeletion(subset, [&](const std::vector<std::size_t>& trial) {
+    return decideGround(query, trial, effortLimit).status == GroundAnswer::Status::Unsat;
+  });
   return subset;
 }
 
