@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "runtime/explain.h"
+#include "smt/tuples.h"
 #include "wp/subst.h"
 
 namespace tampc::runtime {
@@ -331,19 +332,15 @@ std::optional<Nogood> ConflictAnalysis::stuckElementNogood(const Conflict& c) {
     for (const auto& name : written) {
       auto id = c.state.symbolId(name);
       if (!id || symbols[*id].result.base == wp::BaseSort::Int) continue;
-      std::vector<std::vector<Value>> tuples{{}};
+      std::vector<std::vector<Value>> domains;
       for (const auto& argSort : symbols[*id].args) {
-        std::vector<std::vector<Value>> longer;
-        for (const auto& t : tuples)
-          for (const auto& v : queries_.view().entities(argSort.base)) {
-            if (argSort.base == loop.sort.base && (v == x || !isRemaining(v))) continue;
-            longer.push_back(t);
-            longer.back().push_back(v);
-          }
-        tuples = std::move(longer);
-        if (open.size() + tuples.size() > kMaxOpenCells) return std::nullopt;
+        auto& domain = domains.emplace_back();
+        for (const auto& v : queries_.view().entities(argSort.base))
+          if (argSort.base != loop.sort.base || (v != x && isRemaining(v))) domain.push_back(v);
       }
-      for (auto& t : tuples) open.push_back({Cell{*id, std::move(t)}, {}});
+      auto count = smt::tupleCount(domains.size(), [&](std::size_t i) { return domains[i].size(); }, kMaxOpenCells - open.size());
+      if (!count) return std::nullopt;
+      smt::forEachTuple(domains, [&](std::span<const Value> t) { open.push_back({Cell{*id, {t.begin(), t.end()}}, {}}); });
     }
     Renaming fixed;
     fixed.holes[element->name()] = queries_.constant(x, loop.sort);

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "smt/tuples.h"
 #include "wp/print.h"
 
 namespace tampc::runtime {
@@ -34,21 +35,13 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
             auto id = state.symbolId(n.target.name());
             if (!id) throw smt::GroundError(fmt::format("`{}` is not state", n.target.name()));
             std::vector<std::pair<std::vector<Value>, Value>> writes;
-            std::vector<std::size_t> at(n.binders.size(), 0);
-            bool empty = false;
-            for (const auto& b : n.binders) empty = empty || q.world().entities(b.sort.base).empty();
-            while (!empty) {
-              for (std::size_t i = 0; i < n.binders.size(); ++i)
-                q.bindVar(n.binders[i].name, q.world().entities(n.binders[i].sort.base)[at[i]]);
-              if (q.evaluate(n.guard).isTrue()) {
-                std::vector<Value> args;
-                for (const auto& a : n.target.args()) args.push_back(q.evaluate(a));
-                writes.emplace_back(std::move(args), q.evaluate(n.value));
-              }
-              std::size_t i = n.binders.size();
-              while (i > 0 && ++at[i - 1] == q.world().entities(n.binders[i - 1].sort.base).size()) at[--i] = 0;
-              if (i == 0) break;
-            }
+            smt::forEachTuple(n.binders.size(), smt::BinderDomains{q.world(), n.binders}, [&](std::span<const Value> at) {
+              for (std::size_t i = 0; i < n.binders.size(); ++i) q.bindVar(n.binders[i].name, at[i]);
+              if (!q.evaluate(n.guard).isTrue()) return;
+              std::vector<Value> args;
+              for (const auto& a : n.target.args()) args.push_back(q.evaluate(a));
+              writes.emplace_back(std::move(args), q.evaluate(n.value));
+            });
             for (const auto& [args, value] : writes) state.write(*id, args, value);
           } else if constexpr (std::is_same_v<T, gcl::Assert>) {
             // The model satisfies every assert; checking it here catches a grounding bug at

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "smt/minimize.h"
+
 namespace tampc::runtime {
 
 using smt::GroundQuery;
@@ -142,11 +144,7 @@ bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement
 
 void Refuter::minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                        unsigned z3Resources) {
-  for (std::size_t k = reqs.size(); k-- > 0;) {
-    std::vector<Requirement> trial = reqs;
-    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
-    if (refutes(state, open, trial, z3Resources)) reqs = std::move(trial);
-  }
+  smt::minimizeByDeletion(reqs, [&](const std::vector<Requirement>& trial) { return refutes(state, open, trial, z3Resources); });
 }
 
 }  // namespace tampc::runtime

@@ -8,6 +8,8 @@
 
 #include "runtime/explain.h"
 #include "runtime/planner.h"
+#include "smt/tuples.h"
+#include "wp/arith.h"
 #include "wp/wp.h"
 
 namespace tampc::runtime {
@@ -89,7 +91,7 @@ class Measurer {
                                           const std::vector<CellDomain>& open);
   std::vector<Value> endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                const std::vector<CellDomain>& open, const Term& target);
-  bool addLeast(std::int64_t growth) { return !__builtin_add_overflow(least_, growth, &least_); }
+  bool addLeast(std::int64_t growth) { return wp::addTo(least_, growth); }
 
   SearchContext& context_;
   const State& initial_;
@@ -113,18 +115,10 @@ void Measurer::setCell(const Cell& cell, std::vector<Value> values) {
 // Every cell of `symbol` may hold any value.
 void Measurer::unknownSymbol(std::size_t symbol) {
   const StateSymbol& sym = initial_.symbols()[symbol];
-  const auto& view = context_.view();
-  std::vector<std::size_t> at(sym.args.size(), 0);
-  for (const auto& a : sym.args)
-    if (view.entities(a.base).empty()) return;
-  while (true) {
-    Cell cell{symbol, {}};
-    for (std::size_t i = 0; i < at.size(); ++i) cell.args.push_back(view.entities(sym.args[i].base)[at[i]]);
-    setCell(cell, context_.refuter.cellValues(initial_, symbol));
-    std::size_t i = at.size();
-    while (i > 0 && ++at[i - 1] == view.entities(sym.args[i - 1].base).size()) at[--i] = 0;
-    if (i == 0) return;
-  }
+  auto domainOf = [&](std::size_t i) -> const std::vector<Value>& { return context_.view().entities(sym.args[i].base); };
+  smt::forEachTuple(sym.args.size(), domainOf, [&](std::span<const Value> args) {
+    setCell(Cell{symbol, {args.begin(), args.end()}}, context_.refuter.cellValues(initial_, symbol));
+  });
 }
 
 // The open cells, with `overrides` in place of what `unsure_` says.
@@ -296,11 +290,11 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, fixed, loop->sort.base, constant);
     auto first = leastGrowth(own, ownReqs, openCells(atStart));
     auto rest = globals.empty() ? first : leastGrowth(own, ownReqs, openCells(atEnd));
-    if (!first || !rest || __builtin_add_overflow(later, *rest, &later)) return false;
+    if (!first || !rest || !wp::addTo(later, *rest)) return false;
     costs.later.emplace_back(x, *rest);
     firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
   }
-  if (!addLeast(later + firstExtra.value_or(0))) return false;
+  if (!wp::addTo(later, firstExtra.value_or(0)) || !addLeast(later)) return false;
   stages_.push_back({std::nullopt, loop, least_});
   for (auto& [cell, values] : atEnd) {
     if (values.empty()) return false;
@@ -368,8 +362,9 @@ std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTra
   // A plan without steps checks no `require always`; one that grows the variable has a step.
   const std::size_t measured = *initial.symbolId(travel.bound.symbol);
   std::int64_t total = 0;
-  if (travel.total <= 0 || __builtin_add_overflow(initial.read(measured, {}).v, travel.total, &total))
-    return std::nullopt;
+  if (travel.total <= 0) return std::nullopt;
+  if (auto sum = wp::checkedAdd(initial.read(measured, {}).v, travel.total)) total = *sum;
+  else return std::nullopt;
   State after = initial;
   after.write(measured, {}, Value::integer(total));
   for (const auto& [condition, span] : travel.bound.bounds) {
