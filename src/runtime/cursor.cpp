@@ -111,7 +111,7 @@ void ProgramWalker::enterSteps(Cursor& cursor, const StepsNode& steps, const Cur
     items->push_back(Cursor::Item{std::move(block), nullptr, {}});
     current.clear();
   };
-  auto handlerFor = [&](const std::string& action, frontend::ast::HandlerWhen when) -> const HandlerProgram* {
+  auto handlerFor = [&](const std::string& action, wp::HandlerWhen when) -> const HandlerProgram* {
     if (steps.inHandler) return nullptr;
     for (const auto& h : program_.handlers)
       if (h.action == action && h.when == when) return &h;
@@ -130,8 +130,8 @@ void ProgramWalker::enterSteps(Cursor& cursor, const StepsNode& steps, const Cur
   };
   for (auto& c : body) {
     const auto* call = std::get_if<gcl::Call>(&c.node);
-    const HandlerProgram* before = call ? handlerFor(call->action, frontend::ast::HandlerWhen::Before) : nullptr;
-    const HandlerProgram* after = call ? handlerFor(call->action, frontend::ast::HandlerWhen::After) : nullptr;
+    const HandlerProgram* before = call ? handlerFor(call->action, wp::HandlerWhen::Before) : nullptr;
+    const HandlerProgram* after = call ? handlerFor(call->action, wp::HandlerWhen::After) : nullptr;
     std::vector<Term> args = call ? call->args : std::vector<Term>{};
     if (before) {
       flush();

@@ -238,12 +238,9 @@ std::optional<NoPlan> Search::atFirstConflict() {
   if (firstConflictSeen_) return std::nullopt;
   firstConflictSeen_ = true;
   if (auto impossible = failsEverywhere(context_, initial_)) return impossible;
-  try {
-    if (options_.boundTravel) leastTravel_ = measureLeastTravel(context_, initial_);
-  } catch (const smt::GroundError&) {
-    // The bound only shortens the search; what cannot be ground is the search's to report,
-    // where it meets it.
-  }
+  // What the grounder cannot evaluate was refused before the search (supported.h), so a
+  // GroundError here is an internal error, as anywhere in the search.
+  if (options_.boundTravel) leastTravel_ = measureLeastTravel(context_, initial_);
   if (!leastTravel_) return std::nullopt;
   if (auto tooLong = travelExceeds(context_, *leastTravel_, initial_)) return tooLong;
   for (const auto& waiting : stack_) requireTravelFits(waiting);

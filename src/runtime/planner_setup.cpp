@@ -215,7 +215,7 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   for (const auto& symbol : program.synthetic)
     initial->add(symbol, *prepared.view, symbol.result.base == wp::BaseSort::Bool ? Value::boolean(false) : Value::none());
   // What the grounder cannot evaluate is refused here, at its source, rather than met mid-search.
-  if (!checkSupported(program, outline, *initial, diags)) return std::nullopt;
+  if (!checkSupported(program, *initial, diags)) return std::nullopt;
   prepared.initial = std::move(*initial);
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
   prepared.program = std::move(program);

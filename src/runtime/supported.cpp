@@ -5,7 +5,6 @@
 
 namespace tampc::runtime {
 
-namespace ast = frontend::ast;
 namespace gcl = wp::gcl;
 using frontend::DiagKind;
 using frontend::Span;
@@ -127,26 +126,14 @@ class SupportCheck {
 
 }  // namespace
 
-bool checkSupported(const OutlineProgram& program, const ast::Decl& outline, const State& state,
-                    frontend::Diagnostics& diags) {
-  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
-  SupportCheck check(state, outline.span, diags);
+bool checkSupported(const OutlineProgram& program, const State& state, frontend::Diagnostics& diags) {
+  SupportCheck check(state, program.lowered.span, diags);
   // Every piece, the handlers' included; a piece's `post` is `require final`, checked below
   // at the requirements themselves.
   for (const auto& piece : program.lowered.pieces) check.block(piece.body);
   check.program(program.body);
   for (const auto& handler : program.handlers) check.program(handler.body);
-  // `final` is the conjunction of the `require final` conditions in order (buildProgram), so
-  // each conjunct can be reported at its own requirement.
-  std::vector<Span> finals;
-  for (const auto& r : decl.requirements)
-    if (r.kind == ast::RequireKind::Final) finals.push_back(r.condition ? r.condition->span : r.span);
-  const Term& final = program.final;
-  if (finals.size() > 1 && final.kind() == wp::Kind::And && final.arity() == finals.size()) {
-    for (std::size_t i = 0; i < finals.size(); ++i) check.term(final.arg(i), finals[i]);
-  } else if (!final.isNull()) {
-    check.term(final, finals.empty() ? program.finalSpan : finals.front());
-  }
+  for (const auto& [condition, span] : program.finalParts) check.term(condition, span);
   return check.ok();
 }
 

@@ -14,21 +14,19 @@
 // `state` declaration gets a table), so those two guard the planner against the lowering and
 // the state setup drifting apart; tests/unit/runtime/test_supported.cpp produces them.
 //
-// Expects: `program` built by buildProgram from `outline` (an OutlineDecl), and `state` the initial
+// Expects: `program` built by buildProgram, and `state` the initial
 // state with the program's synthetic symbols added. Looks at every gcl block the planner may
 // execute or ground: the lowered pieces (inlined action calls included), the handlers' pieces,
 // every `foreach` set and `while exists` condition, and `require final`.
 // Guarantees: returns true when none of the kinds occurs; otherwise has reported each distinct
 // occurrence once, at the statement or requirement that holds it (with a note at the call when
 // it comes from an action's body), and returns false.
-#include "frontend/ast.h"
 #include "frontend/diagnostics.h"
 #include "runtime/state.h"
 #include "runtime/unroll.h"
 
 namespace tampc::runtime {
 
-bool checkSupported(const OutlineProgram& program, const frontend::ast::Decl& outline, const State& state,
-                    frontend::Diagnostics& diags);
+bool checkSupported(const OutlineProgram& program, const State& state, frontend::Diagnostics& diags);
 
 }  // namespace tampc::runtime

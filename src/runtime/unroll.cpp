@@ -144,6 +144,7 @@ OutlineProgram buildProgram(wp::LoweredOutline outline) {
   program.params = outline.params;
   program.final = outline.final;
   program.finalSpan = outline.finalSpan;
+  program.finalParts = outline.finalParts;
   program.lowered = std::move(outline);
   const wp::LoweredOutline& ir = program.lowered;
   Builder builder{program};

@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include "frontend/source.h"
@@ -99,6 +100,7 @@ struct LoweredOutline {
   std::vector<OutlineHandler> handlers;
   Term final;      // conjunction of `require final` (true when there is none)
   Span finalSpan;  // the first `require final`, invalid when there is none
+  std::vector<std::pair<Term, Span>> finalParts;  // each `require final`'s condition, with its span
 };
 
 }  // namespace tampc::wp

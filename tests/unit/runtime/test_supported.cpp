@@ -45,7 +45,7 @@ struct Prepared {
 
 TEST_CASE("a shipped outline passes the support check") {
   Prepared p;
-  CHECK(runtime::checkSupported(p.prepared->program, *p.decl, p.prepared->initial, p.diags));
+  CHECK(runtime::checkSupported(p.prepared->program, p.prepared->initial, p.diags));
   CHECK(p.err.str().empty());
 }
 
@@ -61,7 +61,7 @@ TEST_CASE("a `do` loop and a state without a table are refused with their own co
   body.push_back({span, wp::gcl::Assign{{ghost}, {wp::intConst(1)}}});
   body.push_back({span, wp::gcl::Assert{wp::gcl::AssertKind::Requires, wp::compare(wp::Kind::Lt, ghost, wp::intConst(2)), "test"}});
 
-  CHECK(!runtime::checkSupported(p.prepared->program, *p.decl, p.prepared->initial, p.diags));
+  CHECK(!runtime::checkSupported(p.prepared->program, p.prepared->initial, p.diags));
   p.diags.flush();
   std::string text = p.err.str();
   CHECK(text.find("a `do` loop cannot run in an outline [E0508]") != std::string::npos);
