@@ -175,17 +175,22 @@ GoalValue GoalEvaluator::stateRead(const Term& t, const std::vector<GoalValue>& 
     if (args[0].tag != GoalValue::Tag::Entity || args[0].index() >= state.loc.size()) return GoalValue::undefined();
     object = args[0].index();
   }
-  const std::string& name = t.name();
-  if (name == "robot") return GoalValue::entity(BaseSort::Base, state.robot.index);
-  if (name == "holding")
-    return state.holding ? GoalValue::entity(BaseSort::Object, state.holding->index) : GoalValue::none();
-  if (name == "traveled") return GoalValue::integer(state.traveled);
-  if (name == "loc" && object) {
-    const auto& slot = state.loc[*object];
-    return slot ? GoalValue::entity(BaseSort::Slot, slot->index) : GoalValue::none();
+  std::vector<wp::Sort> sorts;
+  for (const auto& a : t.args()) sorts.push_back(a.sort());
+  auto physical = physicalSymbol(t.name(), sorts, t.sort());
+  if (!physical) return GoalValue::undefined();  // unreachable after `unjudgeable`
+  switch (*physical) {
+    case Physical::Robot: return GoalValue::entity(BaseSort::Base, state.robot.index);
+    case Physical::Holding:
+      return state.holding ? GoalValue::entity(BaseSort::Object, state.holding->index) : GoalValue::none();
+    case Physical::Traveled: return GoalValue::integer(state.traveled);
+    case Physical::Loc: {
+      const auto& slot = state.loc[*object];
+      return slot ? GoalValue::entity(BaseSort::Slot, slot->index) : GoalValue::none();
+    }
+    case Physical::Processed: return GoalValue::boolean(state.processed(world::ObjectId{*object}));
   }
-  if (name == "processed" && object) return GoalValue::boolean(state.processed(world::ObjectId{*object}));
-  return GoalValue::undefined();  // unreachable after `unjudgeable`
+  return GoalValue::undefined();
 }
 
 GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
