@@ -1,6 +1,7 @@
 #include "runtime/goal.h"
 
 #include "runtime/stdlib_symbols.h"
+#include "world/sort_domains.h"
 
 #include <fmt/format.h>
 
@@ -99,23 +100,9 @@ GoalEvaluator::GoalEvaluator(const world::World& world, const world::EdgeFilter&
     : world_(world),
       routes_(world::Routes::compute(world.domain, allowedPaths)),
       baseCount_(static_cast<std::uint32_t>(world.domain.bases().size())) {
-  domains_.resize(static_cast<std::size_t>(BaseSort::Error) + 1);
-  auto fill = [&](BaseSort sort, std::size_t count) {
-    auto& list = domains_[static_cast<std::size_t>(sort)];
-    for (std::size_t i = 0; i < count; ++i) list.push_back(GoalValue::entity(sort, static_cast<std::uint32_t>(i)));
-  };
-  const auto& d = world.domain;
-  fill(BaseSort::Object, world.scene ? world.scene->objects().size() : 0);
-  fill(BaseSort::Slot, d.slots().size());
-  fill(BaseSort::Base, d.bases().size());
-  fill(BaseSort::Region, d.regions().size());
-  fill(BaseSort::Area, d.areas().size());
-  auto& paths = domains_[static_cast<std::size_t>(BaseSort::Path)];
-  for (std::uint32_t a = 0; a < baseCount_; ++a)
-    for (std::uint32_t b = 0; b < baseCount_; ++b)
-      if (routes_.reachable(world::BaseId{a}, world::BaseId{b}))
-        paths.push_back(GoalValue::entity(BaseSort::Path, a * baseCount_ + b));
-  domains_[static_cast<std::size_t>(BaseSort::Bool)] = {GoalValue::boolean(false), GoalValue::boolean(true)};
+  domains_ = world::sortDomains<GoalValue>(
+      world, routes_, [](BaseSort sort, std::uint32_t i) { return GoalValue::entity(sort, i); },
+      [](bool b) { return GoalValue::boolean(b); });
 }
 
 const std::vector<GoalValue>& GoalEvaluator::domain(BaseSort sort) const {

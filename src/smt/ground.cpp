@@ -7,6 +7,7 @@
 #include "frontend/builtins.h"
 #include "smt/tuples.h"
 #include "wp/arith.h"
+#include "world/sort_domains.h"
 
 namespace tampc::smt {
 
@@ -19,23 +20,9 @@ using wp::Term;
 
 WorldView::WorldView(const world::World& world, const world::Routes& routes)
     : world_(world), routes_(routes), baseCount_(world.domain.bases().size()) {
-  entities_.resize(static_cast<std::size_t>(BaseSort::Error) + 1);
-  auto fill = [&](BaseSort sort, std::size_t count) {
-    auto& list = entities_[static_cast<std::size_t>(sort)];
-    for (std::size_t i = 0; i < count; ++i) list.push_back(Value::entity(sort, static_cast<std::uint32_t>(i)));
-  };
-  const auto& d = world.domain;
-  fill(BaseSort::Object, world.scene ? world.scene->objects().size() : 0);
-  fill(BaseSort::Slot, d.slots().size());
-  fill(BaseSort::Base, d.bases().size());
-  fill(BaseSort::Region, d.regions().size());
-  fill(BaseSort::Area, d.areas().size());
-  auto& paths = entities_[static_cast<std::size_t>(BaseSort::Path)];
-  for (std::uint32_t a = 0; a < baseCount_; ++a)
-    for (std::uint32_t b = 0; b < baseCount_; ++b)
-      if (routes.reachable(world::BaseId{a}, world::BaseId{b}))
-        paths.push_back(Value::entity(BaseSort::Path, static_cast<std::uint32_t>(a * baseCount_ + b)));
-  entities_[static_cast<std::size_t>(BaseSort::Bool)] = {Value::boolean(false), Value::boolean(true)};
+  entities_ = world::sortDomains<Value>(
+      world, routes, [](BaseSort sort, std::uint32_t i) { return Value::entity(sort, i); },
+      [](bool b) { return Value::boolean(b); });
 }
 
 const std::vector<Value>& WorldView::entities(BaseSort sort) const {
