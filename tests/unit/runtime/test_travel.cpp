@@ -1,0 +1,308 @@
+// The least travel (runtime/travel.h): exact on a line of bases where it can be computed by hand,
+// never more than the shortest plan the search finds on small random worlds, the two answers of
+// travelExceeds at and below it, the requirement it gives a segment, and where it gives up.
+#include <doctest/doctest.h>
+
+#include <sstream>
+
+#include "planner_parts_fixture.h"
+#include "runtime/planner.h"
+#include "runtime/travel.h"
+
+using namespace tampc;
+using testing::Parts;
+using testing::Prepared;
+using testing::walkAll;
+
+namespace {
+
+// b0 --1-- b1 --2-- b2 --3-- b3 (machine) --4-- b4 (storage); the robot at b0, o0 on s1 (b1),
+// o1 on s2 (b2).
+//
+// pack_process_store by hand. Packing: o0 first drives 0->1 (1) and 1->3 (5), o1 first 0->2 (3)
+// and 2->3 (3); after an iteration (the robot at b3) o0 costs 3->1->3 = 10, o1 3->2->3 = 6.
+// The bound: 10 + 6 + min(6 - 10, 6 - 6) = 12, and o0 then o1 drives exactly 6 + 6 = 12 (the other
+// order 16). Storing from b3: each object first 0 + 4, later (robot at b4) 4 + 4 = 8: 8 + 8 - 4
+// = 12. Every plan drives at least 24, and the best drives 24.
+const char* kLine = R"(domain line {
+  region surface;
+  region machine;
+  region storage;
+  base b0 in surface;
+  base b1 in surface;
+  base b2 in surface;
+  base b3 in machine;
+  base b4 in storage;
+  slot s1 at b1;
+  slot s2 at b2;
+  slot m0 at b3;
+  slot m1 at b3;
+  slot t0 at b4;
+  slot t1 at b4;
+  path b0 -- b1 length 1;
+  path b1 -- b2 length 2;
+  path b2 -- b3 length 3;
+  path b3 -- b4 length 4;
+}
+scene line of line {
+  robot at b0;
+  object o0 at s1 size 1 waiting;
+  object o1 at s2 size 2 waiting;
+}
+)";
+
+const char* kPack = "outlines/pack_process_store.tp";
+
+smt::Value entity(const Prepared& p, wp::BaseSort sort, const std::string& name) {
+  for (const auto& v : p.prepared->view->entities(sort))
+    if (p.prepared->view->name(v) == name) return v;
+  const std::string missing = "no entity " + name;
+  FAIL(missing);
+  return {};
+}
+
+// A while exists before the loops: the walk after it depends on the state.
+const char* kWhileFirst = R"(outline while_first(machine: Region, max_length: Int) {
+  require always traveled <= max_length;
+  while exists ?x: Object. size(?x) > 100 {
+    pickup(?x, ?q1);
+    place(?x, ?s, ?q2);
+  }
+  foreach o in Object where waiting0(o) {
+    findPlace(?slot, machine);
+    pickup(o, ?p1);
+    place(o, ?slot, ?p2);
+  }
+}
+)";
+
+// The same loop without the while exists, and without a bound.
+const char* kLoopOnly = R"(outline loop_only(machine: Region, max_length: Int) {
+  require always traveled <= max_length;
+  foreach o in Object where waiting0(o) {
+    findPlace(?slot, machine);
+    pickup(o, ?p1);
+    place(o, ?slot, ?p2);
+  }
+}
+)";
+const char* kNoBound = R"(outline no_bound(machine: Region) {
+  foreach o in Object where waiting0(o) {
+    findPlace(?slot, machine);
+    pickup(o, ?p1);
+    place(o, ?slot, ?p2);
+  }
+}
+)";
+
+}  // namespace
+
+TEST_CASE("least travel: exact on a line of bases, per loop and per element") {
+  Prepared p(kPack, kLine, 100, true);
+  Parts parts(p);
+  auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+  REQUIRE(travel);
+  CHECK(travel->bound.symbol == "traveled");
+  REQUIRE(travel->bound.bounds.size() == 1);
+  CHECK(travel->total == 24);
+
+  REQUIRE(travel->loops.size() == 2);
+  const auto* packing = std::get_if<runtime::ForeachNode>(&p.program().body[0].node);
+  const auto* storing = std::get_if<runtime::ForeachNode>(&p.program().body[2].node);
+  REQUIRE(packing);
+  REQUIRE(storing);
+  REQUIRE(travel->loops.count(packing));
+  REQUIRE(travel->loops.count(storing));
+  smt::Value o0 = entity(p, wp::BaseSort::Object, "o0"), o1 = entity(p, wp::BaseSort::Object, "o1");
+  using Costs = std::vector<std::pair<smt::Value, std::int64_t>>;
+  CHECK(travel->loops.at(packing).later == Costs{{o0, 10}, {o1, 6}});
+  CHECK(travel->loops.at(packing).after == 12);
+  CHECK(travel->loops.at(storing).later == Costs{{o0, 8}, {o1, 8}});
+  CHECK(travel->loops.at(storing).after == 0);
+  // The one straight segment, `run(machine)`: the storing is still to come.
+  auto walk = walkAll(parts.walker, p.initial());
+  REQUIRE(walk.segments.size() == 5);
+  REQUIRE(travel->afterSegment.size() == 1);
+  REQUIRE(travel->afterSegment.count(walk.segments[2].position));
+  CHECK(travel->afterSegment.at(walk.segments[2].position) == 12);
+
+  // The best plan drives exactly the bound.
+  runtime::PlanOptions options;
+  options.boundTravel = false;
+  Prepared tight(kPack, kLine, 24, true);
+  auto outcome = runtime::planIncremental(tight.program(), *tight.prepared->view, tight.initial(),
+                                          tight.prepared->bindings, options, tight.sources);
+  REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(outcome.plan.totalLength() == 24);
+  Prepared below(kPack, kLine, 23, true);
+  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
+                                       below.prepared->bindings, options, below.sources);
+  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+}
+
+TEST_CASE("travelExceeds: no plan below the least travel, nothing at it") {
+  for (std::int64_t max : {23, 24, 25, 5}) {
+    CAPTURE(max);
+    Prepared p(kPack, kLine, max, true);
+    Parts parts(p);
+    auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+    REQUIRE(travel);
+    CHECK(travel->total == 24);  // the bound does not depend on max_length
+    auto exceeds = runtime::travelExceeds(parts.context, *travel, p.initial());
+    if (max >= 24) {
+      CHECK_FALSE(exceeds);
+      continue;
+    }
+    REQUIRE(exceeds);
+    CHECK(exceeds->kind == runtime::NoPlan::Kind::Unsat);
+    CHECK(exceeds->outline == "pack_process_store");
+    CHECK(exceeds->requirement == "traveled <= max_length");
+    CHECK(exceeds->reason ==
+          "`require always` `traveled <= max_length` cannot hold: every plan ends with `traveled` at least 24");
+  }
+}
+
+TEST_CASE("travelRequirements: after `run`, the storing's 12 must still fit") {
+  Prepared p(kPack, kLine, 30, true);
+  Parts parts(p);
+  auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+  REQUIRE(travel);
+  auto walk = walkAll(parts.walker, p.initial());
+  REQUIRE(walk.segments.size() == 5);
+  auto reqs = runtime::travelRequirements(parts.context, *travel, walk.segments[2]);
+  REQUIRE(reqs.size() == 1);
+  const std::size_t traveled = *p.initial().symbolId("traveled");
+  runtime::State at = p.initial();
+  at.write(traveled, {}, smt::Value::integer(18));
+  CHECK(runtime::holdsOn(reqs[0].term, *p.prepared->view, at, p.prepared->bindings));  // 18 + 12 <= 30
+  at.write(traveled, {}, smt::Value::integer(19));
+  CHECK_FALSE(runtime::holdsOn(reqs[0].term, *p.prepared->view, at, p.prepared->bindings));
+  CHECK(parts.labels[reqs[0].label].span == travel->bound.bounds.front().second);
+
+  // In the packing loop: each remaining object's later cost, and the 12 after the loop.
+  auto inLoop = runtime::travelRequirements(parts.context, *travel, walk.segments[0]);
+  CHECK(inLoop.size() == 1);
+}
+
+TEST_CASE("least travel gives up: a `while exists`, or no bound on an Int") {
+  {
+    Prepared p(kWhileFirst, kLine, 100);
+    Parts parts(p);
+    CHECK_FALSE(runtime::measureLeastTravel(parts.context, p.initial()));
+  }
+  {
+    Prepared p(kNoBound, kLine, 100);
+    Parts parts(p);
+    CHECK_FALSE(runtime::measureLeastTravel(parts.context, p.initial()));
+  }
+  {  // the control: the same loop alone is measured (one loop: 12)
+    Prepared p(kLoopOnly, kLine, 100);
+    Parts parts(p);
+    auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+    REQUIRE(travel);
+    CHECK(travel->total == 12);
+  }
+}
+
+namespace {
+
+// splitmix64, as in test_property.cpp.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  bool chance(int percent) { return range(1, 100) <= percent; }
+
+ private:
+  std::uint64_t state_;
+};
+
+// A small random world: 2-5 bases (b0 the machine's, b1 the storage's), 8-10 slots, random paths
+// and blockings, 1-3 objects on slots.
+std::string randomWorld(Rng& rng) {
+  static const char* const kRegions[] = {"machine", "storage", "surface"};
+  std::ostringstream text;
+  text << "domain random {\n  region machine;\n  region storage;\n  region surface;\n";
+  int bases = rng.range(2, 5);
+  for (int b = 0; b < bases; ++b) text << "  base b" << b << " in " << kRegions[b < 2 ? b : rng.range(0, 2)] << ";\n";
+  int slots = rng.range(8, 10);  // four each at b0 and b1, so the regions have room
+  for (int s = 0; s < slots; ++s) text << "  slot s" << s << " at b" << (s < 8 ? s / 4 : rng.range(0, bases - 1)) << ";\n";
+  for (int a = 0; a < bases; ++a)
+    for (int b = a + 1; b < bases; ++b)
+      if (rng.chance(85)) text << "  path b" << a << " -- b" << b << " length " << rng.range(1, 6) << ";\n";
+  for (int a = 0; a < slots; ++a)
+    for (int b = 0; b < slots; ++b)
+      if (a != b && rng.chance(8)) text << "  blocks s" << a << " -> s" << b << ";\n";
+  text << "}\nscene random of random {\n  robot at b" << rng.range(0, bases - 1) << ";\n";
+  std::vector<int> free(slots);
+  for (int s = 0; s < slots; ++s) free[s] = s;
+  int objects = rng.range(1, 3);
+  for (int o = 0; o < objects; ++o) {
+    auto pick = free.begin() + rng.range(0, static_cast<int>(free.size()) - 1);
+    text << "  object o" << o << " at s" << *pick << " size 1" << (rng.chance(85) ? " waiting" : "") << ";\n";
+    free.erase(pick);
+  }
+  text << "}\n";
+  return text.str();
+}
+
+}  // namespace
+
+TEST_CASE("least travel on random worlds: never more than the shortest plan") {
+  // The shortest plan: the search alone (the bound off), asked again under one less than each
+  // plan it finds, until there is none.
+  auto plan = [](const std::string& world, std::int64_t max) {
+    Prepared p(kPack, world, max, true);
+    runtime::PlanOptions options;
+    options.boundTravel = false;
+    options.timeoutSeconds = 20;
+    return runtime::planIncremental(p.program(), *p.prepared->view, p.initial(), p.prepared->bindings, options,
+                                    p.sources);
+  };
+  constexpr int kWorlds = 30;
+  Rng rng(20261219);
+  int compared = 0, positive = 0, measured = 0;
+  for (int i = 0; i < kWorlds; ++i) {
+    std::string world = randomWorld(rng);
+    CAPTURE(i);
+    CAPTURE(world);
+    Prepared p(kPack, world, 1000, true);
+    Parts parts(p);
+    auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+    measured += travel.has_value();
+    auto outcome = plan(world, 1000);
+    REQUIRE(outcome.kind != runtime::PlanOutcome::Kind::Unknown);
+    if (!travel || outcome.kind != runtime::PlanOutcome::Kind::Found) continue;
+    std::int64_t shortest = outcome.plan.totalLength();
+    for (int tries = 0; tries < 20 && shortest > 0; ++tries) {
+      auto shorter = plan(world, shortest - 1);
+      REQUIRE(shorter.kind != runtime::PlanOutcome::Kind::Unknown);
+      if (shorter.kind != runtime::PlanOutcome::Kind::Found) break;
+      REQUIRE(shorter.plan.totalLength() < shortest);
+      shortest = shorter.plan.totalLength();
+    }
+    ++compared;
+    CAPTURE(shortest);
+    CHECK(travel->total >= 0);
+    CHECK(travel->total <= shortest);
+    // At the shortest plan's length the bound must not say "no plan".
+    Prepared atShortest(kPack, world, shortest, true);
+    Parts atParts(atShortest);
+    auto again = runtime::measureLeastTravel(atParts.context, atShortest.initial());
+    REQUIRE(again);
+    CHECK(again->total == travel->total);
+    CHECK_FALSE(runtime::travelExceeds(atParts.context, *again, atShortest.initial()));
+    positive += travel->total > 0;
+  }
+  // Enough worlds are measured and planned, and the bound is not trivially 0 (with this seed 29
+  // of 30 are measured, 27 compared, 23 positive, and all 27 equal to the shortest plan).
+  CHECK(measured >= kWorlds * 3 / 4);
+  CHECK(compared >= kWorlds / 2);
+  CHECK(positive >= compared / 2);
+}
