@@ -143,6 +143,25 @@ void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Va
   }
 }
 
+// Every plan is replayed by the checker before it is printed, so a `require final` the checker
+// cannot judge (it reads state the replay does not have, goal.h) would end any search in an
+// internal error: it is refused before the search, at the requirement, instead.
+bool goalJudgeable(const PreparedOutline& prepared, frontend::Diagnostics& diags) {
+  GoalParams params;
+  for (const auto& [name, value] : prepared.bindings) params[name] = goalValueOf(value);
+  bool ok = true;
+  for (const auto& [condition, span] : prepared.program.finalParts) {
+    OutlineGoal goal = outlineGoal(condition, params, prepared.view->world(), world::EdgeFilter{});
+    for (const auto& reason : goal.unsupported) {
+      diags.error(DiagKind::PlanUnjudgedGoal, span,
+                  "the plan checker cannot judge this `require final`: {}; tampc prints only plans it has checked",
+                  reason);
+      ok = false;
+    }
+  }
+  return ok;
+}
+
 }  // namespace
 
 std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
@@ -219,6 +238,7 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   prepared.initial = std::move(*initial);
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
   prepared.program = std::move(program);
+  if (!goalJudgeable(prepared, diags)) return std::nullopt;
   return prepared;
 }
 
