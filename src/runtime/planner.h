@@ -33,6 +33,12 @@
 // outline must reach fails on every state, or the least travel every plan must drive, a lower
 // bound summed over the loop iterations' cheapest choices, already breaks a `require always`
 // bound on it.
+//
+// Each of these is a part of its own (docs/planner.md, "The parts"): the cursor (cursor.h),
+// labels (labels.h), the query setup (query.h), refutation (refute.h), conflict analysis
+// (conflict.h), the preflight (preflight.h), the least travel (travel.h), execution
+// (execute.h), explanations (explain.h) and the stdlib's physics (stdlib_model.h); planner.cpp
+// holds only the search loop that calls them.
 #include <array>
 #include <chrono>
 #include <cstdint>
