@@ -92,12 +92,8 @@ std::optional<Nogood> ConflictAnalysis::strongest(const Conflict& c) {
   std::vector<OpenCell> open;
   for (const auto& cell : whole.reads())
     if (Refuter::openable(c.state, cell)) open.push_back({cell, {}});
-  if (enabled(NogoodKind::WholeSegment) && refuter_.refutes(c.state, open, allReqs, kAnalysisBudget)) {
-    CellSet tried;
-    for (const auto& o : open) tried.insert(o.cell);
-    refuter_.minimise(c.state, open, allReqs);
-    return kindOf(NogoodKind::WholeSegment, cellByCellNogood(c, std::move(open), allReqs, std::move(tried)));
-  }
+  if (enabled(NogoodKind::WholeSegment) && refuter_.refutes(c.state, open, allReqs, kAnalysisBudget))
+    return kindOf(NogoodKind::WholeSegment, wholeSegmentNogood(c, std::move(open), std::move(allReqs)));
   if (c.segment.loop) {
     if (enabled(NogoodKind::StuckElement))
       if (auto stuck = stuckElementNogood(c)) return kindOf(NogoodKind::StuckElement, std::move(stuck));
@@ -120,6 +116,18 @@ std::optional<Nogood> ConflictAnalysis::strongest(const Conflict& c) {
   }
   if (!enabled(NogoodKind::CellByCell)) return std::nullopt;
   return kindOf(NogoodKind::CellByCell, cellByCellNogood(c, {}, coreReqs, {}));
+}
+
+// The segment fails with every finite cell it reads `open`, whatever happened before, up to Int
+// cells: its requirements are minimised under the open cells (the minimal core of the concrete
+// state may lean on a cell, such as where an object stands, that a fuller core does not need),
+// and what is still read is kept cell by cell.
+std::optional<Nogood> ConflictAnalysis::wholeSegmentNogood(const Conflict& c, std::vector<OpenCell> open,
+                                                           std::vector<Requirement> reqs) {
+  CellSet tried;
+  for (const auto& o : open) tried.insert(o.cell);
+  refuter_.minimise(c.state, open, reqs);
+  return cellByCellNogood(c, std::move(open), reqs, std::move(tried));
 }
 
 // The cells the decision reads are opened while the refutation holds; those still read are kept

@@ -72,6 +72,7 @@ class ConflictAnalysis {
   std::optional<Nogood> analyze(const Conflict& c);
 
   // The kinds, each on its own (analyze tries them in order).
+  std::optional<Nogood> wholeSegmentNogood(const Conflict& c, std::vector<OpenCell> open, std::vector<Requirement> reqs);
   std::optional<Nogood> stuckElementNogood(const Conflict& c);
   std::optional<wp::Term> symmetricNogood(const Conflict& c, const std::vector<Requirement>& reqs,
                                           const std::vector<Literal>& literals, std::size_t label);
