@@ -11,6 +11,13 @@
 #include "frontend/checker_internal.h"
 
 namespace tampc::frontend::check_detail {
+namespace {
+
+// `Int`, `Slot?`: a sort as messages quote it. (Not "`" + name + "`", for which GCC 12 at -O3
+// warns falsely, -Wrestrict, in this file.)
+std::string quoted(Sort sort) { return fmt::format("`{}`", sortName(sort)); }
+
+}  // namespace
 
 std::vector<Sort> Checker::stateParamSorts(const StateDecl& state) {
   std::vector<Sort> sorts;

@@ -28,8 +28,6 @@ inline const Sort kErrorSort{BaseSort::Error, false};
 inline const Sort kIntSort{BaseSort::Int, false};
 inline const Sort kBoolSort{BaseSort::Bool, false};
 
-inline std::string quoted(Sort sort) { return "`" + sortName(sort) + "`"; }
-
 // `S` fits `S?`, `none` fits any `S?`, errors fit everything. In argument positions an `S?` also
 // fits `S` (see checker.cpp's header comment).
 inline bool fits(Sort actual, Sort expected, bool argument) {
