@@ -463,76 +463,96 @@ bool GroundQuery::inDomain(std::uint32_t hole, Value value) const {
   return std::find(info.domain.begin(), info.domain.end(), value) != info.domain.end();
 }
 
-namespace {
-
-
-}  // namespace
-
+// Grounding: each term kind group has its own function, and ground() only dispatches. The
+// groups make their nodes in the order the single switch did (arguments left to right, a
+// decided part stopping before the rest), since node order is search order.
 GId GroundQuery::ground(const Term& t, Env& env) {
   switch (t.kind()) {
     case Kind::IntConst: return constant(Value::integer(t.intValue()));
     case Kind::BoolConst: return t.boolValue() ? true_ : false_;
     case Kind::NoneConst: return constant(Value::none());
-    case Kind::Var: {
-      for (auto it = env.bound.rbegin(); it != env.bound.rend(); ++it)
-        if (*it->first == t.name()) return constant(it->second);
-      auto found = vars_.find(t.name());
-      if (found == vars_.end()) throw GroundError(fmt::format("`{}` has no value here", t.name()));
-      return constant(found->second);
+    case Kind::Var: return groundVar(t, env);
+    case Kind::Hole: return groundHole(t);
+    case Kind::App: return groundApp(t, env);
+    case Kind::Ite: case Kind::Not: case Kind::And: case Kind::Or: case Kind::Implies: case Kind::Iff:
+      return groundConnective(t, env);
+    case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge:
+      return groundComparison(t, env);
+    case Kind::Add: case Kind::Mul: case Kind::Sub: case Kind::Neg: return groundArithmetic(t, env);
+    case Kind::Forall:
+    case Kind::Exists: return groundQuantifier(t, env);
+  }
+  throw GroundError("unknown term kind");
+}
+
+GId GroundQuery::groundVar(const Term& t, const Env& env) {
+  for (auto it = env.bound.rbegin(); it != env.bound.rend(); ++it)
+    if (*it->first == t.name()) return constant(it->second);
+  auto found = vars_.find(t.name());
+  if (found == vars_.end()) throw GroundError(fmt::format("`{}` has no value here", t.name()));
+  return constant(found->second);
+}
+
+GId GroundQuery::groundHole(const Term& t) {
+  if (auto known = holeNodes_.find(t.node()); known != holeNodes_.end()) return known->second.second;
+  GId result;
+  if (auto f = fixed_.find(t.name()); f != fixed_.end()) {
+    result = constant(f->second);
+  } else {
+    auto id = findHole(t.name());
+    if (!id) throw GroundError(fmt::format("hole `?{}` is not declared in this query", t.name()));
+    result = holeRef(*id);
+  }
+  holeNodes_.emplace(t.node(), std::pair{t, result});
+  return result;
+}
+
+// The state symbol an application of state reads, cached by term node.
+std::size_t GroundQuery::stateSymbol(const Term& t) {
+  auto byNode = stateNodes_.find(t.node());
+  if (byNode == stateNodes_.end()) {
+    auto cached = stateIds_.find(t.name());
+    if (cached == stateIds_.end()) {
+      auto id = state_.symbolId(t.name());
+      if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
+      cached = stateIds_.emplace(t.name(), *id).first;
     }
-    case Kind::Hole: {
-      if (auto known = holeNodes_.find(t.node()); known != holeNodes_.end()) return known->second.second;
-      GId result;
-      if (auto f = fixed_.find(t.name()); f != fixed_.end()) {
-        result = constant(f->second);
-      } else {
-        auto id = findHole(t.name());
-        if (!id) throw GroundError(fmt::format("hole `?{}` is not declared in this query", t.name()));
-        result = holeRef(*id);
-      }
-      holeNodes_.emplace(t.node(), std::pair{t, result});
-      return result;
-    }
-    case Kind::App: {
-      bool state = t.symbol() == wp::SymbolKind::State;
-      if (!state && t.symbol() != wp::SymbolKind::Builtin)
-        throw GroundError(fmt::format("function `{}` has no definition the planner can evaluate", t.name()));
-      std::size_t symbol = 0;
-      if (state) {
-        auto byNode = stateNodes_.find(t.node());
-        if (byNode == stateNodes_.end()) {
-          auto cached = stateIds_.find(t.name());
-          if (cached == stateIds_.end()) {
-            auto id = state_.symbolId(t.name());
-            if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
-            cached = stateIds_.emplace(t.name(), *id).first;
-          }
-          byNode = stateNodes_.emplace(t.node(), std::pair{t, cached->second}).first;
-        }
-        symbol = byNode->second.second;
-      } else {
-        symbol = static_cast<std::size_t>(t.builtin());
-      }
-      const std::size_t mark = env.args.size();
-      bool allConst = true;
-      for (const auto& arg : t.args()) {
-        GId g = ground(arg, env);
-        env.args.push_back(g);
-        allConst = allConst && nodes_[g].kind == GKind::Const;
-      }
-      const std::span<const GId> args(env.args.data() + mark, t.arity());
-      GId result;
-      if (allConst) {
-        ArgumentValues values(args.size());
-        for (std::size_t i = 0; i < args.size(); ++i) values[i] = nodes_[args[i]].value;
-        const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values.all()) : nullptr;
-        result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values.all()));
-      } else {
-        result = make(GKind::Lookup, args, lookupTable(state, symbol));
-      }
-      env.args.resize(mark);
-      return result;
-    }
+    byNode = stateNodes_.emplace(t.node(), std::pair{t, cached->second}).first;
+  }
+  return byNode->second.second;
+}
+
+// A builtin or state application: its value when every argument is known (or the hole of the
+// open cell it reads), else a Lookup node.
+GId GroundQuery::groundApp(const Term& t, Env& env) {
+  bool state = t.symbol() == wp::SymbolKind::State;
+  if (!state && t.symbol() != wp::SymbolKind::Builtin)
+    throw GroundError(fmt::format("function `{}` has no definition the planner can evaluate", t.name()));
+  std::size_t symbol = state ? stateSymbol(t) : static_cast<std::size_t>(t.builtin());
+  const std::size_t mark = env.args.size();
+  bool allConst = true;
+  for (const auto& arg : t.args()) {
+    GId g = ground(arg, env);
+    env.args.push_back(g);
+    allConst = allConst && nodes_[g].kind == GKind::Const;
+  }
+  const std::span<const GId> args(env.args.data() + mark, t.arity());
+  GId result;
+  if (allConst) {
+    ArgumentValues values(args.size());
+    for (std::size_t i = 0; i < args.size(); ++i) values[i] = nodes_[args[i]].value;
+    const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values.all()) : nullptr;
+    result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values.all()));
+  } else {
+    result = make(GKind::Lookup, args, lookupTable(state, symbol));
+  }
+  env.args.resize(mark);
+  return result;
+}
+
+// Ite, Not, And, Or, Implies, Iff: a known condition or a deciding part folds.
+GId GroundQuery::groundConnective(const Term& t, Env& env) {
+  switch (t.kind()) {
     case Kind::Ite: {
       GId c = ground(t.arg(0), env);
       if (nodes_[c].kind == GKind::Const) return ground(nodes_[c].value.isTrue() ? t.arg(1) : t.arg(2), env);
@@ -566,23 +586,31 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       if (nodes_[a].kind == GKind::Const) return b;
       return make(GKind::Or, {make(GKind::Not, {a}), b});
     }
-    case Kind::Iff:
+    default:  // Iff
       return make(GKind::Eq, {ground(t.arg(0), env), ground(t.arg(1), env)});
-    case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge: {
-      GId a = ground(t.arg(0), env);
-      GId b = ground(t.arg(1), env);
-      // An atom over an undefined term is false, whatever the other side.
-      for (GId side : {a, b})
-        if (nodes_[side].kind == GKind::Const && !nodes_[side].value.defined()) return false_;
-      switch (t.kind()) {
-        case Kind::Eq: return make(GKind::Eq, {a, b});
-        case Kind::Ne: return make(GKind::Ne, {a, b});
-        case Kind::Lt: return make(GKind::Lt, {a, b});
-        case Kind::Le: return make(GKind::Le, {a, b});
-        case Kind::Gt: return make(GKind::Lt, {b, a});
-        default: return make(GKind::Le, {b, a});
-      }
-    }
+  }
+}
+
+// Eq, Ne, Lt, Le, Gt, Ge (Gt and Ge as Lt and Le with the sides swapped).
+GId GroundQuery::groundComparison(const Term& t, Env& env) {
+  GId a = ground(t.arg(0), env);
+  GId b = ground(t.arg(1), env);
+  // An atom over an undefined term is false, whatever the other side.
+  for (GId side : {a, b})
+    if (nodes_[side].kind == GKind::Const && !nodes_[side].value.defined()) return false_;
+  switch (t.kind()) {
+    case Kind::Eq: return make(GKind::Eq, {a, b});
+    case Kind::Ne: return make(GKind::Ne, {a, b});
+    case Kind::Lt: return make(GKind::Lt, {a, b});
+    case Kind::Le: return make(GKind::Le, {a, b});
+    case Kind::Gt: return make(GKind::Lt, {b, a});
+    default: return make(GKind::Le, {b, a});
+  }
+}
+
+// Add, Mul (folded left to right), Sub, Neg.
+GId GroundQuery::groundArithmetic(const Term& t, Env& env) {
+  switch (t.kind()) {
     case Kind::Add: case Kind::Mul: {
       std::vector<GId> args;
       for (const auto& arg : t.args()) args.push_back(ground(arg, env));
@@ -593,11 +621,8 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       return acc;
     }
     case Kind::Sub: return make(GKind::Sub, {ground(t.arg(0), env), ground(t.arg(1), env)});
-    case Kind::Neg: return make(GKind::Neg, {ground(t.arg(0), env)});
-    case Kind::Forall:
-    case Kind::Exists: return groundQuantifier(t, env);
+    default: return make(GKind::Neg, {ground(t.arg(0), env)});  // Neg
   }
-  throw GroundError("unknown term kind");
 }
 
 GId GroundQuery::groundQuantifier(const Term& t, Env& env) {

@@ -235,6 +235,13 @@ class GroundQuery {
   };
   struct Env;
   GId ground(const wp::Term& t, Env& env);
+  GId groundVar(const wp::Term& t, const Env& env);
+  GId groundHole(const wp::Term& t);
+  std::size_t stateSymbol(const wp::Term& t);
+  GId groundApp(const wp::Term& t, Env& env);
+  GId groundConnective(const wp::Term& t, Env& env);
+  GId groundComparison(const wp::Term& t, Env& env);
+  GId groundArithmetic(const wp::Term& t, Env& env);
   Value valueOf(const wp::Term& t, Env& env);
   Value quantifierValue(const wp::Term& t, Env& env);
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
