@@ -234,28 +234,44 @@ struct Search {
   }
 };
 
-}  // namespace
-
-GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& subset, std::size_t effortLimit) {
+// The answer that conjunct `i` of the subset (alone) is refuted.
+GroundAnswer refutedAt(std::size_t i) {
   GroundAnswer answer;
-  const auto& holes = query.holes();
-  Work w{query, {}, std::vector<std::optional<GId>>(holes.size()), {}};
-  for (std::size_t i : subset) w.roots.push_back(query.conjuncts()[i].root);
-  // Step 1.
+  answer.status = GroundAnswer::Status::Unsat;
+  answer.failed = {i};
+  return answer;
+}
+
+// Step 1: a conjunct that grounded to false refutes the subset.
+std::optional<GroundAnswer> refuteConstants(const Work& w) {
   for (std::size_t i = 0; i < w.roots.size(); ++i) {
-    const GNode& n = query.node(w.roots[i]);
-    if (n.kind == GKind::Const && !n.value.isTrue()) {
-      answer.status = GroundAnswer::Status::Unsat;
-      answer.failed = {i};
-      return answer;
-    }
+    const GNode& n = w.q.node(w.roots[i]);
+    if (n.kind == GKind::Const && !n.value.isTrue()) return refutedAt(i);
   }
-  eliminateDefinitions(w);
-  for (const auto& h : holes) w.domains.push_back(h.domain);
-  // Step 3 to a fixpoint: filter domains by unary conjuncts, fold what the narrowed domains
-  // decide, and look again (folding can leave a conjunct with one hole).
-  std::vector<std::size_t> multi;
-  std::vector<bool> needed(holes.size(), false);
+  return std::nullopt;
+}
+
+// Step 3 for conjunct `i`, which has the one hole `h`: keeps the values of its domain that
+// satisfy it. Returns whether the domain narrowed.
+bool filterUnary(Work& w, std::size_t i, std::uint32_t h) {
+  std::vector<std::optional<Value>> assignment(w.domains.size());
+  std::vector<Value> kept;
+  for (const Value& v : w.domains[h]) {
+    assignment[h] = v;
+    auto value = w.q.eval(w.roots[i], assignment);
+    if (value && value->isTrue()) kept.push_back(v);
+  }
+  bool narrowed = kept.size() != w.domains[h].size();
+  w.domains[h] = std::move(kept);
+  return narrowed;
+}
+
+// Step 3 to a fixpoint: filter domains by unary conjuncts, fold what the narrowed domains
+// decide, and look again (folding can leave a conjunct with one hole). Leaves in `multi` the
+// conjuncts over several holes and marks in `needed` the holes the search must assign. Returns
+// an answer when propagation already decides (or an Int hole leaves it to Z3).
+std::optional<GroundAnswer> propagate(Work& w, std::vector<std::size_t>& multi, std::vector<bool>& needed) {
+  const auto& holes = w.q.holes();
   std::vector<bool> applied(w.roots.size(), false);
   // The first pass folds even when no domain narrowed: a part over one open cell whose every
   // value agrees (`region(base(loc(o)))` over the slots of one region) is decided already.
@@ -264,81 +280,63 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
     multi.clear();
     for (std::size_t i = 0; i < w.roots.size(); ++i) {
       if (applied[i]) continue;
-      const GNode& n = query.node(w.roots[i]);
+      const GNode& n = w.q.node(w.roots[i]);
       if (n.kind == GKind::Const) {
-        if (!n.value.isTrue()) {
-          answer.status = GroundAnswer::Status::Unsat;
-          answer.failed = {i};
-          return answer;
-        }
+        if (!n.value.isTrue()) return refutedAt(i);
         applied[i] = true;
         continue;
       }
       for (auto h : n.holes)
-        if (!holes[h].finite) return answer;  // an Int hole: Z3's job
+        if (!holes[h].finite) return GroundAnswer{};  // an Int hole: Z3's job
       if (n.holes.size() == 1) {
         std::uint32_t h = n.holes[0];
-        std::vector<std::optional<Value>> assignment(holes.size());
-        std::vector<Value> kept;
-        for (const Value& v : w.domains[h]) {
-          assignment[h] = v;
-          auto value = query.eval(w.roots[i], assignment);
-          if (value && value->isTrue()) kept.push_back(v);
-        }
-        progress = progress || kept.size() != w.domains[h].size();
-        w.domains[h] = std::move(kept);
+        progress = filterUnary(w, i, h) || progress;
         applied[i] = true;
         needed[h] = true;
-        if (w.domains[h].empty()) {
-          answer.status = GroundAnswer::Status::Unsat;
-          answer.failed = {i};
-          return answer;
-        }
+        if (w.domains[h].empty()) return refutedAt(i);
         continue;
       }
       multi.push_back(i);
     }
-    if (progress || (first && query.hasOpenCells())) {
+    if (progress || (first && w.q.hasOpenCells())) {
       progress = true;
       std::unordered_map<GId, GId> done;
       for (std::size_t i : multi) w.roots[i] = foldOverDomains(w, w.roots[i], done);
     }
   }
   for (std::size_t i : multi)
-    for (auto h : query.node(w.roots[i]).holes) needed[h] = true;
-  // Step 4.
-  Search search{w, {}, {}, std::vector<std::optional<Value>>(holes.size()), 0, effortLimit, false};
+    for (auto h : w.q.node(w.roots[i]).holes) needed[h] = true;
+  return std::nullopt;
+}
+
+// Step 4's plan: the holes to assign, smallest domain first, and per depth the conjuncts to
+// check. Three-valued evaluation refutes a partly assigned conjunct as soon as one of its parts
+// is false, so each conjunct is checked from its first assigned hole on.
+void planSearch(Search& search, const std::vector<std::size_t>& multi, const std::vector<bool>& needed) {
+  const Work& w = search.w;
+  const std::size_t holeCount = needed.size();
   // Without a conjunct over several holes, every value left in a domain works: no search.
-  for (std::size_t h = 0; h < holes.size() && !multi.empty(); ++h)
+  for (std::size_t h = 0; h < holeCount && !multi.empty(); ++h)
     if (needed[h] && !w.defs[h]) search.order.push_back(h);
   std::stable_sort(search.order.begin(), search.order.end(),
                    [&](std::size_t a, std::size_t b) { return w.domains[a].size() < w.domains[b].size(); });
-  std::vector<std::size_t> position(holes.size(), 0);
+  std::vector<std::size_t> position(holeCount, 0);
   for (std::size_t d = 0; d < search.order.size(); ++d) position[search.order[d]] = d;
   search.checkAt.resize(search.order.size());
-  // Three-valued evaluation refutes a partly assigned conjunct as soon as one of its parts is
-  // false, so each conjunct is checked from its first assigned hole on.
   for (std::size_t r : multi) {
     std::size_t first = search.order.size();
-    for (auto h : query.node(w.roots[r]).holes) first = std::min(first, position[h]);
+    for (auto h : w.q.node(w.roots[r]).holes) first = std::min(first, position[h]);
     for (std::size_t d = first; d < search.order.size(); ++d) search.checkAt[d].push_back(r);
   }
-  auto giveUp = [&] {
-    answer.roots = w.roots;
-    answer.domains = w.domains;
-    answer.defs = w.defs;
-    return answer;
-  };
-  bool found = query.hasOpenCells() ? !search.runDynamic(multi) : search.run(0);
-  if (!found) {
-    if (search.exhausted) return giveUp();
-    answer.status = GroundAnswer::Status::Unsat;
-    answer.failed = multi;
-    return answer;
-  }
-  // A model: the search's values, any value for holes nothing constrains, and the defined
-  // holes evaluated from their definitions.
-  for (std::size_t h = 0; h < holes.size(); ++h) {
+}
+
+// A model: the search's values, any value for holes nothing constrains, and the defined holes
+// evaluated from their definitions.
+GroundAnswer modelOf(Search& search) {
+  GroundAnswer answer;
+  const Work& w = search.w;
+  const std::size_t holeCount = search.assignment.size();
+  for (std::size_t h = 0; h < holeCount; ++h) {
     if (search.assignment[h] || w.defs[h]) continue;
     if (w.domains[h].empty()) {  // ∃ over an empty sort
       answer.status = GroundAnswer::Status::Unsat;
@@ -346,10 +344,39 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
     }
     search.assignment[h] = w.domains[h].front();
   }
-  for (std::size_t h = 0; h < holes.size(); ++h)
-    if (w.defs[h]) search.assignment[h] = query.eval(*w.defs[h], search.assignment);
+  for (std::size_t h = 0; h < holeCount; ++h)
+    if (w.defs[h]) search.assignment[h] = w.q.eval(*w.defs[h], search.assignment);
   answer.status = GroundAnswer::Status::Sat;
   for (auto& v : search.assignment) answer.model.push_back(v.value_or(Value::undefined()));
+  return answer;
+}
+
+}  // namespace
+
+GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& subset, std::size_t effortLimit) {
+  const auto& holes = query.holes();
+  Work w{query, {}, std::vector<std::optional<GId>>(holes.size()), {}};
+  for (std::size_t i : subset) w.roots.push_back(query.conjuncts()[i].root);
+  if (auto decided = refuteConstants(w)) return std::move(*decided);  // step 1
+  eliminateDefinitions(w);                                           // step 2
+  for (const auto& h : holes) w.domains.push_back(h.domain);
+  std::vector<std::size_t> multi;
+  std::vector<bool> needed(holes.size(), false);
+  if (auto decided = propagate(w, multi, needed)) return std::move(*decided);  // step 3
+  // Step 4.
+  Search search{w, {}, {}, std::vector<std::optional<Value>>(holes.size()), 0, effortLimit, false};
+  planSearch(search, multi, needed);
+  bool found = query.hasOpenCells() ? !search.runDynamic(multi) : search.run(0);
+  if (found) return modelOf(search);
+  GroundAnswer answer;
+  if (search.exhausted) {  // too large for this search: what propagation left goes to Z3
+    answer.roots = w.roots;
+    answer.domains = w.domains;
+    answer.defs = w.defs;
+    return answer;
+  }
+  answer.status = GroundAnswer::Status::Unsat;
+  answer.failed = multi;
   return answer;
 }
 
