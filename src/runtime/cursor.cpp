@@ -49,7 +49,7 @@ Cursor ProgramWalker::start() const {
 // after backtracking names its holes as before (its learned requirements mention them).
 std::string ProgramWalker::holeSuffix(const Position& position) {
   auto [it, inserted] = ids_.emplace(position, ids_.size() + 1);
-  return "#" + std::to_string(it->second);
+  return fmt::format("#{}", it->second);
 }
 
 Position ProgramWalker::positionOf(const Cursor& cursor) const {

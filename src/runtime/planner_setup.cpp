@@ -210,7 +210,7 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
       bindings[p.name] = *v;
     } else {
       diags.error(DiagKind::PlanBadBinding, p.span, "{} names no {} of the world", how,
-                  sort.base == ast::BaseSort::Int ? "integer" : "`" + ast::sortName(sort) + "`");
+                  sort.base == ast::BaseSort::Int ? std::string("integer") : fmt::format("`{}`", ast::sortName(sort)));
       ok = false;
     }
   }
