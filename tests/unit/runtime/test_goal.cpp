@@ -8,6 +8,8 @@
 // message prints the formula.
 #include <doctest/doctest.h>
 
+#include "test_rng.h"
+
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -29,21 +31,7 @@ using wp::Term;
 
 namespace {
 
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
-  bool chance(int percent) { return range(1, 100) <= percent; }
-
- private:
-  std::uint64_t state_;
-};
+using testing::Rng;
 
 world::World randomWorld(Rng& rng) {
   using namespace world;

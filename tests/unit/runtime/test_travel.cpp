@@ -3,6 +3,8 @@
 // travelExceeds at and below it, the requirement it gives a segment, and where it gives up.
 #include <doctest/doctest.h>
 
+#include "test_rng.h"
+
 #include <sstream>
 
 #include "planner_parts_fixture.h"
@@ -206,22 +208,7 @@ TEST_CASE("least travel gives up: a `while exists`, or no bound on an Int") {
 
 namespace {
 
-// splitmix64, as in test_property.cpp.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
-  bool chance(int percent) { return range(1, 100) <= percent; }
-
- private:
-  std::uint64_t state_;
-};
+using testing::Rng;
 
 // A small random world: 2-5 bases (b0 the machine's, b1 the storage's), 8-10 slots, random paths
 // and blockings, 1-3 objects on slots.
