@@ -292,7 +292,9 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     auto rest = globals.empty() ? first : leastGrowth(own, ownReqs, openCells(atEnd));
     if (!first || !rest || !wp::addTo(later, *rest)) return false;
     costs.later.emplace_back(x, *rest);
-    firstExtra = std::min(firstExtra.value_or(*first - *rest), *first - *rest);
+    auto extra = wp::checkedSub(*first, *rest);
+    if (!extra) return false;
+    firstExtra = std::min(firstExtra.value_or(*extra), *extra);
   }
   if (!wp::addTo(later, firstExtra.value_or(0)) || !addLeast(later)) return false;
   stages_.push_back({std::nullopt, loop, least_});
