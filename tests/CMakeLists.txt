@@ -39,3 +39,16 @@ add_test(NAME corpus/bad-input
 add_test(NAME golden/diagnostic-coverage
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/coverage.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# Differential: `tampc wp --check` and its `--format smt2` script through z3 agree on every
+# shipped program's obligations (tests/differential/wp_smt2_agreement.py). The programs under
+# golden/wp/unknown are left out: they are there to time out.
+find_program(Z3_EXECUTABLE z3 REQUIRED)
+file(GLOB_RECURSE wp_programs CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/outlines/*.tp ${PROJECT_SOURCE_DIR}/examples/*.tp
+     ${CMAKE_CURRENT_SOURCE_DIR}/golden/wp/*.tp ${CMAKE_CURRENT_SOURCE_DIR}/differential/*.tp)
+list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/unknown/")
+add_test(NAME differential/wp-smt2-agrees-with-check
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_smt2_agreement.py
+                 --tampc $<TARGET_FILE:tampc> --z3 ${Z3_EXECUTABLE} ${wp_programs}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -6,9 +6,18 @@ namespace tampc::wp {
 
 namespace {
 
+// The names free in `t` that a binder must not take: its free variables, and the names of the
+// symbols it applies (state, functions, builtins). A state variable `j` and a bound variable `j`
+// are different terms, but every printer (text, LaTeX, SMT-LIB) writes both as `j`, so a binder
+// named like a symbol in its scope would make the printed formula mean something else: SMT-LIB's
+// `(forall ((j Int)) (> j j))` captures the constant.
 std::vector<std::string> freeNames(const Term& t) {
   std::vector<std::string> out;
   for (auto& v : freeVars(t)) out.push_back(std::move(v.name));
+  walk(t, [&](const Term& s) {
+    if (s.kind() == Kind::App && std::find(out.begin(), out.end(), s.name()) == out.end()) out.push_back(s.name());
+    return true;
+  });
   return out;
 }
 
