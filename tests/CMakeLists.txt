@@ -52,3 +52,8 @@ add_test(NAME differential/wp-smt2-agrees-with-check
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_smt2_agreement.py
                  --tampc $<TARGET_FILE:tampc> --z3 ${Z3_EXECUTABLE} ${wp_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
+add_test(NAME cli/failed-write-keeps-file
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/failed_write_keeps_file.py $<TARGET_FILE:tampc>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,10 @@
 #include "cli/args.h"
 
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
 namespace tampc::cli {
 
 std::optional<std::string> Args::value(const std::string& name) const {
@@ -69,6 +74,22 @@ std::optional<Args> parseArgs(const std::vector<std::string>& argv, std::size_t 
     slot.push_back(value);
   }
   return args;
+}
+
+bool secondsOption(const Args& args, const std::string& name, std::optional<double>& seconds, std::string& error) {
+  seconds.reset();
+  auto text = args.value(name);
+  if (!text) return true;
+  double value = 0;
+  auto [end, failure] = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (failure != std::errc() || end != text->data() + text->size() || !std::isfinite(value) || value <= 0) {
+    error = fmt::format("`--{} {}` is not a time limit: give a positive number of seconds (`30`, `0.5`); "
+                        "{:.0f} or more means no limit",
+                        name, *text, kNoTimeLimit);
+    return false;
+  }
+  if (value < kNoTimeLimit) seconds = value;
+  return true;
 }
 
 }  // namespace tampc::cli

@@ -27,6 +27,14 @@ struct Args {
   std::vector<std::string> values(const std::string& name) const;
 };
 
+// A time limit such as `--timeout SEC`: a finite, positive number of seconds (`30`, `0.5`,
+// `1e3`). From kNoTimeLimit on (a million seconds, about eleven days) it means no limit, and
+// `seconds` stays empty, as it does when the option is absent; so the milliseconds of a limit
+// always fit an `unsigned`. On anything else (`0`, `-1`, `inf`, `nan`, `10s`) returns false and
+// sets `error`.
+inline constexpr double kNoTimeLimit = 1e6;
+bool secondsOption(const Args& args, const std::string& name, std::optional<double>& seconds, std::string& error);
+
 // Parses argv[first..]; on a malformed command line returns nothing and sets `error`.
 std::optional<Args> parseArgs(const std::vector<std::string>& argv, std::size_t first,
                               const std::vector<OptionSpec>& specs, std::string& error);

@@ -57,9 +57,10 @@ int runPlan(const Args& args) {
   std::optional<std::int64_t> maxLength;
   std::optional<std::uint64_t> maxBacktracks;
   std::optional<double> timeout;
-  if (!numberOption(args, "max-length", maxLength) || !numberOption(args, "max-backtracks", maxBacktracks) ||
-      !numberOption(args, "timeout", timeout))
+  std::string timeoutError;
+  if (!numberOption(args, "max-length", maxLength) || !numberOption(args, "max-backtracks", maxBacktracks))
     return kExitBadInput;
+  if (!secondsOption(args, "timeout", timeout, timeoutError)) return usage(timeoutError), kExitBadInput;
   request.maxLength = maxLength;
 
   frontend::SourceManager sources;
@@ -80,7 +81,8 @@ int runPlan(const Args& args) {
   runtime::PlanOptions options;
   options.maxBacktracks = maxBacktracks;
   options.timeoutSeconds = timeout;
-  if (timeout) options.solver.timeoutMs = static_cast<unsigned>(*timeout * 1000);
+  // Below kNoTimeLimit seconds, so the milliseconds fit; at least 1, since 0 means none.
+  if (timeout) options.solver.timeoutMs = std::max(1u, static_cast<unsigned>(*timeout * 1000));
   try {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();

@@ -1,7 +1,9 @@
 // `tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]` and
 // `tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']`: weakest preconditions and proof
 // obligations (docs/wp.md).
+#include <algorithm>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "cli/commands.h"
@@ -169,12 +171,12 @@ int runWp(const Args& args) {
   std::optional<unsigned> timeoutMs;
   if (args.has("check")) {
     timeoutMs = 10000;
-    if (auto t = args.value("timeout")) {
-      char* end = nullptr;
-      unsigned long seconds = std::strtoul(t->c_str(), &end, 10);
-      if (t->empty() || *end != '\0' || seconds == 0 || seconds > 86400)
-        return usage("`--timeout` takes a number of seconds between 1 and 86400");
-      timeoutMs = static_cast<unsigned>(seconds * 1000);
+    if (args.has("timeout")) {
+      std::optional<double> seconds;
+      std::string error;
+      if (!secondsOption(args, "timeout", seconds, error)) return usage(error);
+      // Z3's own default is no limit: the largest timeout it takes.
+      timeoutMs = seconds ? std::max(1u, static_cast<unsigned>(*seconds * 1000)) : std::numeric_limits<unsigned>::max();
     }
   }
 

@@ -1,4 +1,5 @@
 // tampc: argument handling only. Each subcommand's work lives in cmd_<name>.cpp.
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -131,6 +132,9 @@ std::string bundledRoot() {
 }  // namespace tampc::cli
 
 int main(int argc, char** argv) {
+  // Past a file-size limit a write fails with EFBIG instead of killing the process, so the
+  // command can say what it could not write (output.cpp keeps the earlier file).
+  std::signal(SIGXFSZ, SIG_IGN);
   // Any exception escaping a phase is a bug in tampc, not in the input: say so and exit 4
   // rather than letting the runtime abort.
   try {
