@@ -3,7 +3,7 @@
 // travelExceeds at and below it, the requirement it gives a segment, and where it gives up.
 #include <doctest/doctest.h>
 
-#include "test_rng.h"
+#include "random_worlds.h"
 
 #include <sstream>
 
@@ -206,90 +206,51 @@ TEST_CASE("least travel gives up: a `while exists`, or no bound on an Int") {
   }
 }
 
-namespace {
-
+using testing::BruteForce;
+using testing::generate;
+using testing::Outline;
+using testing::RandomWorld;
 using testing::Rng;
 
-// A small random world: 2-5 bases (b0 the machine's, b1 the storage's), 8-10 slots, random paths
-// and blockings, 1-3 objects on slots.
-std::string randomWorld(Rng& rng) {
-  static const char* const kRegions[] = {"machine", "storage", "surface"};
-  std::ostringstream text;
-  text << "domain random {\n  region machine;\n  region storage;\n  region surface;\n";
-  int bases = rng.range(2, 5);
-  for (int b = 0; b < bases; ++b) text << "  base b" << b << " in " << kRegions[b < 2 ? b : rng.range(0, 2)] << ";\n";
-  int slots = rng.range(8, 10);  // four each at b0 and b1, so the regions have room
-  for (int s = 0; s < slots; ++s) text << "  slot s" << s << " at b" << (s < 8 ? s / 4 : rng.range(0, bases - 1)) << ";\n";
-  for (int a = 0; a < bases; ++a)
-    for (int b = a + 1; b < bases; ++b)
-      if (rng.chance(85)) text << "  path b" << a << " -- b" << b << " length " << rng.range(1, 6) << ";\n";
-  for (int a = 0; a < slots; ++a)
-    for (int b = 0; b < slots; ++b)
-      if (a != b && rng.chance(8)) text << "  blocks s" << a << " -> s" << b << ";\n";
-  text << "}\nscene random of random {\n  robot at b" << rng.range(0, bases - 1) << ";\n";
-  std::vector<int> free(slots);
-  for (int s = 0; s < slots; ++s) free[s] = s;
-  int objects = rng.range(1, 3);
-  for (int o = 0; o < objects; ++o) {
-    auto pick = free.begin() + rng.range(0, static_cast<int>(free.size()) - 1);
-    text << "  object o" << o << " at s" << *pick << " size 1" << (rng.chance(85) ? " waiting" : "") << ";\n";
-    free.erase(pick);
-  }
-  text << "}\n";
-  return text.str();
-}
-
-}  // namespace
-
-TEST_CASE("least travel on random worlds: never more than the shortest plan") {
-  // The shortest plan: the search alone (the bound off), asked again under one less than each
-  // plan it finds, until there is none.
-  auto plan = [](const std::string& world, std::int64_t max) {
-    Prepared p(kPack, world, max, true);
-    runtime::PlanOptions options;
-    options.boundTravel = false;
-    options.timeoutSeconds = 20;
-    return runtime::planIncremental(p.program(), *p.prepared->view, p.initial(), p.prepared->bindings, options,
-                                    p.sources);
-  };
-  constexpr int kWorlds = 30;
+TEST_CASE("least travel on random worlds: never more than the shortest plan the brute force finds") {
+  // The shortest plan by brute force (random_worlds.h, independent of the planner): the least
+  // max_length under which pack_process_store has a plan. The bound must not exceed it, and at
+  // that length it must not say "no plan".
+  constexpr int kWorlds = 80;
+  constexpr std::int64_t kFar = 1000000;
   Rng rng(20261219);
-  int compared = 0, positive = 0, measured = 0;
+  int compared = 0, positive = 0, tight = 0;
   for (int i = 0; i < kWorlds; ++i) {
-    std::string world = randomWorld(rng);
+    RandomWorld w = generate(rng);
+    auto exists = [&](std::int64_t max) {
+      RandomWorld at = w;
+      at.maxLength = max;
+      return BruteForce(at, Outline::PackProcessStore).planExists();
+    };
+    if (!exists(kFar)) continue;
+    std::int64_t none = -1, some = kFar;  // no plan within `none`, a plan within `some`
+    while (some - none > 1) {
+      std::int64_t mid = none + (some - none) / 2;
+      (exists(mid) ? some : none) = mid;
+    }
     CAPTURE(i);
-    CAPTURE(world);
-    Prepared p(kPack, world, 1000, true);
+    CAPTURE(w.text);
+    CAPTURE(some);
+    Prepared p(kPack, w.text, some, true);
     Parts parts(p);
     auto travel = runtime::measureLeastTravel(parts.context, p.initial());
-    measured += travel.has_value();
-    auto outcome = plan(world, 1000);
-    REQUIRE(outcome.kind != runtime::PlanOutcome::Kind::Unknown);
-    if (!travel || outcome.kind != runtime::PlanOutcome::Kind::Found) continue;
-    std::int64_t shortest = outcome.plan.totalLength();
-    for (int tries = 0; tries < 20 && shortest > 0; ++tries) {
-      auto shorter = plan(world, shortest - 1);
-      REQUIRE(shorter.kind != runtime::PlanOutcome::Kind::Unknown);
-      if (shorter.kind != runtime::PlanOutcome::Kind::Found) break;
-      REQUIRE(shorter.plan.totalLength() < shortest);
-      shortest = shorter.plan.totalLength();
-    }
+    if (!travel) continue;
     ++compared;
-    CAPTURE(shortest);
     CHECK(travel->total >= 0);
-    CHECK(travel->total <= shortest);
-    // At the shortest plan's length the bound must not say "no plan".
-    Prepared atShortest(kPack, world, shortest, true);
-    Parts atParts(atShortest);
-    auto again = runtime::measureLeastTravel(atParts.context, atShortest.initial());
-    REQUIRE(again);
-    CHECK(again->total == travel->total);
-    CHECK_FALSE(runtime::travelExceeds(atParts.context, *again, atShortest.initial()));
+    CHECK(travel->total <= some);
+    CHECK_FALSE(runtime::travelExceeds(parts.context, *travel, p.initial()));
     positive += travel->total > 0;
+    tight += travel->total == some;
   }
-  // Enough worlds are measured and planned, and the bound is not trivially 0 (with this seed 29
-  // of 30 are measured, 27 compared, 23 positive, and all 27 equal to the shortest plan).
-  CHECK(measured >= kWorlds * 3 / 4);
-  CHECK(compared >= kWorlds / 2);
+  // Enough worlds have a plan and are measured, and the bound is not trivially 0 (with this seed
+  // 21 of the 80 have a plan and are measured, and 18 of those bounds equal the shortest plan).
+  CAPTURE(tight);
+  CHECK(compared >= 20);
   CHECK(positive >= compared / 2);
+  CHECK(tight >= compared / 2);
 }

@@ -1,0 +1,223 @@
+#pragma once
+// Small random worlds of the thesis's shape, and a brute force over them, for the runtime's
+// property tests (test_property.cpp, test_travel.cpp).
+//
+// The brute force shares nothing with the planner, the wp code or world::Routes: it computes
+// shortest distances itself (Floyd–Warshall over the world's paths) and enumerates every order of
+// the waiting objects and every slot choice in both phases, applying the outline's rules as
+// stdlib/tamp.tp states them:
+//   findPlace(?slot, r)  ?slot in r, free and clear, judged before the pickup (so the object in
+//                        hand still counts where it stands);
+//   pickup(o, ?p)        empty hand, o on a slot, that slot clear; the robot travels there;
+//   place(o, ?slot, ?p)  ?slot free and clear once o is lifted; the robot travels there;
+//   run(machine)         marks the objects standing in the machine processed;
+//   require always traveled <= max_length after every step, and the final goal.
+// thesis.tp adds its heuristics and a strict bound:
+//   findPlace            ?slot blocks no other free slot of its region;
+//   pickup (packing)     no waiting object outside the machine is larger than o;
+//   require always traveled < max_length.
+// The worlds are generated deterministically (test_rng.h), so a failure reproduces exactly.
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_rng.h"
+
+namespace tampc::testing {
+
+constexpr std::int64_t kNoRoute = std::numeric_limits<std::int64_t>::max();
+enum RegionKind { kMachine = 0, kStorage = 1, kSurface = 2 };
+
+struct RandomObject {
+  std::optional<int> slot;  // none = held
+  int size = 1;
+  bool waiting = false;
+};
+
+// One random world, kept both as our syntax (for the loader) and as plain tables (for the brute
+// force).
+struct RandomWorld {
+  std::vector<int> baseRegion;                    // RegionKind per base
+  std::vector<int> slotBase;
+  std::vector<std::vector<bool>> blocks;          // blocks[blocker][blocked]
+  std::vector<std::vector<std::int64_t>> dist;    // shortest distances, kNoRoute when none
+  std::vector<RandomObject> objects;
+  int robot = 0;
+  std::int64_t maxLength = 0;
+  std::string text;
+
+  bool inRegion(int slot, int region) const { return baseRegion[slotBase[slot]] == region; }
+};
+
+inline RandomWorld generate(Rng& rng) {
+  static const char* const kRegionNames[] = {"machine", "storage", "surface"};
+  RandomWorld w;
+  int bases = rng.range(2, 4);
+  for (int b = 0; b < bases; ++b) w.baseRegion.push_back(b < 2 ? b : rng.range(0, 2));
+  int slots = rng.range(4, 8);
+  for (int s = 0; s < slots; ++s) w.slotBase.push_back(rng.range(0, bases - 1));
+
+  std::ostringstream text;
+  text << "domain random {\n";
+  for (const char* name : kRegionNames) text << "  region " << name << ";\n";
+  for (int b = 0; b < bases; ++b) text << "  base b" << b << " in " << kRegionNames[w.baseRegion[b]] << ";\n";
+  for (int s = 0; s < slots; ++s) text << "  slot s" << s << " at b" << w.slotBase[s] << ";\n";
+
+  w.dist.assign(bases, std::vector<std::int64_t>(bases, kNoRoute));
+  for (int b = 0; b < bases; ++b) w.dist[b][b] = 0;
+  for (int a = 0; a < bases; ++a)
+    for (int b = a + 1; b < bases; ++b)
+      for (int copies = 0; copies < 2 && rng.chance(copies == 0 ? 65 : 15); ++copies) {  // parallel paths too
+        int length = rng.range(1, 5);
+        text << "  path b" << a << " -- b" << b << " length " << length << ";\n";
+        w.dist[a][b] = w.dist[b][a] = std::min<std::int64_t>(w.dist[a][b], length);
+      }
+  for (int k = 0; k < bases; ++k)
+    for (int i = 0; i < bases; ++i)
+      for (int j = 0; j < bases; ++j)
+        if (w.dist[i][k] != kNoRoute && w.dist[k][j] != kNoRoute)
+          w.dist[i][j] = std::min(w.dist[i][j], w.dist[i][k] + w.dist[k][j]);
+
+  w.blocks.assign(slots, std::vector<bool>(slots, false));
+  for (int a = 0; a < slots; ++a)
+    for (int b = 0; b < slots; ++b)
+      if (a != b && rng.chance(12)) {
+        w.blocks[a][b] = true;
+        text << "  blocks s" << a << " -> s" << b << ";\n";
+      }
+  text << "}\n\nscene random of random {\n";
+
+  w.robot = rng.range(0, bases - 1);
+  text << "  robot at b" << w.robot << ";\n";
+  std::vector<int> freeSlots(slots);
+  for (int s = 0; s < slots; ++s) freeSlots[s] = s;
+  int objects = rng.range(1, 3);
+  bool someoneHeld = false;
+  for (int o = 0; o < objects; ++o) {
+    RandomObject object;
+    object.size = rng.range(1, 5);
+    object.waiting = rng.chance(80);
+    text << "  object o" << o;
+    if (!someoneHeld && rng.chance(4)) {
+      someoneHeld = true;
+      text << " held";
+    } else {
+      auto pick = freeSlots.begin() + rng.range(0, static_cast<int>(freeSlots.size()) - 1);
+      object.slot = *pick;
+      freeSlots.erase(pick);
+      text << " at s" << *object.slot;
+    }
+    text << " size " << object.size << (object.waiting ? " waiting" : "") << ";\n";
+    w.objects.push_back(object);
+  }
+  text << "}\n";
+  w.maxLength = rng.range(0, 36);
+  w.text = text.str();
+  return w;
+}
+
+// Which outline the brute force follows.
+enum class Outline { PackProcessStore, Thesis };
+
+// The brute force: depth-first over objects and slots, both phases.
+class BruteForce {
+ public:
+  BruteForce(const RandomWorld& w, Outline outline) : w_(w), thesis_(outline == Outline::Thesis) {
+    for (std::size_t o = 0; o < w.objects.size(); ++o) {
+      loc_.push_back(w.objects[o].slot);
+      if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
+      if (!w.objects[o].slot) holding_ = true;
+    }
+  }
+
+  bool planExists() {
+    std::vector<bool> done(waiting_.size(), false);
+    return phase(kMachine, done, 0, w_.robot, 0);
+  }
+
+ private:
+  bool occupied(int slot) const {
+    return std::any_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && *l == slot; });
+  }
+  bool clear(int slot) const {
+    return std::none_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && w_.blocks[*l][slot]; });
+  }
+  bool travel(int from, int to, std::int64_t& traveled) const {
+    if (w_.dist[from][to] == kNoRoute) return false;
+    traveled += w_.dist[from][to];
+    return withinBound(traveled);
+  }
+  bool withinBound(std::int64_t traveled) const { return thesis_ ? traveled < w_.maxLength : traveled <= w_.maxLength; }
+  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
+  bool blocksNoFreeSlot(int slot, int region) const {
+    for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s)
+      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
+    return true;
+  }
+  // thesis.tp's packing rule: no waiting object outside the machine is larger than o (one held
+  // is outside: `in(none, machine)` is false).
+  bool largestOutside(int o) const {
+    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
+      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
+      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
+    }
+    return true;
+  }
+
+  bool phase(int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
+    if (count == waiting_.size()) {
+      // run(machine) is a step, so `require always` holds after it (which only a strict bound
+      // can break: at 0, thesis.tp has no plan even without objects); every waiting object
+      // stands in the machine now, so all are processed; after storing, the goal holds by
+      // construction.
+      if (region == kStorage) return true;
+      if (!withinBound(traveled)) return false;
+      std::vector<bool> again(waiting_.size(), false);
+      return phase(kStorage, again, 0, robot, traveled);
+    }
+    if (holding_) return false;  // the first pickup needs an empty hand
+    for (std::size_t i = 0; i < waiting_.size(); ++i) {
+      if (done[i]) continue;
+      int o = waiting_[i];
+      for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s) {
+        // findPlace, before the pickup.
+        if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;
+        if (thesis_ && !blocksNoFreeSlot(s, region)) continue;
+        // pickup
+        auto from = loc_[o];
+        if (!from || !clear(*from)) continue;
+        if (thesis_ && region == kMachine && !largestOutside(o)) continue;
+        std::int64_t t = traveled;
+        int pickupBase = w_.slotBase[*from];
+        if (!travel(robot, pickupBase, t)) continue;
+        loc_[o].reset();
+        // place
+        bool ok = !occupied(s) && clear(s) && travel(pickupBase, w_.slotBase[s], t);
+        if (ok) {
+          loc_[o] = s;
+          done[i] = true;
+          bool found = phase(region, done, count + 1, w_.slotBase[s], t);
+          done[i] = false;
+          if (found) {
+            loc_[o] = from;
+            return true;
+          }
+        }
+        loc_[o] = from;
+      }
+    }
+    return false;
+  }
+
+  const RandomWorld& w_;
+  bool thesis_ = false;
+  std::vector<std::optional<int>> loc_;
+  std::vector<int> waiting_;
+  bool holding_ = false;
+};
+
+}  // namespace tampc::testing
