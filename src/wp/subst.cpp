@@ -6,23 +6,42 @@ namespace tampc::wp {
 
 namespace {
 
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// One walk for both kinds of name (substitution notes them for every binding it is given).
+void collectNames(const Term& t, std::vector<std::string>& bound, std::vector<std::string>& out) {
+  switch (t.kind()) {
+    case Kind::Var:
+      if (std::find(bound.rbegin(), bound.rend(), t.name()) == bound.rend() && !contains(out, t.name()))
+        out.push_back(t.name());
+      return;
+    case Kind::Forall:
+    case Kind::Exists: {
+      std::size_t mark = bound.size();
+      for (const auto& b : t.binders()) bound.push_back(b.name);
+      collectNames(t.body(), bound, out);
+      bound.resize(mark);
+      return;
+    }
+    case Kind::App:
+      if (!contains(out, t.name())) out.push_back(t.name());
+      [[fallthrough]];
+    default:
+      for (const auto& a : t.args()) collectNames(a, bound, out);
+  }
+}
+
 // The names free in `t` that a binder must not take: its free variables, and the names of the
 // symbols it applies (state, functions, builtins). A state variable `j` and a bound variable `j`
 // are different terms, but every printer (text, LaTeX, SMT-LIB) writes both as `j`, so a binder
 // named like a symbol in its scope would make the printed formula mean something else: SMT-LIB's
 // `(forall ((j Int)) (> j j))` captures the constant.
 std::vector<std::string> freeNames(const Term& t) {
-  std::vector<std::string> out;
-  for (auto& v : freeVars(t)) out.push_back(std::move(v.name));
-  walk(t, [&](const Term& s) {
-    if (s.kind() == Kind::App && std::find(out.begin(), out.end(), s.name()) == out.end()) out.push_back(s.name());
-    return true;
-  });
+  std::vector<std::string> bound, out;
+  collectNames(t, bound, out);
   return out;
-}
-
-bool contains(const std::vector<std::string>& names, const std::string& name) {
-  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 // Free variables of an update, without its own binders (those are local to it).
