@@ -81,7 +81,7 @@ class Search {
                                                       std::move(reason))};
   }
   bool timedOut() const { return deadline_ && std::chrono::steady_clock::now() > *deadline_; }
-  PlanOutcome finish(PlanOutcome::Kind kind, NoPlan noPlan = {});
+  PlanOutcome finish(Ending ending);
 
   const OutlineProgram& program_;
   const PlanOptions& options_;
@@ -119,15 +119,12 @@ class Search {
 // parent's state and solve it again; on success execute the choice and go on.
 PlanOutcome Search::run() {
   while (true) {
-    if (timedOut()) {
-      Ending out = unknown("the time limit ran out");
-      return finish(out.kind, std::move(out.noPlan));
-    }
+    if (timedOut()) return finish(unknown("the time limit ran out"));
     Node node;
-    if (auto ended = prepare(node)) return finish(ended->kind, std::move(ended->noPlan));
+    if (auto ended = prepare(node)) return finish(std::move(*ended));
     smt::SolveResult result = solve(node);
     while (result.status == smt::Status::Unsat) {
-      if (auto impossible = atFirstConflict()) return finish(PlanOutcome::Kind::NoPlan, std::move(*impossible));
+      if (auto impossible = atFirstConflict()) return finish({PlanOutcome::Kind::NoPlan, std::move(*impossible)});
       // The conflict as a nogood over the failed segment's start state; without one (the core
       // holds a blocking clause, or the segment was reached by a state-dependent decision) the
       // parent's choice is blocked: plain chronological backtracking.
@@ -135,21 +132,19 @@ PlanOutcome Search::run() {
       if (options_.learn && !node.segment.structural) nogood = analyze(node, result.core);
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
       Node parent;
-      if (auto ended = backjump(nogood, reason, parent)) return finish(ended->kind, std::move(ended->noPlan));
+      if (auto ended = backjump(nogood, reason, parent)) return finish(std::move(*ended));
       learnOrBlock(parent, nogood);
       restore(parent);
       node = std::move(parent);
       result = solve(node);
     }
-    if (result.status == smt::Status::Unknown) {
-      Ending out = unknown(result.reason);
-      return finish(out.kind, std::move(out.noPlan));
-    }
+    if (result.status == smt::Status::Unknown) return finish(unknown(result.reason));
     commit(std::move(node));
   }
 }
 
-PlanOutcome Search::finish(PlanOutcome::Kind kind, NoPlan noPlan) {
+PlanOutcome Search::finish(Ending ending) {
+  auto [kind, noPlan] = std::move(ending);
   PlanOutcome outcome;
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   stats_.checks = solver_.stats().checks;

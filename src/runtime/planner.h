@@ -97,8 +97,4 @@ PlanOutcome planIncremental(const OutlineProgram& program, const smt::WorldView&
                             const std::map<std::string, smt::Value>& bindings, const PlanOptions& options,
                             const frontend::SourceManager& sources);
 
-// Evaluates a closed requirement (such as `require final`) on a state.
-bool holdsOn(const wp::Term& formula, const smt::WorldView& view, const State& state,
-             const std::map<std::string, smt::Value>& bindings);
-
 }  // namespace tampc::runtime

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "frontend/ast.h"
-#include "runtime/planner.h"
 
 namespace tampc::runtime {
 
@@ -47,7 +46,7 @@ wp::Term QueryBuilder::constant(Value value, wp::Sort sort) {
   throw std::logic_error("a state cell without a value");
 }
 
-bool holdsOn(const wp::Term& formula, const smt::WorldView& view, const State& state,
+bool holdsOn(const wp::Term& formula, const smt::WorldView& view, const smt::StateView& state,
              const std::map<std::string, Value>& bindings) {
   return QueryBuilder(view, bindings).make(state).evaluate(formula).isTrue();
 }

@@ -43,4 +43,8 @@ class QueryBuilder {
   std::map<std::string, smt::Value> entities_;
 };
 
+// Evaluates a closed requirement (such as `require final`) on a state.
+bool holdsOn(const wp::Term& formula, const smt::WorldView& view, const smt::StateView& state,
+             const std::map<std::string, smt::Value>& bindings);
+
 }  // namespace tampc::runtime

@@ -7,7 +7,6 @@
 #include <set>
 
 #include "runtime/explain.h"
-#include "runtime/planner.h"
 #include "smt/tuples.h"
 #include "wp/arith.h"
 #include "wp/wp.h"
@@ -370,7 +369,7 @@ std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTra
   State after = initial;
   after.write(measured, {}, Value::integer(total));
   for (const auto& [condition, span] : travel.bound.bounds) {
-    if (holdsOn(condition, context.view(), after, context.queries.bindings())) continue;
+    if (context.queries.make(after).evaluate(condition).isTrue()) continue;
     NoPlan out;
     out.kind = NoPlan::Kind::Unsat;
     out.outline = context.program.name;
