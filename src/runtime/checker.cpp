@@ -256,6 +256,13 @@ class Replay {
     return true;
   }
 
+  // The world rules alone cannot give a user action a meaning: its effects are in the outline.
+  bool apply(const CallStep& call) {
+    violate(Rule::Unsupported, "a call of `{}`, an action the world rules do not define; check the plan with its outline",
+            call.action);
+    return true;
+  }
+
   bool apply(const RunStep& run) {
     if (!known(run.region)) {
       violate(Rule::Entity, "run of region #{}, which the domain does not have", run.region.index);

@@ -4,10 +4,17 @@
 // rules independently of how it was found; writers (plan_writer.h) print it as text or JSON
 // (docs/plan-format.md) and the JSON reader turns a stored plan back into this form.
 //
-// The physical actions are those of stdlib/tamp.tp: `pickup(o, ?p)` and `place(o, s, ?p)` each
-// become a `move` along their route followed by the pickup or place (an empty route, when the
-// robot is already there, gives no move); `run(m)` becomes a run; `findPlace` and any other
-// action without a physical effect give no step.
+// Every executed action call with an effect is a step (docs/plan-format.md, "Steps"):
+//   - a call that drives the robot (assigns the stdlib's `robot` along a route) is preceded by a
+//     `move` along that route (an empty route, when the robot is already there, gives no move);
+//   - the stdlib's own actions (stdlib/tamp.tp, recognised by name *and* signature through
+//     stdlib_symbols.h, also when a library such as a battery variant redefines them with extra
+//     effects) keep their readable forms: `pickup(o, ?p)` is a PickupStep, `place(o, s, ?p)` a
+//     PlaceStep, `run(m)` a RunStep; their arguments follow from the step and the move before
+//     it, so the outline-aware checker can replay the outline's own definition of the action;
+//   - any other action with an effect is a CallStep naming the action and all its arguments,
+//     out-holes included;
+//   - a call that assigns nothing (`findPlace`) gives no step.
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -33,8 +40,30 @@ struct RunStep {
   world::RegionId region;
 };
 
+// The value of one argument of a CallStep. Entities are dense world indices of their kind; a
+// Path value is its route as a list of bases (one base: the empty route from a base to itself).
+struct ArgValue {
+  enum class Kind : std::uint8_t { None, Bool, Int, Entity, Route };
+  Kind kind = Kind::None;
+  world::EntityKind entity = world::EntityKind::Object;  // Entity only
+  std::int64_t number = 0;                               // Bool (0 or 1), Int, Entity index
+  std::vector<world::BaseId> route;                      // Route only
+  bool operator==(const ArgValue&) const = default;
+};
+
+struct CallArg {
+  std::string param;  // as declared; an out-hole with its `?` (`?slot`)
+  ArgValue value;
+};
+
+// A call of an action that is not one of the stdlib's readable forms.
+struct CallStep {
+  std::string action;
+  std::vector<CallArg> args;  // in parameter order, out-holes included
+};
+
 struct Step {
-  std::variant<MoveStep, PickupStep, PlaceStep, RunStep> action;
+  std::variant<MoveStep, PickupStep, PlaceStep, RunStep, CallStep> action;
 };
 
 struct Plan {
