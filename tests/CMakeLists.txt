@@ -57,3 +57,13 @@ add_test(NAME differential/wp-smt2-agrees-with-check
 add_test(NAME cli/failed-write-keeps-file
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/failed_write_keeps_file.py $<TARGET_FILE:tampc>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The HTML viewer in a real browser (tests/browser/README.md): Debian's chromium, headless, driven
+# by puppeteer-core, which scripts/install-deps installs into tests/browser/node_modules. The page
+# is the same in every build, so the sanitizer build leaves it out.
+if(NOT TAMPC_SANITIZE)
+  find_program(NODE_EXECUTABLE node)
+  add_test(NAME browser/viewer
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.js --tampc $<TARGET_FILE:tampc>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

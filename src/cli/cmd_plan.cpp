@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/html.h"
 #include "frontend/frontend.h"
 #include "runtime/checker.h"
 #include "runtime/plan_writer.h"
@@ -45,8 +46,8 @@ int runPlan(const Args& args) {
   auto scenePath = args.value("scene");
   if (!domainPath || !scenePath) return usage("planning needs `--domain FILE` and `--scene FILE`"), kExitBadInput;
   std::string format = args.value("emit").value_or("text");
-  if (format != "text" && format != "json")
-    return usage(fmt::format("`--emit {}` is not available; use `text` or `json`", format)), kExitBadInput;
+  if (format != "text" && format != "json" && format != "html")
+    return usage(fmt::format("`--emit {}` is not available; use `text`, `json` or `html`", format)), kExitBadInput;
   std::string strategy = args.value("strategy").value_or("incremental");
   if (strategy != "incremental")
     return usage(fmt::format("strategy `{}` is not available; use `incremental`", strategy)), kExitBadInput;
@@ -107,6 +108,7 @@ int runPlan(const Args& args) {
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) {
     std::string text = format == "json" ? runtime::writeNoPlanJson(outcome.noPlan, sources)
                                         : runtime::writeNoPlanText(outcome.noPlan, sources);
+    if (format == "html") text = planPage(*world, *prepared, {}, outcome.noPlan, sources);
     if (!writeResult(args, text)) return kExitBadInput;
     return outcome.kind == runtime::PlanOutcome::Kind::NoPlan ? kExitNo : kExitUnknown;
   }
@@ -123,8 +125,9 @@ int runPlan(const Args& args) {
     for (const auto& v : report.violations) std::cerr << "  " << v.describe() << "\n";
     return kExitInternal;
   }
-  std::string text = format == "json" ? runtime::writePlanJson(outcome.plan, *world)
-                                      : runtime::writePlanText(outcome.plan, *world);
+  std::string text = format == "json"   ? runtime::writePlanJson(outcome.plan, *world)
+                     : format == "html" ? planPage(*world, *prepared, &outcome.plan, {}, sources)
+                                        : runtime::writePlanText(outcome.plan, *world);
   return writeResult(args, text) ? kExitOk : kExitBadInput;
 }
 

@@ -1,7 +1,9 @@
-// `tampc world --domain D [--scene S] [--emit text|json|tp] [-o FILE]`: load a world and show it.
+// `tampc world --domain D [--scene S] [--emit text|json|tp|svg|html] [-o FILE]`: load a world and show
+// it; svg and html draw it (docs/viewer.md).
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/html.h"
 #include "world/loader.h"
 #include "world/print.h"
 #include "world/routes.h"
@@ -19,8 +21,8 @@ int runWorld(const Args& args) {
     return kExitBadInput;
   }
   std::string emit = args.value("emit").value_or("text");
-  if (emit != "text" && emit != "json" && emit != "tp") {
-    std::cerr << "tampc: error: `--emit " << emit << "` is not known; `world` emits text, json or tp [E0601]\n";
+  if (emit != "text" && emit != "json" && emit != "tp" && emit != "svg" && emit != "html") {
+    std::cerr << "tampc: error: `--emit " << emit << "` is not known; `world` emits text, json, tp, svg or html [E0601]\n";
     return kExitBadInput;
   }
 
@@ -35,7 +37,14 @@ int runWorld(const Args& args) {
     text = world::formatTp(*world);
   } else {
     world::Routes routes = world::Routes::compute(world->domain);
-    text = emit == "json" ? world::formatJson(*world, routes) : world::formatSummary(*world, routes);
+    if (emit == "json") text = world::formatJson(*world, routes);
+    else if (emit == "svg") text = world::formatSvg(*world, routes, world::layoutDomain(world->domain), {});
+    else if (emit == "html") {
+      ViewerInput page;
+      page.title = "domain " + world->domain.name() + (world->scene ? ", scene " + world->scene->name() : "");
+      text = viewerPage(*world, routes, page);
+    }
+    else text = world::formatSummary(*world, routes);
   }
 
   return writeResult(args, text) ? kExitOk : kExitBadInput;
