@@ -24,6 +24,7 @@ find_package(doctest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Z3 REQUIRED IMPORTED_TARGET z3)   # Debian's Z3 has no CMake config, only z3.pc
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # `tampc serve` (src/cli/cmd_serve.cpp)
 
 # Our own code must build without warnings; generated code is exempted where it is compiled.
 set(TAMPC_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor)

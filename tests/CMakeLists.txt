@@ -66,4 +66,7 @@ if(NOT TAMPC_SANITIZE)
   add_test(NAME browser/viewer
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.js --tampc $<TARGET_FILE:tampc>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME browser/serve
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/serve.test.js --tampc $<TARGET_FILE:tampc>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

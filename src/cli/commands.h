@@ -19,6 +19,7 @@ int runWorld(const Args& args);
 int runWp(const Args& args);
 int runPlan(const Args& args);
 int runCheck(const Args& args);
+int runServe(const Args& args);
 
 // Writes a command's result to `-o FILE` or stdout; false (after an E0601 message) when the file
 // cannot be written.

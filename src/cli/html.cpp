@@ -53,7 +53,9 @@ void replaceOnce(std::string& text, const std::string& marker, const std::string
 
 std::string viewerPage(const world::World& world, const world::Routes& routes, const ViewerInput& input) {
   world::Layout layout = world::layoutDomain(world.domain);
-  Json data = {{"world", Json::parse(world::formatJson(world, routes))},
+  Json worldJson = Json::parse(world::formatJson(world, routes));
+  worldJson.erase("distance");  // n² entries the page never reads; the drawing has the routes it shows
+  Json data = {{"world", std::move(worldJson)},
                {"layout", layoutJson(world.domain, layout)},
                {"plan", input.planJson.empty() ? Json() : Json::parse(input.planJson)},
                {"noplan", input.noPlanJson.empty() ? Json() : Json::parse(input.noPlanJson)},

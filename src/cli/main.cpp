@@ -33,15 +33,15 @@ const std::vector<Command>& commands() {
         {"strategy", true, false, "incremental (the default; `global` is not built yet)", ""},
         {"optimize", true, false, "length: minimise the total travel (needs the global strategy, not built yet)", ""},
         {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", "", "N"},
-        {"emit", true, false, "text (default) or json", ""},
+        {"emit", true, false, "text (default), json or html (the viewer, docs/viewer.md)", ""},
         {"timeout", true, false, "solver timeout in seconds", "", "SEC"},
         {"stats", false, false, "print search statistics (queries, backtracks, nogoods, time) to stderr", ""}},
        runPlan},
       {"parse", "tampc parse FILE... [--dump-ast]",
        {kInclude, {"dump-ast", false, false, "print the AST with source spans", ""}},
        runParse},
-      {"world", "tampc world --domain D [--scene S] [--emit text|json|tp]",
-       {kDomain, kScene, kOutput, {"emit", true, false, "text (default), json or tp", ""}},
+      {"world", "tampc world --domain D [--scene S] [--emit text|json|tp|svg|html]",
+       {kDomain, kScene, kOutput, {"emit", true, false, "text (default), json, tp, svg or html", ""}},
        runWorld},
       {"wp", "tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]\n"
              "       tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']",
@@ -60,6 +60,11 @@ const std::vector<Command>& commands() {
         {"machine", true, false, "the region whose `run` processes objects (default masina_za_obradu)", "", "REGION"},
         {"storage", true, false, "the region where processed objects must end (default skladiste)", "", "REGION"}},
        runCheck},
+      {"serve", "tampc serve [--port N] [--root DIR] [--timeout SEC]",
+       {{"port", true, false, "listen on 127.0.0.1:N (default 8080; 0 picks a free port)", "", "N"},
+        {"root", true, false, "serve the outlines and worlds under DIR (default: the current folder)", "", "DIR"},
+        {"timeout", true, false, "time limit of each plan request in seconds (default 30)", "", "SEC"}},
+       runServe},
   };
   return table;
 }

@@ -59,6 +59,8 @@ constexpr const char* kStyle = R"(<style>
 </style>
 )";
 
+constexpr std::size_t kMaxDerivedBases = 40;
+
 struct Drawer {
   const World& world;
   const Routes& routes;
@@ -130,10 +132,13 @@ struct Drawer {
     out += "</g>\n";
   }
 
-  // A derived route for every pair of bases that has one but no path of its own.
+  // A derived route for every pair of bases that has one but no path of its own. There are n²
+  // of them: beyond kMaxDerivedBases bases they would weigh megabytes and cover the drawing, so
+  // the layer is left out (the viewer then says so).
   void derivedRoutes() {
     const Domain& d = world.domain;
     std::size_t n = d.bases().size();
+    if (n > kMaxDerivedBases) return;
     std::vector<bool> direct(n * n, false);
     for (const auto& p : d.paths()) direct[p.a.index * n + p.b.index] = direct[p.b.index * n + p.a.index] = true;
     out += "<g id=\"layer-routes\" class=\"hidden\">\n";
