@@ -98,6 +98,12 @@ async function main() {
     const marked = await page.$eval("#lines div.error", (d) => d.dataset.line);
     const out = await page.$eval("#output", (d) => d.textContent);
     check(out.includes(`${kitchen.outline}:${marked}:`) && out.includes("error:"), `an edited outline's error is shown and line ${marked} marked`);
+    await page.click("#revert");
+    await page.click("#wp-check");
+    await page.waitForFunction(() => /obligation|wp:/.test(document.getElementById("verdict").textContent));
+    const wp = await page.$eval("#output", (d) => d.textContent);
+    check(wp.includes("loop 1") && !(await page.$eval("#viewer", (f) => !f.classList.contains("hidden"))),
+          "wp --check shows the outline's obligations");
     check(errors.length === 0, "no console errors" + (errors.length ? ": " + errors.join("; ") : ""));
   } finally {
     await browser.close();
