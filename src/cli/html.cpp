@@ -20,20 +20,6 @@ std::string scriptSafe(const std::string& json) {
   return out;
 }
 
-std::string htmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 // Positions by name, as the script looks them up.
 Json layoutJson(const world::Domain& d, const world::Layout& layout) {
   Json bases = Json::object(), slots = Json::object();
@@ -63,7 +49,7 @@ std::string viewerPage(const world::World& world, const world::Routes& routes, c
                {"bound", input.bound ? Json(*input.bound) : Json()}};
   std::string page(kViewerPage);
   // The data goes in last, so that no marker text inside it is ever replaced.
-  std::string title = htmlEscape(input.title);
+  std::string title = world::escapeXml(input.title);
   replaceOnce(page, "@TITLE@", title);
   replaceOnce(page, "@TITLE@", title);
   replaceOnce(page, "@SVG@", world::formatSvg(world, routes, layout, input.svg));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "world/layout.h"
 
@@ -29,6 +30,9 @@ struct SvgOptions {
   // drawn with a double border. Keyed by RegionId::index.
   std::map<std::uint32_t, std::string> roles;
 };
+
+// `text` with `&`, `<`, `>` and `"` escaped, for XML and HTML text and attribute values.
+std::string escapeXml(std::string_view text);
 
 // A standalone `<svg>` element (it needs no XML prolog) of the domain and, if there is one, the
 // scene's initial state.

@@ -22,9 +22,7 @@
 
 namespace tampc::world {
 
-namespace {
-
-std::string escape(std::string_view text) {
+std::string escapeXml(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
@@ -37,6 +35,10 @@ std::string escape(std::string_view text) {
   }
   return out;
 }
+
+namespace {
+
+std::string escape(std::string_view text) { return escapeXml(text); }
 
 constexpr const char* kStyle = R"(<style>
   .region rect { fill: #34495e; stroke: #1b2631; stroke-width: 2; }
