@@ -28,7 +28,8 @@ class Builder {
   Obligation make(std::string name, std::string equation, std::string description, const Term& hypothesis,
                   const gcl::Block& block, const Term& post, Span span) {
     Obligation o{std::move(name), std::move(equation), std::move(description), Term{}, span, {}, 0};
-    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify, parent_.format};
+    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify, parent_.format,
+                  parent_.frameLoops};
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
     return o;
@@ -73,7 +74,74 @@ void markLoop(std::vector<Obligation>& out, std::size_t first, int index) {
     if (out[i].loop == 0) out[i].loop = index;
 }
 
+// The targets the block may assign, each once: program variables, state variables and state
+// functions (by name), through calls and nested ifs and loops.
+void assignedTargets(const gcl::Block& block, std::vector<Term>& out) {
+  auto add = [&](const Term& target) {
+    bool seen = std::any_of(out.begin(), out.end(),
+                            [&](const Term& t) { return t.kind() == target.kind() && t.name() == target.name(); });
+    if (!seen) out.push_back(target);
+  };
+  auto guarded = [&](const std::vector<gcl::Guarded>& branches) {
+    for (const auto& b : branches) assignedTargets(b.body, out);
+  };
+  for (const auto& c : block) {
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, gcl::Assign>) {
+            for (const auto& t : n.targets) add(t);
+          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+            add(n.target);
+          } else if constexpr (std::is_same_v<T, gcl::Call>) {
+            assignedTargets(n.body, out);
+          } else if constexpr (std::is_same_v<T, gcl::If> || std::is_same_v<T, gcl::Do>) {
+            guarded(n.branches);
+          }
+        },
+        c.node);
+  }
+}
+
 }  // namespace
+
+Term framedLoop(const gcl::Do& loop, const Term& post) {
+  std::vector<Term> targets;
+  for (const auto& b : loop.branches) assignedTargets(b.body, targets);
+  Term exit = implies(mkAnd(loop.invariant, mkNot(gcl::guardsDisjunction(loop.branches))), post);
+  std::vector<std::string> taken = namesIn({gcl::Command{Span{}, loop}});
+  for (const auto& v : freeVars(post)) taken.push_back(v.name);
+  for (const auto& u : symbols(post)) taken.push_back(u.name);
+  for (const auto& u : symbols(loop.invariant)) taken.push_back(u.name);
+  std::vector<Binder> binders;
+  Substitution fresh;
+  for (const auto& t : targets) {
+    if (t.kind() == Kind::Var) {
+      binders.push_back(Binder{t.name(), t.sort()});
+      continue;
+    }
+    std::string name = freshName(t.name(), taken);
+    taken.push_back(name);
+    if (t.arity() == 0) {
+      binders.push_back(Binder{name, t.sort()});
+      fresh.update(StateUpdate{t.name(), {}, {}, Term{}, var(name, t.sort())});
+      continue;
+    }
+    // f(x1, ..., xn) := f'(x1, ..., xn) everywhere: f' is a new, unconstrained function.
+    std::vector<Binder> xs;
+    std::vector<Term> args;
+    for (std::size_t k = 0; k < t.arity(); ++k) {
+      std::string x = freshName("x", taken);
+      taken.push_back(x);
+      xs.push_back(Binder{x, t.arg(k).sort()});
+      args.push_back(var(x, t.arg(k).sort()));
+    }
+    fresh.update(StateUpdate{t.name(), xs, args, trueTerm(), app(SymbolKind::State, name, args, t.sort())});
+  }
+  Term body = fresh.empty() ? exit : fresh.apply(exit);
+  Term framed = binders.empty() ? body : forall(std::move(binders), body);
+  return mkAnd(loop.invariant, framed);
+}
 
 void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context) {
   std::vector<Obligation>& out = *context.obligations;
@@ -105,22 +173,18 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   out.push_back(builder.claim(prefix + ".bound", "2.64", "the bound is non-negative while the loop runs", pAndBB,
                               compare(Kind::Ge, t, intConst(0)), boundSpan));
 
-  // wp("t0 := t; IF", t < t0) with t0 a name the loop does not use.
+  // wp("t0 := t; IF", t < t0) with t0 a name the loop does not use. t0 is a ghost no statement
+  // assigns, so a loop nested in the body stands for its framed form here (the frame carries t0
+  // and whatever else it leaves alone across it); its own obligations were met in `preserve`.
   std::vector<std::string> taken = namesIn({gcl::Command{loopSpan, loop}});
   for (const auto& v : freeVars(post)) taken.push_back(v.name);
   Term t0 = var(freshName("t0", taken), intSort());
   gcl::Block decrease{gcl::Command{boundSpan, gcl::Assign{{t0}, {t}}}, gcl::Command{loopSpan, gcl::If{loop.branches}}};
-  // Loops nested in the body are met again here, now with the postcondition t < t0: their
-  // obligations for this purpose get this obligation's name in front, to stay distinct.
-  std::vector<Obligation> nested;
-  Builder decreaseBuilder(context, nested);
+  WpContext framing = context;
+  framing.frameLoops = true;
+  Builder decreaseBuilder(framing, out);
   out.push_back(decreaseBuilder.make(prefix + ".decrease", "2.65", "every iteration decreases the bound", pAndBB,
                                      decrease, compare(Kind::Lt, t, t0), boundSpan));
-  for (auto& o : nested) {
-    o.name = prefix + ".decrease/" + o.name;
-    o.loop = 0;
-    out.push_back(std::move(o));
-  }
   markLoop(out, first, loop.index);
 }
 

@@ -10,7 +10,10 @@
 //   preserve.guards       P ∧ Bj ⇒ C1 ∨ ... ∨ Cm   (2.61)
 //   preserve.k            P ∧ Bj ∧ Ck ⇒ wp(Tk, P)  (2.62, 2.63), recursively for nested ifs
 //   bound          P ∧ BB ⇒ t ≥ 0                  (2.64)
-//   decrease       P ∧ BB ⇒ wp(t0 := t; IF, t < t0) (2.65)
+//   decrease       P ∧ BB ⇒ wp(t0 := t; IF, t < t0) (2.65); a loop nested in IF stands for its
+//                  framed form there (framedLoop), so t0 and the outer counters it leaves alone
+//                  keep their values across it, and it adds no `decrease/` obligations of its own
+//                  (its preserve, bound and decrease are those met in `preserve`)
 // We take t ≥ 0 (2.64), not t > 0 (2.37): over the integers a bound that is non-negative while
 // the loop runs and drops on every iteration also forces termination, and ≥ accepts the natural
 // bound `n - i` of `do i <= n`, where > would need `n - i + 1`. See docs/wp.md.
@@ -19,6 +22,12 @@
 #include "wp/wp.h"
 
 namespace tampc::wp {
+
+// The loop's wp with its frame, P ∧ ∀w. (P ∧ ¬BB ⇒ post), w the variables it assigns (a state
+// variable or function it assigns is renamed to a fresh one instead: the formula only ever stands
+// where wp puts it, under ∧ and on the right of ⇒, so a free name means the same as a ∀). Sound
+// when the loop's own preserve obligations hold; used for loops nested in a `decrease` (wp.h).
+Term framedLoop(const gcl::Do& loop, const Term& post);
 
 // Appends the obligations of one loop whose postcondition is `post`.
 void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context);

@@ -138,6 +138,8 @@ class Transformer {
 
   Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
     if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
+    if (ctx_.frameLoops)
+      return finish(ctx_, depth, "loop invariant and frame", "", print(c, ctx_.format), post, framedLoop(d, post));
     if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
     return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant);
   }

@@ -11,7 +11,7 @@
 //   wp(hole introduction, R) = R (holes stay free; the planner chooses them)
 //   wp(call, R) = wp(requires; effects, R)
 //   wp(do ... od, R) = P, the loop's invariant, and the loop's obligations (obligations.h) are
-//   generated for R.
+//   generated for R; with WpContext::frameLoops, P ∧ ∀w. (P ∧ ¬BB ⇒ R) instead (framedLoop).
 // Each result is simplified (simplify.h) before it is used, so formulas stay readable; the
 // simplifier is sound, so this never changes the meaning.
 #include <string>
@@ -51,6 +51,10 @@ struct WpContext {
   std::vector<Obligation>* obligations = nullptr;  // where loops put their obligations
   bool simplify = true;                            // simplify each intermediate result
   Format format = Format::Text;                    // how steps print their statements
+  // Inside a loop's `decrease` obligation (obligations.h): a nested loop stands for its framed
+  // form P ∧ ∀w. (P ∧ ¬BB ⇒ R), w what it assigns, instead of P plus its own obligations, so
+  // what it does not assign (the ghost t0, the outer counters) keeps its value across it.
+  bool frameLoops = false;
 };
 
 Term wp(const gcl::Block& block, const Term& post, WpContext& context);

@@ -2,6 +2,8 @@
 // obligations of Euclid's algorithm (thesis example 2.1.4) built directly as IR.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include "smt/validity.h"
 #include "wp/obligations.h"
 #include "wp/print.h"
@@ -151,5 +153,47 @@ TEST_CASE("Euclid's algorithm: every obligation of example 2.1.4 is valid") {
     auto result = checker.check(bad.front().formula);
     CHECK(result.verdict == Verdict::Fails);
     CHECK_FALSE(result.counterexample.empty());
+  }
+}
+
+TEST_CASE("a loop nested in a decrease keeps what it does not assign (its frame)") {
+  // do i < n -> j := 0; do j < m -> j := j + 1 od; i := i + 1 od, bound n - i: the inner loop
+  // assigns j only, so the ghost t0 = n - i survives it and the outer decrease is valid.
+  Term i = iv("i"), j = iv("j"), n = iv("n"), m = iv("m");
+  gcl::Do inner{{{lt(j, m), {assign(j, add(j, intConst(1)))}, {}}},
+                mkAnd({le(intConst(0), j), le(j, m), le(intConst(0), i), lt(i, n)}), sub(m, j), {}, {}, 2};
+  gcl::Do outer{{{lt(i, n), {assign(j, intConst(0)), cmd(inner), assign(i, add(i, intConst(1)))}, {}}},
+                mkAnd({le(intConst(0), i), le(i, n), ge(m, intConst(0))}), sub(n, i), {}, {}, 1};
+  ProgramSpec program{mkAnd(ge(n, intConst(0)), ge(m, intConst(0))), trueTerm(), {assign(i, intConst(0)), cmd(outer)},
+                      {}, {}, {}};
+  auto obligations = programObligations(program, false);
+  std::vector<std::string> names;
+  for (const auto& o : obligations) names.push_back(o.name);
+  CHECK(names == std::vector<std::string>{"init", "loop1.exit", "loop1.preserve", "loop1.bound", "loop1.decrease",
+                                          "loop2.exit", "loop2.preserve", "loop2.bound", "loop2.decrease"});
+  ValidityChecker checker;
+  for (const auto& o : obligations) {
+    INFO(o.name << ": " << print(o.formula));
+    CHECK(checker.check(o.formula).verdict == Verdict::Valid);
+  }
+
+  SUBCASE("the framed form quantifies exactly what the loop assigns") {
+    Term framed = framedLoop(inner, lt(sub(n, add(i, intConst(1))), iv("t0")));
+    Term expected = mkAnd(inner.invariant,
+                          forall({{"j", intSort()}}, implies(mkAnd(inner.invariant, mkNot(lt(j, m))),
+                                                             lt(sub(n, add(i, intConst(1))), iv("t0")))));
+    CHECK(equivalent(framed, expected));
+    CHECK(occursFree("t0", framed));
+    CHECK(occursFree("i", framed));
+  }
+
+  SUBCASE("a bound that does not drop still fails") {
+    gcl::Do wrong = outer;
+    wrong.bound = sub(n, j);  // j is m after every inner loop
+    program.body.back() = cmd(wrong);
+    auto bad = programObligations(program, false);
+    auto decrease = std::find_if(bad.begin(), bad.end(), [](const Obligation& o) { return o.name == "loop1.decrease"; });
+    REQUIRE(decrease != bad.end());
+    CHECK(checker.check(decrease->formula).verdict == Verdict::Fails);
   }
 }
