@@ -375,11 +375,14 @@ std::optional<Nogood> ConflictAnalysis::stuckElementNogood(const Conflict& c) {
     auto alike = alikeSort(reqs, loop.sort.base, queries_.constant(x, loop.sort).name());
     if (alike && appliesWorldFunctionTo(reqs, loop.sort.base, "")) alike->fixed = x;
     Nogood nogood = nogoodFrom(c, open, reqs, reads, alike);
-    // The requirement fails in the iteration that takes x, whichever that is.
+    // The requirement fails in the iteration that takes x, whichever that is: this one when x is
+    // the last element remaining, else one still to come, named by its element.
     Label later = labels_[nogood.label];
-    later.where = fmt::format("the iteration of `{}` ({}) that takes {}", loop.title, lineOf(loop.span, sources_),
-                              queries_.view().name(x));
-    later.iteration.reset();
+    if (candidates.size() > 1) {
+      later.where = fmt::format("the iteration of `{}` ({}) that takes {}", loop.title, lineOf(loop.span, sources_),
+                                queries_.view().name(x));
+      later.iteration.reset();
+    }
     nogood.label = labels_.add(std::move(later));
     return nogood;
   }

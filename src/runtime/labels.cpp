@@ -8,6 +8,7 @@ namespace tampc::runtime {
 
 std::size_t Labels::add(Label label) {
   label.sequence = sequence_;
+  label.depth = depth_;
   labels_.push_back(std::move(label));
   return labels_.size() - 1;
 }
@@ -20,9 +21,14 @@ std::size_t Labels::copy(std::size_t id) {
 std::optional<std::size_t> Labels::best(const std::vector<std::size_t>& core) const {
   std::optional<std::size_t> best;
   for (std::size_t id : core) {
+    // A blocked choice stands for the conflict it led into.
+    for (int hops = 0; labels_[id].kind == Label::Kind::Blocking && labels_[id].cause && hops < 64; ++hops)
+      id = *labels_[id].cause;
     const Label& l = labels_[id];
     if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
-    if (!best || std::tie(l.sequence, id) > std::tie(labels_[*best].sequence, *best)) best = id;
+    const Label& b = best ? labels_[*best] : l;
+    if (!best || std::tie(l.depth, l.outlineRule, l.sequence, id) > std::tie(b.depth, b.outlineRule, b.sequence, *best))
+      best = id;
   }
   return best;
 }
@@ -39,6 +45,8 @@ std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& s
     label.origin = site.origin;
     label.where = where;
     label.iteration = iteration;
+    label.outlineRule = site.kind == wp::gcl::AssertKind::Where || site.kind == wp::gcl::AssertKind::Always ||
+                        site.kind == wp::gcl::AssertKind::Path;
     std::vector<wp::Term> parts;
     splitConjuncts(site.term, parts);
     for (auto& part : parts) out.push_back(Requirement{std::move(part), add(label)});

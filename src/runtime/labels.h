@@ -4,7 +4,8 @@
 //
 // Expects: a segment's assert sites (block_facts.h) over the state at the segment's start.
 // Guarantees: every requirement carries a label id into one `Labels` table that lives as long as
-// the search; a label's `sequence` is the segment (in execution order) that first asserted it,
+// the search; a label's `depth` is how many segments the run had done before the segment that
+// asserted it (its place in program order: a later visit of an earlier position is not deeper),
 // which `Labels::best` uses to name the requirement whose failure closed a conflict. The kind of
 // a label comes from the assert's kind (gcl::AssertKind), never from its wording.
 #include <cstddef>
@@ -27,7 +28,15 @@ struct Label {
   std::string origin;     // "`requires` of `place`"
   std::string where;      // "iteration 3 of `foreach ...` (line 13)"
   std::optional<std::uint64_t> iteration;
-  std::size_t sequence = 0;  // the segment (in execution order) it was first asserted in
+  std::size_t sequence = 0;  // the segment (in the order of the search's visits) it was first asserted in
+  std::size_t depth = 0;     // segments the run had done before that segment
+  // Written in the outline as a restriction of a choice (a `where` clause, `require always`,
+  // `require path`), not an action's `requires`: among the requirements of one segment that
+  // conflict together, this is the one a user can drop, so it is named first.
+  bool outlineRule = false;
+  // A blocking clause: the requirement the blocked choice led into (a failed later segment's
+  // blame), named in its place; none when not known.
+  std::optional<std::size_t> cause;
 };
 
 struct Requirement {
@@ -42,12 +51,19 @@ class Labels {
   // A copy of `id` (a learned requirement keeps the label of the conflict it came from).
   std::size_t copy(std::size_t id);
   const Label& operator[](std::size_t id) const { return labels_[id]; }
-  // The next segment in execution order begins.
-  void nextSegment() { ++sequence_; }
+  // The next segment in execution order begins; it has `depth` segments of its run before it.
+  void nextSegment(std::size_t depth) {
+    ++sequence_;
+    depth_ = depth;
+  }
+  // Labels added from now on (by conflict analysis) are of a segment at `depth`.
+  void atDepth(std::size_t depth) { depth_ = depth; }
 
-  // A written requirement (not the loop's element, not a blocking clause) of the latest segment,
-  // and of those the latest in it: the one whose failure closed the conflict (the route after the
-  // slot, the bound after the route).
+  // A written requirement (not the loop's element, not a blocking clause) of the deepest segment
+  // in program order (a learned requirement keeps the depth of the conflict it came from, so the
+  // blame stays with the later iteration that cannot be done); within it an outline rule before
+  // an action's `requires`, then the latest asserted (the route after the slot, the bound after
+  // the route).
   std::optional<std::size_t> best(const std::vector<std::size_t>& core) const;
 
   // The requirements of a segment's assert sites: each top-level conjunct its own requirement
@@ -59,6 +75,7 @@ class Labels {
  private:
   std::vector<Label> labels_;
   std::size_t sequence_ = 0;
+  std::size_t depth_ = 0;
 };
 
 }  // namespace tampc::runtime

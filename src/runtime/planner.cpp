@@ -35,6 +35,7 @@ struct Node {
   Segment segment;
   std::vector<Requirement> base;  // the segment's own requirements
   std::vector<std::vector<std::pair<std::string, Value>>> blocked;  // earlier choices, excluded
+  std::vector<std::optional<std::size_t>> blockedBecause;           // each one's blame (Labels::best of its conflict)
   std::vector<std::pair<std::string, Value>> model;  // own holes
   bool finalBefore = false;  // whether `require final` was asserted by an earlier segment
 };
@@ -70,7 +71,7 @@ class Search {
   std::optional<NoPlan> atFirstConflict();
   std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
   std::optional<Ending> backjump(std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason, Node& parent);
-  void learnOrBlock(Node& parent, const std::optional<Nogood>& nogood);
+  void learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason);
   void restore(const Node& parent);
   void commit(Node node);
   void requireTravelFits(const Node& node);
@@ -133,7 +134,7 @@ PlanOutcome Search::run() {
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
       Node parent;
       if (auto ended = backjump(nogood, reason, parent)) return finish(std::move(*ended));
-      learnOrBlock(parent, nogood);
+      learnOrBlock(parent, nogood, reason);
       restore(parent);
       node = std::move(parent);
       result = solve(node);
@@ -181,7 +182,7 @@ std::optional<Search::Ending> Search::prepare(Node& node) {
   if (next.segment.final) finalDone_ = true;
   node.segment = std::move(next.segment);
   node.after = cursor_;
-  labels_.nextSegment();
+  labels_.nextSegment(stack_.size());
   node.base = context_.requirementsOf(node.segment);
   if (leastTravel_) requireTravelFits(node);
   return std::nullopt;
@@ -202,12 +203,14 @@ smt::SolveResult Search::solve(Node& node) {
   model_.preferLeastBlockingSlots(q, node.segment.holes, node.state);
   QueryBuilder::assertAll(q, all);
   // Blocking clauses: one earlier choice of this segment's own holes each.
-  for (const auto& choice : node.blocked) {
+  for (std::size_t k = 0; k < node.blocked.size(); ++k) {
+    const auto& choice = node.blocked[k];
     std::vector<smt::GId> differs;
     for (const auto& [name, value] : choice)
       if (auto h = q.findHole(name)) differs.push_back(q.make(smt::GKind::Ne, {q.holeRef(*h), q.constant(value)}));
     Label label;
     label.kind = Label::Kind::Blocking;
+    label.cause = node.blockedBecause[k];
     q.addGroundConjunct(q.make(smt::GKind::Or, std::move(differs)), labels_.add(std::move(label)));
   }
   auto result = solver_.solve(q);
@@ -221,6 +224,7 @@ smt::SolveResult Search::solve(Node& node) {
 }
 
 std::optional<Nogood> Search::analyze(const Node& node, const std::vector<std::size_t>& core) {
+  labels_.atDepth(stack_.size());  // the failed segment is not on the stack; its ancestors are
   auto nogood = analysis_.analyze(Conflict{node.segment, node.state, node.base, learnedAt(node.segment.position), core});
   if (nogood) ++stats_.nogoods[static_cast<std::size_t>(nogood->kind)];
   return nogood;
@@ -276,7 +280,7 @@ std::optional<Search::Ending> Search::backjump(std::optional<Nogood>& nogood, co
 // The parent must not lead into the nogood: ¬wp(parent's effects, nogood) joins its position's
 // requirements (a fact about the position, so it is kept for later visits). Without a nogood, or
 // past the position's limit, the parent's last choice is blocked instead.
-void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood) {
+void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason) {
   if (nogood) {
     auto& list = learned_[parent.segment.position];
     if (list.size() < kMaxLearnedPerPosition) {
@@ -288,6 +292,7 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood) {
     }
   }
   parent.blocked.push_back(parent.model);
+  parent.blockedBecause.push_back(labels_.best(reason));
 }
 
 void Search::restore(const Node& parent) {

@@ -18,6 +18,7 @@
 //   require always traveled < max_length.
 // The worlds are generated deterministically (test_rng.h), so a failure reproduces exactly.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -218,6 +219,144 @@ class BruteForce {
   std::vector<std::optional<int>> loc_;
   std::vector<int> waiting_;
   bool holding_ = false;
+};
+
+
+// The requirements of thesis.tp (and the stdlib's actions) that a blame can name, each of which
+// ProgressBruteForce can drop: the action's `requires` everywhere, a `where` clause in its loop.
+enum class Rule {
+  FindPlace,        // requires in(?slot, r) && free(?slot) && clear(?slot)
+  PickupHand,       // requires holding == none && loc(o) != none && clear(loc(o))
+  PickupRoute,      // requires ?p == route(robot, base(loc(o)))
+  PlaceSlot,        // requires holding == o && free(s) && clear(s)
+  PlaceRoute,       // requires ?p == route(robot, base(s))
+  SlotRulePacking,  // the packing loop's findPlace `where`
+  SizeRule,         // the packing loop's pickup `where`
+  SlotRuleStoring,  // the storing loop's findPlace `where`
+  Always,           // require always traveled < max_length
+  Final,            // require final
+};
+
+// thesis.tp as a brute force that also says how far a run gets: the iterations some run
+// completes (by phase and element), and whether a plan exists, with one rule dropped. For worlds
+// where no object is held. A route
+// requirement dropped lets ?p be any path, so the robot may take the empty route of its own base:
+// the move is free and needs no route.
+class ProgressBruteForce {
+ public:
+  ProgressBruteForce(const RandomWorld& w, std::optional<Rule> dropped) : w_(w), dropped_(dropped) {
+    for (std::size_t o = 0; o < w.objects.size(); ++o) {
+      loc_.push_back(w.objects[o].slot);
+      if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
+    }
+    std::vector<bool> done(waiting_.size(), false);
+    plan_ = phase(kMachine, done, 0, w.robot, 0);
+  }
+
+  bool planExists() const { return plan_; }
+  // Whether some run completes iteration k (1-based) of the phase (kMachine: packing).
+  bool completes(int region, std::size_t k) const { return furthest_[region == kMachine ? 0 : 1] >= k; }
+  // Whether some run completes the iteration of the phase that takes object o.
+  bool completesElement(int region, int o) const {
+    return std::find(doneElements_.begin(), doneElements_.end(), std::pair{region, o}) != doneElements_.end();
+  }
+  std::array<std::size_t, 2> furthest() const { return furthest_; }
+  std::vector<std::pair<int, int>> doneElements() const {
+    auto out = doneElements_;
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  bool on(Rule r) const { return dropped_ != r; }
+  bool occupied(int slot) const {
+    return std::any_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && *l == slot; });
+  }
+  bool clear(int slot) const {
+    return std::none_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && w_.blocks[*l][slot]; });
+  }
+  bool travel(int from, int to, std::int64_t& traveled, Rule route) const {
+    if (!on(route)) return withinBound(traveled);  // ?p = the empty route, of length 0
+    if (w_.dist[from][to] == kNoRoute) return false;
+    traveled += w_.dist[from][to];
+    return withinBound(traveled);
+  }
+  bool withinBound(std::int64_t traveled) const { return !on(Rule::Always) || traveled < w_.maxLength; }
+  bool blocksNoFreeSlot(int slot, int region) const {
+    for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s)
+      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
+    return true;
+  }
+  bool largestOutside(int o) const {
+    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
+      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
+      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
+    }
+    return true;
+  }
+  bool finalHolds() const {
+    if (!on(Rule::Final)) return true;
+    for (int o : waiting_)
+      if (!loc_[o] || !w_.inRegion(*loc_[o], kStorage) || !processed_[o]) return false;
+    return true;
+  }
+  void reached(int region, std::size_t count, int o) {
+    auto& f = furthest_[region == kMachine ? 0 : 1];
+    f = std::max(f, count);
+    if (!completesElement(region, o)) doneElements_.push_back({region, o});
+  }
+
+  // Every run is explored (no early return on a plan), so the progress it records is complete.
+  bool phase(int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
+    if (count == waiting_.size()) {
+      if (region == kStorage) return finalHolds();
+      if (!withinBound(traveled)) return false;
+      processed_.assign(w_.objects.size(), false);
+      for (std::size_t o = 0; o < w_.objects.size(); ++o) processed_[o] = loc_[o] && w_.inRegion(*loc_[o], kMachine);
+      std::vector<bool> again(waiting_.size(), false);
+      return phase(kStorage, again, 0, robot, traveled);
+    }
+    bool any = false;
+    for (std::size_t i = 0; i < waiting_.size(); ++i) {
+      if (done[i]) continue;
+      int o = waiting_[i];
+      for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s) {
+        if (on(Rule::FindPlace) && (!w_.inRegion(s, region) || occupied(s) || !clear(s))) continue;
+        Rule slotRule = region == kMachine ? Rule::SlotRulePacking : Rule::SlotRuleStoring;
+        if (on(slotRule) && !blocksNoFreeSlot(s, region)) continue;
+        auto from = loc_[o];
+        if (on(Rule::PickupHand) && (!from || !clear(*from))) continue;
+        if (region == kMachine && on(Rule::SizeRule) && !largestOutside(o)) continue;
+        if (!from) continue;  // the brute force cannot follow an object lifted from nowhere
+        std::int64_t t = traveled;
+        int pickupBase = w_.slotBase[*from];
+        if (!travel(robot, pickupBase, t, Rule::PickupRoute)) continue;
+        int at = pickupBase;  // `robot := base(loc(o))` whatever the route
+        loc_[o].reset();
+        bool ok = (!on(Rule::PlaceSlot) || (!occupied(s) && clear(s))) && travel(at, w_.slotBase[s], t, Rule::PlaceRoute);
+        if (ok) {
+          int after = w_.slotBase[s];
+          loc_[o] = s;
+          done[i] = true;
+          // The last storing iteration also carries `require final`.
+          if (region == kMachine || count + 1 < waiting_.size() || finalHolds()) reached(region, count + 1, o);
+          any = phase(region, done, count + 1, after, t) || any;
+          done[i] = false;
+        }
+        loc_[o] = from;
+      }
+    }
+    return any;
+  }
+
+  const RandomWorld& w_;
+  std::optional<Rule> dropped_;
+  std::vector<std::optional<int>> loc_;
+  std::vector<bool> processed_;
+  std::vector<int> waiting_;
+  bool plan_ = false;
+  std::array<std::size_t, 2> furthest_{0, 0};
+  std::vector<std::pair<int, int>> doneElements_;
 };
 
 }  // namespace tampc::testing

@@ -12,9 +12,13 @@
 
 #include "random_worlds.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <fstream>
+#include <map>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -164,4 +168,139 @@ TEST_CASE("pack_process_store on random worlds: plans pass the checker, verdicts
 
 TEST_CASE("thesis.tp on random worlds: plans pass the checker, verdicts agree with brute force") {
   checkOnRandomWorlds(Outline::Thesis, 20261213);
+}
+
+namespace {
+
+using testing::ProgressBruteForce;
+using testing::Rule;
+
+std::string readSource(const std::string& relative) {
+  std::ifstream in(std::string(TAMPC_SOURCE_ROOT) + "/" + relative);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The 1-based line of the first line of `text` that contains `needle` after `after` lines.
+int lineOf(const std::string& text, const std::string& needle, int after = 0) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (n > after && line.find(needle) != std::string::npos) return n;
+  return -1;
+}
+
+// Where thesis.tp and the stdlib write each rule, and the lines of the two loops.
+struct ThesisLines {
+  std::map<std::pair<std::string, int>, Rule> rules;  // (file, line) -> rule
+  int packing = 0, storing = 0;
+
+  ThesisLines() {
+    std::string stdlib = readSource("stdlib/tamp.tp"), thesis = readSource("outlines/thesis.tp");
+    auto at = [&](const char* file, const std::string& text, const char* needle, Rule r, int after = 0) {
+      int line = lineOf(text, needle, after);
+      REQUIRE(line > 0);
+      rules[{file, line}] = r;
+      return line;
+    };
+    at("tamp.tp", stdlib, "requires in(?slot, r) && free(?slot) && clear(?slot)", Rule::FindPlace);
+    at("tamp.tp", stdlib, "requires holding == none && loc(o) != none && clear(loc(o))", Rule::PickupHand);
+    at("tamp.tp", stdlib, "requires ?p == route(robot, base(loc(o)))", Rule::PickupRoute);
+    at("tamp.tp", stdlib, "requires holding == o && free(s) && clear(s)", Rule::PlaceSlot);
+    at("tamp.tp", stdlib, "requires ?p == route(robot, base(s))", Rule::PlaceRoute);
+    at("thesis.tp", thesis, "require final", Rule::Final);
+    at("thesis.tp", thesis, "require always", Rule::Always);
+    packing = lineOf(thesis, "foreach o in Object");
+    storing = lineOf(thesis, "foreach o in Object", packing);
+    at("thesis.tp", thesis, "where forall s: Slot. in(s, machine)", Rule::SlotRulePacking);
+    at("thesis.tp", thesis, "where forall o2: Object.", Rule::SizeRule);
+    at("thesis.tp", thesis, "where forall s: Slot. in(s, storage)", Rule::SlotRuleStoring);
+  }
+};
+
+struct Blame {
+  runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
+  std::optional<Rule> rule;
+  int region = -1;                    // the loop named: kMachine (packing) or kStorage
+  std::optional<std::uint64_t> iteration;
+  std::optional<int> element;         // "the iteration ... that takes oK"
+  std::string reason;
+};
+
+Blame blameOf(const RandomWorld& w, const ThesisLines& lines) {
+  Blame blame;
+  frontend::SourceManager sources;
+  std::ostringstream err;
+  frontend::Diagnostics diags(sources, err);
+  std::string root = TAMPC_SOURCE_ROOT;
+  auto unit = frontend::loadUnit(root + "/outlines/thesis.tp", sources, diags, {{}, root});
+  frontend::FileId file = sources.add("random.tp", w.text);
+  auto world = world::loadWorld(file, file, sources, diags);
+  frontend::ast::Decl* outline = unit ? runtime::findOutline(*unit, diags) : nullptr;
+  REQUIRE(outline);
+  REQUIRE(world);
+  runtime::PlanRequest request;
+  request.maxLength = w.maxLength;
+  auto prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
+  REQUIRE(prepared);
+  runtime::PlanOptions options;
+  options.timeoutSeconds = 20;
+  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                          options, sources);
+  blame.kind = outcome.kind;
+  const auto& noPlan = outcome.noPlan;
+  blame.reason = noPlan.reason;
+  blame.iteration = noPlan.iteration;
+  if (noPlan.source.valid()) {
+    std::string path = sources.file(noPlan.source.file).path();
+    std::string name = path.substr(path.find_last_of('/') + 1);
+    int line = static_cast<int>(sources.file(noPlan.source.file).lineCol(noPlan.source.begin).line);
+    if (auto it = lines.rules.find({name, line}); it != lines.rules.end()) blame.rule = it->second;
+  }
+  if (noPlan.reason.find(fmt::format("(line {})", lines.packing)) != std::string::npos) blame.region = testing::kMachine;
+  if (noPlan.reason.find(fmt::format("(line {})", lines.storing)) != std::string::npos) blame.region = testing::kStorage;
+  if (auto takes = noPlan.reason.find("that takes o"); takes != std::string::npos)
+    blame.element = std::stoi(noPlan.reason.substr(takes + 12));
+  return blame;
+}
+
+}  // namespace
+
+// The blame of "no plan" (issue 17): the requirement named is one without which the brute force
+// finds a plan or gets elsewhere (a different iteration is the first it cannot complete), and the
+// iteration named (or the element still to come) is one no run completes.
+TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an iteration that really fail") {
+  constexpr int kWorlds = 160;
+  ThesisLines lines;
+  Rng rng(20261219);
+  int named = 0, iterations = 0;
+  for (int i = 0; i < kWorlds; ++i) {
+    RandomWorld w = generate(rng);
+    if (std::any_of(w.objects.begin(), w.objects.end(), [](const auto& o) { return !o.slot; })) continue;
+    ProgressBruteForce full(w, std::nullopt);
+    if (full.planExists()) continue;
+    Blame blame = blameOf(w, lines);
+    CAPTURE(i);
+    CAPTURE(w.maxLength);
+    CAPTURE(w.text);
+    CAPTURE(blame.reason);
+    REQUIRE(blame.kind == runtime::PlanOutcome::Kind::NoPlan);
+    if (!blame.rule) continue;  // a reason in general terms names no requirement
+    ++named;
+    ProgressBruteForce dropped(w, *blame.rule);
+    CHECK((dropped.planExists() || dropped.furthest() != full.furthest() ||
+           dropped.doneElements() != full.doneElements()));
+    if (blame.region < 0) continue;
+    if (blame.iteration) {
+      ++iterations;
+      CHECK_FALSE(full.completes(blame.region, *blame.iteration));
+    } else if (blame.element) {
+      ++iterations;
+      CHECK_FALSE(full.completesElement(blame.region, *blame.element));
+    }
+  }
+  // Enough no-plan worlds with a named requirement and iteration that the checks say something.
+  CHECK(named > 10);
+  CHECK(iterations > 5);
 }
