@@ -3,8 +3,9 @@
 // without a plan (exit 1) or gives up (exit 3).
 //
 // Expects: label ids of one search (labels.h). Guarantees: the requirement named is a written one
-// (never the loop's element or a blocking clause) of the latest segment among `core`, quoted
-// from the source on one line; with no such label the reason says so in general terms.
+// (never the loop's element; a blocking clause stands for the conflict its choice led into) of
+// the deepest segment in program order among `core` (Labels::best), quoted from the source on
+// one line; with no such label the reason says so in general terms.
 #include <string>
 #include <vector>
 

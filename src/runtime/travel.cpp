@@ -407,8 +407,9 @@ std::vector<Requirement> travelRequirements(SearchContext& context, const LeastT
     Label label;
     label.span = span;
     label.origin = "`require always`, with the least travel still to come,";
-    label.where = segment.where;
-    label.iteration = segment.iteration;
+    // The bound breaks in some step still to come, not in this segment, which can be done: the
+    // message says after which segment, with no iteration of its own (issue 17).
+    if (!segment.where.empty()) label.where = "the steps after " + segment.where;
     out.push_back(Requirement{wp::wp(block, condition, ctx), context.labels.add(std::move(label))});
   }
   return out;
