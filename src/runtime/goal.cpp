@@ -197,15 +197,18 @@ GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
       std::vector<GoalValue> args;
       args.reserve(t.arity());
       for (const auto& a : t.args()) args.push_back(eval(a, env));
-      if (t.symbol() == wp::SymbolKind::Builtin) return builtin(t.builtin(), args);
-      if (t.symbol() == wp::SymbolKind::State) return stateRead(t, args, env.state);
-      return GoalValue::undefined();  // a user function: rejected by `unjudgeable`
+      GoalValue v = t.symbol() == wp::SymbolKind::Builtin ? builtin(t.builtin(), args)
+                    : t.symbol() == wp::SymbolKind::State ? stateRead(t, args, env.state)
+                                                          : GoalValue::undefined();  // a user function: rejected by `unjudgeable`
+      // A Bool function at `none` or at an undefined argument is false: formulas are never undefined.
+      if (t.isBool() && !v.defined()) return GoalValue::boolean(false);
+      return v;
     }
     case Kind::Ite: return eval(t.arg(truth(t.arg(0)) ? 1 : 2), env);
     case Kind::Not: return GoalValue::boolean(!truth(t.arg(0)));
-    case Kind::And:  // the first part that is not true, so an undefined part stays undefined
+    case Kind::And:
       for (const auto& a : t.args())
-        if (GoalValue v = eval(a, env); !v.isTrue()) return v;
+        if (!truth(a)) return GoalValue::boolean(false);
       return GoalValue::boolean(true);
     case Kind::Or:
       for (const auto& a : t.args())
@@ -256,7 +259,7 @@ GoalValue GoalEvaluator::quantifier(const Term& t, Env& env) const {
   for (const auto& b : binders)
     if (domain(b.sort.base).empty()) return GoalValue::boolean(isForall);
   // An odometer over the binders' domains, the last binder fastest; the first instance that
-  // decides the quantifier is its value (so a forall over an undefined instance is undefined).
+  // decides the quantifier is its value.
   std::vector<std::size_t> at(binders.size(), 0);
   std::size_t mark = env.bound.size();
   GoalValue result = GoalValue::boolean(isForall);

@@ -8,10 +8,11 @@
 // tests/unit/runtime/test_goal.cpp compares on random formulas):
 //   - a world function or state function of `none` is undefined, as are route(a, b) without a
 //     route, length/crosses of an undefined path and arithmetic that overflows 64 bits;
-//   - every comparison (==, !=, <, <=, >, >=, <==>) with an undefined side is false;
-//   - `!c` is true unless c is true; `a && b` is the first part that is not true (which may
-//     stay undefined); `a || b` is true when some part is true, else false; `a ==> b` is true
-//     when a is not true, else b; `if` takes its `then` side when the condition is true;
+//   - every comparison (==, !=, <, <=, >, >=, <==>) with an undefined side is false, and so is
+//     a Bool function (in, blocks, crosses, a Bool state function) at `none` or an undefined
+//     argument: a formula is never undefined (wp/defined.h, docs/language.md "Undefined values");
+//   - the connectives are the classical ones; `ite` takes its `then` side when the condition is
+//     true;
 //   - quantifiers range over the world's entities of their sort (Bool: false, true; Path: every
 //     route of the outline's path filter), in declaration order with the last binder fastest;
 //     the value is that of the first instance that decides it, else true (forall) / false;

@@ -249,7 +249,7 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
     case Kind::App: {
       ArgumentValues args(t.arity());
       for (std::size_t i = 0; i < t.arity(); ++i) args[i] = valueOf(t.arg(i), env);
-      if (t.symbol() == wp::SymbolKind::Builtin) return world_.builtin(t.builtin(), args.all());
+      if (t.symbol() == wp::SymbolKind::Builtin) return apply(LookupFn{false, static_cast<std::size_t>(t.builtin()), t.isBool()}, args.all());
       if (t.symbol() == wp::SymbolKind::State && openCells_.empty()) {
         auto id = stateIds_.find(t.name());
         if (id == stateIds_.end()) {
@@ -257,7 +257,7 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
           if (!symbol) break;
           id = stateIds_.emplace(t.name(), *symbol).first;
         }
-        return apply(LookupFn{true, id->second}, args.all());
+        return apply(LookupFn{true, id->second, t.isBool()}, args.all());
       }
       break;
     }
@@ -413,19 +413,28 @@ GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
   return static_cast<GId>(nodes_.size() - 1);
 }
 
-std::uint32_t GroundQuery::lookupTable(bool state, std::size_t symbol) {
+std::uint32_t GroundQuery::lookupTable(bool state, std::size_t symbol, bool boolean) {
   for (std::uint32_t i = 0; i < lookups_.size(); ++i)
     if (lookups_[i].state == state && lookups_[i].symbol == symbol) return i;
-  lookups_.push_back(LookupFn{state, symbol});
+  lookups_.push_back(LookupFn{state, symbol, boolean});
   return static_cast<std::uint32_t>(lookups_.size() - 1);
 }
 
+// A Bool function at `none` or at an undefined argument is false, not undefined: formulas
+// always have a truth value (wp/defined.h).
 Value GroundQuery::apply(const LookupFn& fn, std::span<const Value> args) const {
-  if (!fn.state) return world_.builtin(static_cast<int>(fn.symbol), args);
-  for (const auto& arg : args)
-    if (arg.tag != Value::Tag::Entity && arg.tag != Value::Tag::Int && arg.tag != Value::Tag::Bool)
-      return Value::undefined();  // a state function of `none`
-  return state_.read(fn.symbol, args);
+  Value v;
+  if (!fn.state) {
+    v = world_.builtin(static_cast<int>(fn.symbol), args);
+  } else {
+    bool hasCell = true;
+    for (const auto& arg : args)
+      if (arg.tag != Value::Tag::Entity && arg.tag != Value::Tag::Int && arg.tag != Value::Tag::Bool)
+        hasCell = false;  // a state function of `none`
+    if (hasCell) v = state_.read(fn.symbol, args);
+  }
+  if (fn.boolean && !v.defined()) return Value::boolean(false);
+  return v;
 }
 
 Value GroundQuery::lookup(std::uint32_t table, std::span<const Value> args) const {
@@ -529,9 +538,9 @@ GId GroundQuery::groundApp(const Term& t, Env& env) {
     ArgumentValues values(args.size());
     for (std::size_t i = 0; i < args.size(); ++i) values[i] = nodes_[args[i]].value;
     const OpenCell* open = state && !openCells_.empty() ? openCell(symbol, values.all()) : nullptr;
-    result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol}, values.all()));
+    result = open ? holeRef(open->hole) : constant(apply(LookupFn{state, symbol, t.isBool()}, values.all()));
   } else {
-    result = make(GKind::Lookup, args, lookupTable(state, symbol));
+    result = make(GKind::Lookup, args, lookupTable(state, symbol, t.isBool()));
   }
   env.args.resize(mark);
   return result;

@@ -7,8 +7,10 @@
 //   - world functions (base, in, blocks, route, ...) and state symbols at concrete arguments
 //     become values; at arguments that depend on holes they stay as `Lookup` nodes, evaluated
 //     per value of those holes;
-//   - a term that is undefined (a world function of `none`, a route that does not exist) makes
-//     every atom over it false, so a missing route falsifies the formula at once.
+//   - a term that is undefined (a world function of `none`, a route that does not exist, an
+//     overflowing sum) makes every atom over it false, so a missing route falsifies the formula
+//     at once; a Bool function at such arguments is false, so a formula is never undefined
+//     (wp/defined.h and docs/language.md, "Undefined values", state the rules).
 //
 // Expects: terms from src/wp whose Vars are bound by the caller (outline parameters) or by
 // quantifiers, whose quantifiers range over finite sorts (Bool or world sorts), and in which
@@ -232,6 +234,7 @@ class GroundQuery {
   struct LookupFn {
     bool state = false;
     std::size_t symbol = 0;  // state symbol id or frontend::Builtin
+    bool boolean = false;    // Bool-valued: false (never undefined) at `none` or undefined arguments
   };
   struct Env;
   GId ground(const wp::Term& t, Env& env);
@@ -247,7 +250,7 @@ class GroundQuery {
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;
-  std::uint32_t lookupTable(bool state, std::size_t symbol);
+  std::uint32_t lookupTable(bool state, std::size_t symbol, bool boolean);
 
   const WorldView& world_;
   const StateView& state_;

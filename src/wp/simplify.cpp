@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "wp/arith.h"
+#include "wp/defined.h"
 
 namespace tampc::wp {
 
@@ -32,9 +33,27 @@ bool sameAtom(const Term& a, const Term& b) {
   return a == b || (isComparison(a) && isComparison(b) && canonical(a) == canonical(b));
 }
 
+bool sidesDefined(const Term& comparison) {
+  return provablyDefined(comparison.arg(0)) && provablyDefined(comparison.arg(1));
+}
+
+// `a < b` and `a >= b` are complementary comparisons: never both true, and one of them true when
+// both sides are defined (docs/language.md, "Undefined values": over ⊥ both are false).
+bool complementaryComparisons(const Term& a, const Term& b) {
+  return isComparison(a) && isComparison(b) && sameAtom(compare(negatedComparison(a.kind()), a.arg(0), a.arg(1)), b);
+}
+
+// a and b cannot both hold (so `a ∧ b` is false, and a known `a` makes `b` false).
+bool excludes(const Term& a, const Term& b) {
+  if ((a.kind() == Kind::Not && sameAtom(a.arg(0), b)) || (b.kind() == Kind::Not && sameAtom(b.arg(0), a))) return true;
+  return complementaryComparisons(a, b);
+}
+
+// a is ¬b in every state (so `a ∨ b` is true and `a ⇔ b` false): for complementary comparisons
+// only when their sides are defined.
 bool isNegationOf(const Term& a, const Term& b) {
   if ((a.kind() == Kind::Not && sameAtom(a.arg(0), b)) || (b.kind() == Kind::Not && sameAtom(b.arg(0), a))) return true;
-  return isComparison(a) && isComparison(b) && sameAtom(compare(negatedComparison(a.kind()), a.arg(0), a.arg(1)), b);
+  return complementaryComparisons(a, b) && sidesDefined(a);
 }
 
 bool literal(const Term& t) {
@@ -55,7 +74,9 @@ Kind negatedComparison(Kind k) {
 Term simplifyNot(const Term& a) {
   if (a.kind() == Kind::BoolConst) return boolConst(!a.boolValue());
   if (a.kind() == Kind::Not) return a.arg(0);
-  if (a.kind() >= Kind::Eq && a.kind() <= Kind::Ge) return compare(negatedComparison(a.kind()), a.arg(0), a.arg(1));
+  // ¬(a < b) is a ≥ b only where both sides are defined: over ⊥ the comparison is false and its
+  // negation true, while a ≥ b is false too.
+  if (isComparison(a) && sidesDefined(a)) return compare(negatedComparison(a.kind()), a.arg(0), a.arg(1));
   return mkNot(a);
 }
 
@@ -67,7 +88,7 @@ Term simplifyJunction(bool isAnd, const std::vector<Term>& input) {
     if (a.kind() == Kind::BoolConst) return a.boolValue() == isAnd;  // the neutral element is dropped
     if (std::any_of(args.begin(), args.end(), [&](const Term& b) { return sameAtom(a, b); })) return true;
     for (const auto& b : args)
-      if (isNegationOf(a, b)) return false;
+      if (isAnd ? excludes(a, b) : isNegationOf(a, b)) return false;
     args.push_back(a);
     return true;
   };
@@ -84,33 +105,62 @@ Term simplifyJunction(bool isAnd, const std::vector<Term>& input) {
   return isAnd ? mkAnd(std::move(args)) : mkOr(std::move(args));
 }
 
-// n-ary + or * over simplified arguments: flatten, fold the literals into one, drop the unit.
+// n-ary + or * over simplified arguments. An n-ary sum or product means the left-to-right fold
+// of the binary operator, each step ⊥ on overflow (defined.h), so only rewrites that keep every
+// overflow are made: a left operand of the same kind is flattened (the fold is the same); the
+// leading literals fold into one; a later literal joins the literal before it when both have one
+// sign (a sum: (e + 2) + 3 overflows exactly when e + 5 does; a product: both at least 1); the
+// unit goes; a product with 0 is 0 when nothing before the 0 can be ⊥; and a sum or product of
+// two moves its literal to where people write it (`x + 1`, `2*y`), which commutes one operator.
+// Re-association (a + (b + c)) and moving a literal across several operands are not made:
+// (MAX + 1) + -1 is ⊥, MAX + (1 + -1) is not.
 Term simplifyArith(Kind kind, const std::vector<Term>& input) {
-  std::int64_t unit = kind == Kind::Add ? 0 : 1;
+  const bool isAdd = kind == Kind::Add;
+  const std::int64_t unit = isAdd ? 0 : 1;
   std::vector<Term> flat;
-  for (const auto& a : input) {
-    if (a.kind() == kind) flat.insert(flat.end(), a.args().begin(), a.args().end());
-    else flat.push_back(a);
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    if (i == 0 && input[i].kind() == kind) flat = input[i].args();
+    else flat.push_back(input[i]);
   }
-  std::int64_t constant = unit;
-  std::vector<Term> rest;
-  for (const auto& a : flat) {
-    if (a.kind() == Kind::IntConst) {
-      if (auto r = checkedArith(kind, constant, a.intValue())) {
-        constant = *r;
-        continue;
-      }
+  auto literalAt = [&](const std::vector<Term>& v, std::size_t i) { return v[i].kind() == Kind::IntConst; };
+  auto joinable = [&](std::int64_t a, std::int64_t b) {
+    return isAdd ? (a >= 0) == (b >= 0) : a >= 1 && b >= 1;
+  };
+  std::vector<Term> out;
+  for (std::size_t i = 0; i < flat.size(); ++i) {
+    const Term& a = flat[i];
+    if (!out.empty() && literalAt(out, out.size() - 1) && a.kind() == Kind::IntConst) {
+      std::int64_t prev = out.back().intValue();
+      bool leading = out.size() == 1;  // literals only so far: folding them is exact
+      if (leading || joinable(prev, a.intValue()))
+        if (auto r = checkedArith(kind, prev, a.intValue())) {
+          out.back() = intConst(*r);
+          continue;
+        }
     }
-    rest.push_back(a);
+    out.push_back(a);
   }
-  if (kind == Kind::Mul && constant == 0) return intConst(0);
-  if (rest.empty()) return intConst(constant);
-  // The literal goes first in a product (`2*y`) and last in a sum (`x + 1`), as people write.
-  if (constant != unit) {
-    if (kind == Kind::Mul) rest.insert(rest.begin(), intConst(constant));
-    else rest.push_back(intConst(constant));
+  // The unit: `0 + e` and `e + 0` are e (adding 0 never overflows), and so for 1 in a product.
+  std::vector<Term> rest;
+  for (const auto& a : out)
+    if (!(a.kind() == Kind::IntConst && a.intValue() == unit)) rest.push_back(a);
+  if (!isAdd) {
+    // 0 * e and e * 0 (then 0 * f ...) are 0 when no factor is ⊥ and the product before the 0 is
+    // a single factor (which cannot overflow).
+    for (std::size_t i = 0; i < rest.size() && i < 2; ++i)
+      if (rest[i].kind() == Kind::IntConst && rest[i].intValue() == 0) {
+        bool defined = true;
+        for (const auto& a : rest) defined = defined && provablyDefined(a);
+        if (defined) return intConst(0);
+      }
   }
-  return kind == Kind::Add ? add(std::move(rest)) : mul(std::move(rest));
+  if (rest.empty()) return intConst(unit);
+  if (rest.size() == 1) return rest[0];
+  if (rest.size() == 2) {
+    bool literalFirst = rest[0].kind() == Kind::IntConst, literalSecond = rest[1].kind() == Kind::IntConst;
+    if (isAdd ? literalFirst && !literalSecond : literalSecond && !literalFirst) std::swap(rest[0], rest[1]);
+  }
+  return isAdd ? add(std::move(rest)) : mul(std::move(rest));
 }
 
 std::optional<bool> compareLiterals(Kind k, const Term& a, const Term& b) {
@@ -141,7 +191,7 @@ constexpr std::size_t kContextLimit = 48;
 // binder that rebinds one of its variables, where the same text means something else.
 Term assume(const Term& t, const Term& known, const std::vector<NameSort>& knownVars) {
   if (sameAtom(t, known)) return trueTerm();
-  if (isNegationOf(t, known)) return falseTerm();
+  if (excludes(t, known)) return falseTerm();
   if (t.args().empty() || (!t.isBool() && t.kind() != Kind::Ite)) return t;
   if (t.kind() == Kind::Forall || t.kind() == Kind::Exists)
     for (const auto& b : t.binders())
@@ -233,7 +283,12 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Gt:
     case Kind::Ge: {
       if (auto decided = compareLiterals(t.kind(), args[0], args[1])) return boolConst(*decided);
-      if (args[0] == args[1]) return boolConst(t.kind() == Kind::Eq || t.kind() == Kind::Le || t.kind() == Kind::Ge);
+      if (args[0] == args[1]) {
+        // x < x is false either way; x == x is true only when x is defined (false over ⊥).
+        bool reflexive = t.kind() == Kind::Eq || t.kind() == Kind::Le || t.kind() == Kind::Ge;
+        if (!reflexive) return falseTerm();
+        if (provablyDefined(args[0])) return trueTerm();
+      }
       if (t.kind() == Kind::Eq && args[0].isBool()) {
         if (args[1].isTrue()) return args[0];
         if (args[0].isTrue()) return args[1];
@@ -245,7 +300,7 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Sub: {
       if (args[0].kind() == Kind::IntConst && args[1].kind() == Kind::IntConst)
         if (auto r = checkedArith(Kind::Sub, args[0].intValue(), args[1].intValue())) return intConst(*r);
-      if (args[0] == args[1]) return intConst(0);
+      if (args[0] == args[1] && provablyDefined(args[0])) return intConst(0);  // ⊥ - ⊥ is ⊥
       if (args[1].kind() == Kind::IntConst && args[1].intValue() == 0) return args[0];
       return withArgs(t, std::move(args));
     }
@@ -253,7 +308,7 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       const Term& a = args[0];
       if (a.kind() == Kind::IntConst)
         if (auto r = checkedNeg(a.intValue())) return intConst(*r);
-      if (a.kind() == Kind::Neg) return a.arg(0);
+      // No -(-a) = a: for a = INT64_MIN the inner negation overflows (⊥), a does not.
       return neg(a);
     }
     case Kind::Forall:

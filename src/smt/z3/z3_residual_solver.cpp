@@ -2,6 +2,7 @@
 #include <z3++.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -146,14 +147,24 @@ class StructuralEncoder {
         return Encoded{defined() && atom, yes, true};
       }
       case GKind::Add:
-      case GKind::Mul: {
+      case GKind::Mul:
+      case GKind::Sub:
+      case GKind::Neg: {
+        // Mathematical integers, each step undefined outside 64 bits, as the grounder's checked
+        // arithmetic (wp/arith.h): Z3 cannot choose an Int hole whose sum overflows.
+        z3::expr inRange = yes;
+        auto fits = [&](const z3::expr& e) {
+          inRange = inRange && e >= ctx_.int_val(INT64_MIN) && e <= ctx_.int_val(INT64_MAX);
+        };
         z3::expr total = as(args[0], false).value;
-        for (std::size_t i = 1; i < args.size(); ++i)
-          total = n.kind == GKind::Add ? total + as(args[i], false).value : total * as(args[i], false).value;
-        return Encoded{total, defined(), false};
+        if (n.kind == GKind::Neg) total = -total, fits(total);
+        for (std::size_t i = 1; i < args.size(); ++i) {
+          z3::expr next = as(args[i], false).value;
+          total = n.kind == GKind::Add ? total + next : n.kind == GKind::Sub ? total - next : total * next;
+          fits(total);
+        }
+        return Encoded{total, defined() && inRange, false};
       }
-      case GKind::Sub: return Encoded{as(args[0], false).value - as(args[1], false).value, defined(), false};
-      case GKind::Neg: return Encoded{-as(args[0], false).value, defined(), false};
       case GKind::InDomain: {
         const HoleInfo& info = query_.holes()[n.a];
         if (!info.finite) return Encoded{args[0].defined, yes, true};
