@@ -137,7 +137,7 @@ Sort Checker::notAValue(Span span, const std::string& name, const Decl& decl) {
   return kErrorSort;
 }
 
-Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect&) {
+Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect& expect) {
   auto checkArgsLoosely = [&] {
     for (auto& arg : apply.args) checkExpr(*arg, Expect{kErrorSort, true, ""});
     return kErrorSort;
@@ -147,6 +147,7 @@ Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect&) {
                  apply.callee, sortName(local->sort));
     return checkArgsLoosely();
   }
+  if (apply.callee == "ite" && globals_.find("ite") == globals_.end()) return conditional(apply, expect);
   if (auto builtin = findBuiltin(apply.callee)) {
     const BuiltinInfo& info = builtinInfo(*builtin);
     apply.ref = RefKind::Builtin;
@@ -186,6 +187,27 @@ Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect&) {
   }
   notAValue(expr.span, apply.callee, decl);
   return checkArgsLoosely();
+}
+
+// `ite(c, a, b)`, the conditional expression (the form `tampc wp` prints function updates in): c
+// is Bool, a and b have one sort up to `?` (or `none`); the result is optional when either is.
+Sort Checker::conditional(Apply& apply, const Expect& expect) {
+  apply.ref = RefKind::Conditional;
+  if (apply.args.size() != 3) {
+    diags_.error(DiagKind::WrongArity, apply.calleeSpan,
+                 "`ite` takes 3 arguments (a condition, a value when it holds, a value otherwise), but {} {} given",
+                 apply.args.size(), apply.args.size() == 1 ? "is" : "are");
+    for (auto& arg : apply.args) checkExpr(*arg, Expect{kErrorSort, true, ""});
+    return kErrorSort;
+  }
+  checkExpr(*apply.args[0], Expect{kBoolSort, false, "the condition of `ite`"});
+  Sort a = checkExpr(*apply.args[1], Expect{expect.sort, expect.argument, "the second argument of `ite`"});
+  bool open = a.base == BaseSort::None || a.base == BaseSort::Error;
+  bool world = a.base != BaseSort::Int && a.base != BaseSort::Bool;
+  Sort other = open ? expect.sort : Sort{a.base, world};
+  Sort b = checkExpr(*apply.args[2], Expect{other, false, "the third argument of `ite` (the second's sort)"});
+  if (open) return b.base == BaseSort::Error || b.base == BaseSort::None ? a : Sort{b.base, true};
+  return Sort{a.base, a.optional || b.optional || b.base == BaseSort::None};
 }
 
 Sort Checker::sortOf(Expr&, Unary& unary, const Expect&) {

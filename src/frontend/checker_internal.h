@@ -170,6 +170,7 @@ class Checker {
   Sort arityError(Span span, const std::string& name, const char* kind, std::size_t params);
   Sort notAValue(Span span, const std::string& name, const Decl& decl);
   Sort sortOf(Expr& expr, Apply& apply, const Expect&);
+  Sort conditional(Apply& apply, const Expect& expect);
   Sort sortOf(Expr&, Unary& unary, const Expect&);
   Sort sortOf(Expr& expr, Binary& binary, const Expect&);
   void checkComparison(Expr& expr, Binary& binary, const std::string& op);

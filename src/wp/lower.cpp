@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "frontend/builtins.h"
+#include "wp/defined.h"
 #include "wp/print.h"
 #include "wp/subst.h"
 
@@ -170,6 +171,8 @@ class Lowerer {
   }
 
   Term lower(const ast::Expr& e, const ast::Apply& a, Sort) {
+    if (a.ref == ast::RefKind::Conditional)
+      return ite(expr(*a.args[0], Sort{BaseSort::Bool, false}), expr(*a.args[1], e.sort), expr(*a.args[2], e.sort));
     std::vector<Sort> sorts = paramSorts(a);
     std::vector<Term> args;
     for (std::size_t i = 0; i < a.args.size(); ++i) args.push_back(expr(*a.args[i], sorts[i]));
@@ -426,7 +429,43 @@ class Lowerer {
     for (const auto& r : a.preconditions)
       out.push_back({r.span, gcl::Assert{gcl::AssertKind::Requires, expr(*r.condition, Sort{BaseSort::Bool, false}),
                                          "`requires` of `" + name + "`"}});
-    for (const auto& s : a.effects) stmt(*s, out);
+    for (const auto& s : a.effects) {
+      gcl::Block effect;
+      stmt(*s, effect);
+      definedEffect(name, effect, s->span, out);
+      out.insert(out.end(), std::make_move_iterator(effect.begin()), std::make_move_iterator(effect.end()));
+    }
+  }
+
+  // An effect's arithmetic must have a value (docs/language.md, "Undefined values"): for each
+  // value that may overflow, `e == e` (true exactly when e is defined) is a requirement of the
+  // call, at the effect's line, so that a plan never drives state into an overflow and "no
+  // plan" names the effect. Checked before the effects of the statement, in the state they read.
+  static bool hasArithmetic(const Term& t) {
+    bool found = false;
+    walk(t, [&](const Term& u) {
+      if (u.kind() == Kind::Add || u.kind() == Kind::Sub || u.kind() == Kind::Mul || u.kind() == Kind::Neg) found = true;
+      return !found;
+    });
+    return found;
+  }
+  void definedEffect(const std::string& action, const gcl::Block& effect, Span span, gcl::Block& out) {
+    const std::string origin = "the effect of `" + action + "`, whose arithmetic must not overflow 64 bits,";
+    auto require = [&](const Term& value, const std::vector<Binder>& binders, const Term& guard) {
+      if (value.isBool() || provablyDefined(value) || !hasArithmetic(value)) return;
+      Term condition = eq(value, value);
+      if (!binders.empty()) condition = forall(binders, guard.isTrue() ? condition : implies(guard, condition));
+      out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, origin}});
+    };
+    for (const auto& c : effect) {
+      if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
+        for (const auto& v : a->values) require(v, {}, trueTerm());
+        for (const auto& t : a->targets)
+          for (const auto& arg : t.args()) require(arg, {}, trueTerm());
+      } else if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node)) {
+        require(u->value, u->binders, u->guard);
+      }
+    }
   }
 
   // -------------------------------------------------------------------------------------------

@@ -157,7 +157,10 @@ class StructuralEncoder {
           inRange = inRange && e >= ctx_.int_val(INT64_MIN) && e <= ctx_.int_val(INT64_MAX);
         };
         z3::expr total = as(args[0], false).value;
-        if (n.kind == GKind::Neg) total = -total, fits(total);
+        if (n.kind == GKind::Neg) {
+          total = -total;
+          fits(total);
+        }
         for (std::size_t i = 1; i < args.size(); ++i) {
           z3::expr next = as(args[i], false).value;
           total = n.kind == GKind::Add ? total + next : n.kind == GKind::Sub ? total - next : total * next;

@@ -4,6 +4,11 @@
 // independent reading of `require final` is the language's. The test may use smt; the checker
 // may not.
 //
+// The second test is issue 17's differential one: the same formulas, with `ground(t)`,
+// `ground(simplify(t))`, the grounder's evaluation of both, and Z3's answer (the residual
+// solver's node-by-node encoding, with parameters made holes) agreeing on every case, so the
+// simplifier, grounding, Z3 and the checker share one meaning of undefined values.
+//
 // Worlds and formulas come from a fixed-seed splitmix64, so a failure reproduces exactly; its
 // message prints the formula.
 #include <doctest/doctest.h>
@@ -20,8 +25,10 @@
 #include "runtime/goal.h"
 #include "runtime/state.h"
 #include "smt/ground.h"
+#include "smt/solver.h"
 #include "test_checker_world.h"
 #include "wp/print.h"
+#include "wp/simplify.h"
 
 using namespace tampc;
 using runtime::GoalValue;
@@ -321,6 +328,98 @@ TEST_CASE("the checker's goal evaluator agrees with the grounder on random formu
   // Both outcomes are exercised, not one trivially.
   CHECK(trueCases > 100);
   CHECK(cases - trueCases > 100);
+}
+
+namespace {
+
+// `t` with the variables `m` and `k` (outline parameters) made holes of their sorts, so that Z3
+// has to choose them (the binders of the generated formulas are never named so).
+Term withParameterHoles(const Term& t) {
+  if (t.kind() == wp::Kind::Var && (t.name() == "m" || t.name() == "k")) return wp::hole(t.name(), t.sort());
+  if (t.args().empty()) return t;
+  std::vector<Term> args;
+  for (const auto& a : t.args()) args.push_back(withParameterHoles(a));
+  return wp::withArgs(t, std::move(args));
+}
+
+// What ground() folds a closed formula to (a constant: nothing in it is open).
+bool groundTruth(const smt::WorldView& view, const runtime::State& state, const Term& formula,
+                 const std::vector<std::pair<std::string, smt::Value>>& vars) {
+  smt::GroundQuery query(view, state);
+  for (const auto& [name, value] : vars) query.bindVar(name, value);
+  query.addConjunct(formula, 0);
+  const smt::GNode& root = query.node(query.conjuncts()[0].root);
+  REQUIRE(root.kind == smt::GKind::Const);
+  return root.value.isTrue();
+}
+
+}  // namespace
+
+TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random formulas over partial worlds") {
+  Rng rng(20261217);
+  smt::SolverOptions z3Only;
+  z3Only.alwaysZ3 = true;
+  z3Only.alwaysStructural = true;
+  smt::Solver solver(z3Only);
+  int cases = 0, trueCases = 0, simplified = 0, z3Cases = 0;
+  for (int w = 0; w < 120; ++w) {
+    world::World world = randomWorld(rng);
+    world::Routes routes = world::Routes::compute(world.domain, {});
+    smt::WorldView view(world, routes);
+    runtime::GoalEvaluator evaluator(world, {});
+    for (int s = 0; s < 5; ++s) {
+      runtime::ReplayedState replayed = randomState(rng, world);
+      runtime::State state = groundState(replayed, view);
+      auto pick = [&](BaseSort sort, std::size_t count) {
+        return smt::Value::entity(sort, static_cast<std::uint32_t>(rng.range(0, static_cast<int>(count) - 1)));
+      };
+      smt::Value m = pick(BaseSort::Region, world.domain.regions().size());
+      smt::Value here = pick(BaseSort::Base, world.domain.bases().size());
+      smt::Value k = smt::Value::integer(rng.chance(20) ? std::numeric_limits<std::int64_t>::max() - rng.range(0, 3)
+                                                        : rng.range(-2, 30));
+      smt::Value z = smt::Value::entity(BaseSort::Area, 0);
+      std::vector<std::pair<std::string, smt::Value>> vars{{"m", m}, {"here", here}, {"k", k}, {"z", z}};
+      runtime::GoalParams params{{"m", fromSmt(m)}, {"here", fromSmt(here)}, {"k", fromSmt(k)}, {"z", fromSmt(z)}};
+      for (int f = 0; f < 5; ++f) {
+        Formulas formulas(rng, !world.domain.areas().empty());
+        Term formula = formulas.boolean(rng.range(1, 5));
+        Term simple = wp::simplify(formula);
+        INFO("world ", w, " formula ", wp::print(formula), " simplified ", wp::print(simple));
+        bool checker = evaluator.evaluate(formula, replayed, params).isTrue();
+        smt::GroundQuery query(view, state);
+        for (const auto& [name, value] : vars) query.bindVar(name, value);
+        CHECK(query.evaluate(formula).isTrue() == checker);
+        CHECK(query.evaluate(simple).isTrue() == checker);
+        CHECK(groundTruth(view, state, formula, vars) == checker);
+        CHECK(groundTruth(view, state, simple, vars) == checker);
+        CHECK(evaluator.evaluate(simple, replayed, params).isTrue() == checker);
+        // Z3: the parameters m and k as holes, fixed by two more conjuncts.
+        Term open = withParameterHoles(simple);
+        if (!wp::holes(open).empty()) {
+          smt::GroundQuery z3Query(view, state);
+          for (const auto& [name, value] : vars) z3Query.bindVar(name, value);
+          Term mHole = wp::hole("m", {BaseSort::Region, false}), kHole = wp::hole("k", wp::intSort());
+          z3Query.addHole("m", mHole.sort());
+          z3Query.addHole("k", kHole.sort());
+          z3Query.addConjunct(open, 0);
+          z3Query.addConjunct(wp::eq(mHole, wp::var("m", mHole.sort())), 1);
+          z3Query.addConjunct(wp::eq(kHole, wp::var("k", kHole.sort())), 2);
+          smt::SolveResult r = solver.solve(z3Query);
+          REQUIRE(r.status != smt::Status::Unknown);
+          CHECK((r.status == smt::Status::Sat) == checker);
+          z3Cases += r.usedZ3 ? 1 : 0;
+        }
+        ++cases;
+        trueCases += checker ? 1 : 0;
+        simplified += simple != formula ? 1 : 0;
+      }
+    }
+  }
+  CHECK(cases == 3000);
+  CHECK(trueCases > 500);
+  CHECK(cases - trueCases > 500);
+  CHECK(simplified > 500);  // the simplifier did rewrite, not only pass formulas through
+  MESSAGE("Z3 decided ", z3Cases, " cases");
 }
 
 TEST_CASE("a goal the checker cannot judge is reported, never evaluated") {
