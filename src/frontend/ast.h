@@ -65,7 +65,6 @@ enum class RefKind {
   Predicate,  // predicate definition (a macro over its body)
   Function,   // user function, defined or uninterpreted
   Builtin,    // world function: base, in, blocks, size, route, length, ...
-  Conditional,  // `ite(c, a, b)`: a when c holds, else b (unless a declaration is named `ite`)
 };
 
 struct Binder {

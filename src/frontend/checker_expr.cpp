@@ -191,8 +191,11 @@ Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect& expect) {
 
 // `ite(c, a, b)`, the conditional expression (the form `tampc wp` prints function updates in): c
 // is Bool, a and b have one sort up to `?` (or `none`); the result is optional when either is.
+// It is resolved as a Builtin reference with no world function (builtin -1, callee `ite`): what
+// wp::lower reads as the conditional.
 Sort Checker::conditional(Apply& apply, const Expect& expect) {
-  apply.ref = RefKind::Conditional;
+  apply.ref = RefKind::Builtin;
+  apply.builtin = -1;
   if (apply.args.size() != 3) {
     diags_.error(DiagKind::WrongArity, apply.calleeSpan,
                  "`ite` takes 3 arguments (a condition, a value when it holds, a value otherwise), but {} {} given",

@@ -171,7 +171,7 @@ class Lowerer {
   }
 
   Term lower(const ast::Expr& e, const ast::Apply& a, Sort) {
-    if (a.ref == ast::RefKind::Conditional)
+    if (a.ref == ast::RefKind::Builtin && a.builtin < 0)  // `ite(c, a, b)` (checker_expr.cpp)
       return ite(expr(*a.args[0], Sort{BaseSort::Bool, false}), expr(*a.args[1], e.sort), expr(*a.args[2], e.sort));
     std::vector<Sort> sorts = paramSorts(a);
     std::vector<Term> args;
