@@ -204,7 +204,13 @@ Sort Checker::conditional(Apply& apply, const Expect& expect) {
     return kErrorSort;
   }
   checkExpr(*apply.args[0], Expect{kBoolSort, false, "the condition of `ite`"});
-  Sort a = checkExpr(*apply.args[1], Expect{expect.sort, expect.argument, "the second argument of `ite`"});
+  // A side may be `none` or optional where a world sort is expected: the result's own check
+  // against `expect` (in checkExpr) then decides, as for any `S?` term.
+  Sort sideExpect = expect.sort;
+  if (sideExpect.base != BaseSort::Int && sideExpect.base != BaseSort::Bool && sideExpect.base != BaseSort::Error &&
+      sideExpect.base != BaseSort::None)
+    sideExpect.optional = true;
+  Sort a = checkExpr(*apply.args[1], Expect{sideExpect, expect.argument, "the second argument of `ite`"});
   bool open = a.base == BaseSort::None || a.base == BaseSort::Error;
   bool world = a.base != BaseSort::Int && a.base != BaseSort::Bool;
   Sort other = open ? expect.sort : Sort{a.base, world};
