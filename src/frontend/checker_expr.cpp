@@ -213,7 +213,7 @@ Sort Checker::conditional(Apply& apply, const Expect& expect) {
   Sort a = checkExpr(*apply.args[1], Expect{sideExpect, expect.argument, "the second argument of `ite`"});
   bool open = a.base == BaseSort::None || a.base == BaseSort::Error;
   bool world = a.base != BaseSort::Int && a.base != BaseSort::Bool;
-  Sort other = open ? expect.sort : Sort{a.base, world};
+  Sort other = open ? sideExpect : Sort{a.base, world};
   Sort b = checkExpr(*apply.args[2], Expect{other, false, "the third argument of `ite` (the second's sort)"});
   if (open) return b.base == BaseSort::Error || b.base == BaseSort::None ? a : Sort{b.base, true};
   return Sort{a.base, a.optional || b.optional || b.base == BaseSort::None};
