@@ -231,6 +231,9 @@ TEST_CASE("the `require always` of pack_process_store, as written and regressed,
   std::size_t reading = 0;
   for (const auto& site : pack.parts.asserts.of(pack.segments[0].block)) {
     if (!runtime::readsSymbol(site.term, "traveled")) continue;
+    // The effects' no-overflow requirements (`traveled + length(?p1) == ...`, wp.md) read it
+    // too; they fail only for a larger `traveled`, but not in the syntactic form checked here.
+    if (site.kind == gcl::AssertKind::Requires && site.origin.find("must not overflow") != std::string::npos) continue;
     ++reading;
     CAPTURE(wp::print(site.term));
     CHECK(site.kind == gcl::AssertKind::Always);
