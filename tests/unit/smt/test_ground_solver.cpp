@@ -123,8 +123,9 @@ TEST_CASE("evaluating a closed term gives what grounding folds it to, undefined 
     REQUIRE(folded.kind == smt::GKind::Const);
     CHECK(q.evaluate(formula) == folded.value);
   }
-  // An undefined `and` stays undefined, as grounding leaves it.
-  CHECK_FALSE(q.evaluate(wp::mkAnd(inShelf, blocksNone)).defined());
+  // A Bool function at `none` is false, not undefined, so a formula always has a truth value
+  // (docs/language.md, "Undefined values").
+  CHECK(q.evaluate(wp::mkAnd(inShelf, blocksNone)) == smt::Value::boolean(false));
 }
 
 TEST_CASE("unary facts decide a slot without Z3; cores name the conflict") {
