@@ -77,6 +77,7 @@ expr
   | 'none'                                                           # noneExpr
   | HOLE                                                             # holeExpr
   | name (call='(' (expr (',' expr)*)? ')')?                          # nameExpr
+  | 'initial' '(' name ')' (call='(' (expr (',' expr)*)? ')')?          # initialExpr
   | '(' expr ')'                                                     # parenExpr
   | op=('!' | '-') expr                                              # unaryExpr
   | expr '*' expr                                                    # mulExpr

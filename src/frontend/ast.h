@@ -83,6 +83,7 @@ struct NameRef {
   RefKind ref = RefKind::Unresolved;
   int builtin = -1;  // a frontend::Builtin when ref == Builtin (a zero-argument builtin)
   const Decl* decl = nullptr;  // for State, Predicate, Function
+  bool initial = false;  // `initial(robot)`: the state's value in the initial scene
 };
 struct Apply {
   std::string callee;
@@ -91,6 +92,7 @@ struct Apply {
   RefKind ref = RefKind::Unresolved;
   int builtin = -1;  // a frontend::Builtin when ref == Builtin (builtins.h)
   const Decl* decl = nullptr;  // for State, Predicate, Function
+  bool initial = false;  // `initial(loc)(o)`: the function as it was in the initial scene
 };
 struct Unary { UnaryOp op; ExprPtr operand; };
 struct Binary { BinaryOp op; ExprPtr lhs; ExprPtr rhs; };

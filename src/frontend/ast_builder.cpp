@@ -254,6 +254,17 @@ StmtPtr AstBuilder::buildCompound(P::CompoundStmtContext& ctx, OutlineDecl* outl
 std::optional<LValue> AstBuilder::buildLValue(ExprPtr expr) {
   LValue target;
   target.span = expr->span;
+  bool initial = std::visit(
+      [](const auto& node) {
+        if constexpr (requires { node.initial; }) return node.initial;
+        else return false;
+      },
+      expr->node);
+  if (initial) {
+    diags_.error(DiagKind::InvalidAssignTarget, expr->span,
+                 "the initial state cannot be assigned; `initial(...)` only reads it");
+    return std::nullopt;
+  }
   if (auto* name = std::get_if<NameRef>(&expr->node)) {
     target.name = name->name;
     return target;
@@ -307,6 +318,13 @@ StmtPtr AstBuilder::buildSimple(P::SimpleStmtContext& ctx, OutlineDecl* outline)
   }
   ExprPtr callee = buildExpr(*before[0]);
   Call call;
+  auto* initialApply = std::get_if<Apply>(&callee->node);
+  auto* initialName = std::get_if<NameRef>(&callee->node);
+  if ((initialApply && initialApply->initial) || (initialName && initialName->initial)) {
+    diags_.error(DiagKind::SyntaxError, callee->span,
+                 "expected a statement; `initial(...)` reads the initial state and is no action call");
+    return nullptr;
+  }
   if (auto* apply = std::get_if<Apply>(&callee->node)) {
     call.action = apply->callee;
     call.actionSpan = apply->calleeSpan;
@@ -414,6 +432,21 @@ ExprPtr AstBuilder::buildExpr(P::ExprContext& ctx) {
     Apply apply;
     apply.callee = c->name()->getText();
     apply.calleeSpan = span(*c->name());
+    for (auto* arg : c->expr()) apply.args.push_back(buildExpr(*arg));
+    return makeExpr(where, std::move(apply));
+  }
+  if (auto* c = dynamic_cast<P::InitialExprContext*>(&ctx)) {
+    // `initial(f)` is the state function f as the scene starts it; its arguments, if any, are
+    // evaluated where the expression stands (only f is read in the initial state).
+    if (c->call == nullptr) {
+      NameRef ref{c->name()->getText()};
+      ref.initial = true;
+      return makeExpr(where, std::move(ref));
+    }
+    Apply apply;
+    apply.callee = c->name()->getText();
+    apply.calleeSpan = span(*c->name());
+    apply.initial = true;
     for (auto* arg : c->expr()) apply.args.push_back(buildExpr(*arg));
     return makeExpr(where, std::move(apply));
   }

@@ -181,7 +181,9 @@ void Checker::checkDeclNode(Decl&, OutlineDecl& outline) {
   for (auto& handler : outline.handlers) checkHandler(handler, handled);
   holeScopes_.emplace_back();
   openHoles();
+  for (const auto& handler : outline.handlers) handledActions_.emplace(handler.action, handler.actionSpan);
   checkBlock(outline.body, BlockKind::Outline);
+  handledActions_.clear();
 }
 
 void Checker::checkDeclNode(Decl&, ProgramDecl& program) {

@@ -89,6 +89,7 @@ Sort Checker::sortOf(Expr& expr, HoleRef& ref, const Expect& expect) {
 }
 
 Sort Checker::sortOf(Expr& expr, NameRef& ref, const Expect&) {
+  if (ref.initial) return sortOfInitial(expr, ref);
   if (const Local* local = findLocal(ref.name)) {
     ref.ref = RefKind::Local;
     return local->sort;
@@ -138,6 +139,7 @@ Sort Checker::notAValue(Span span, const std::string& name, const Decl& decl) {
 }
 
 Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect&) {
+  if (apply.initial) return sortOfInitial(apply);
   auto checkArgsLoosely = [&] {
     for (auto& arg : apply.args) checkExpr(*arg, Expect{kErrorSort, true, ""});
     return kErrorSort;
@@ -186,6 +188,65 @@ Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect&) {
   }
   notAValue(expr.span, apply.callee, decl);
   return checkArgsLoosely();
+}
+
+// `initial(f)`: f must be state, read where a scene gives it an initial value (outlines,
+// actions, and the predicates and functions they inline); a program or axiom has no scene.
+const Decl* Checker::initialTarget(const std::string& name, Span span) {
+  if (currentDecl_ && (std::holds_alternative<ProgramDecl>(currentDecl_->node) ||
+                       std::holds_alternative<AxiomDecl>(currentDecl_->node))) {
+    diags_.error(DiagKind::InitialNotAllowed, span,
+                 "`initial({})` reads the scene's initial state, and {} runs on no scene", name,
+                 declKindName(*currentDecl_));
+    return nullptr;
+  }
+  if (const Local* local = findLocal(name)) {
+    diags_.error(DiagKind::InitialNotState, span, "`initial` takes a state name, and `{}` is a value of sort `{}`",
+                 name, sortName(local->sort));
+    return nullptr;
+  }
+  if (findBuiltin(name)) {
+    diags_.error(DiagKind::InitialNotState, span,
+                 "`{}` is a world function, which never changes; write `{}` without `initial`", name, name);
+    return nullptr;
+  }
+  const Global* global = lookupGlobal(name, span);
+  if (!global) return nullptr;
+  const auto* state = std::get_if<StateDecl>(&global->decl->node);
+  if (!state) {
+    diags_.error(DiagKind::InitialNotState, span, "`initial` takes a state name, and `{}` is {}", name,
+                 declKindName(*global->decl));
+    diags_.note(global->decl->nameSpan, "`{}` is declared here", name);
+    return nullptr;
+  }
+  return global->decl;
+}
+
+Sort Checker::sortOfInitial(Expr& expr, NameRef& ref) {
+  const Decl* decl = initialTarget(ref.name, expr.span);
+  if (!decl) return kErrorSort;
+  const auto* state = &std::get<StateDecl>(decl->node);
+  if (!state->argSorts.empty()) {
+    diags_.error(DiagKind::WrongArity, expr.span, "state function `{}` takes {} argument{}; apply it like `initial({})(...)`",
+                 ref.name, state->argSorts.size(), state->argSorts.size() == 1 ? "" : "s", ref.name);
+    return kErrorSort;
+  }
+  ref.ref = RefKind::State;
+  ref.decl = decl;
+  return state->result.sort;
+}
+
+Sort Checker::sortOfInitial(Apply& apply) {
+  const Decl* decl = initialTarget(apply.callee, apply.calleeSpan);
+  if (!decl) {
+    for (auto& arg : apply.args) checkExpr(*arg, Expect{kErrorSort, true, ""});
+    return kErrorSort;
+  }
+  const auto& state = std::get<StateDecl>(decl->node);
+  apply.ref = RefKind::State;
+  apply.decl = decl;
+  checkArguments(apply.callee, apply.calleeSpan, apply.args, stateParamSorts(state), "state function");
+  return state.result.sort;
 }
 
 Sort Checker::sortOf(Expr&, Unary& unary, const Expect&) {

@@ -170,6 +170,9 @@ class Checker {
   Sort arityError(Span span, const std::string& name, const char* kind, std::size_t params);
   Sort notAValue(Span span, const std::string& name, const Decl& decl);
   Sort sortOf(Expr& expr, Apply& apply, const Expect&);
+  const Decl* initialTarget(const std::string& name, Span span);
+  Sort sortOfInitial(Expr& expr, NameRef& ref);
+  Sort sortOfInitial(Apply& apply);
   Sort sortOf(Expr&, Unary& unary, const Expect&);
   Sort sortOf(Expr& expr, Binary& binary, const Expect&);
   void checkComparison(Expr& expr, Binary& binary, const std::string& op);
@@ -187,6 +190,10 @@ class Checker {
   HoleMode holeMode_ = HoleMode::Forbidden;
   std::string holeContext_;  // the message for a hole the mode rejects; `{}` is its name
   std::set<std::string> reportedNames_;  // unknown names and misplaced holes of this declaration
+  // Inside an outline's `if` (depth of nesting), and the actions the outline has handlers for
+  // (empty while its handlers are checked: calls inside handlers trigger none).
+  int outlineIfDepth_ = 0;
+  std::map<std::string, Span> handledActions_;
 };
 
 }  // namespace tampc::frontend::check_detail

@@ -19,7 +19,7 @@ const char* blockDescription(BlockKind kind) {
   switch (kind) {
     case BlockKind::Effects: return "an action's effects, which hold only assignments to state";
     case BlockKind::Outline:
-      return "an outline, which holds action calls, `foreach` and `while exists` loops";
+      return "an outline, which holds action calls, `if`, `foreach` and `while exists` loops";
     case BlockKind::Program:
       return "a program, which holds `skip`, `abort`, assignments, `if` and `do`";
   }
@@ -52,8 +52,10 @@ bool allowedIn(const Stmt& stmt, BlockKind kind) {
         else if constexpr (std::is_same_v<T, Call> || std::is_same_v<T, Foreach> ||
                            std::is_same_v<T, WhileExists>)
           return kind == BlockKind::Outline;
+        else if constexpr (std::is_same_v<T, Do>)
+          return kind == BlockKind::Program;
         else
-          return kind == BlockKind::Program;  // skip, abort, if, do
+          return kind == BlockKind::Program || kind == BlockKind::Outline;  // skip, abort, if
       },
       stmt.node);
 }
@@ -66,6 +68,16 @@ void Checker::checkBlock(Block& block, BlockKind kind) {
       diags_.error(DiagKind::StatementNotAllowed, stmt->span, "{} cannot stand in {}",
                    stmtDescription(*stmt), blockDescription(kind));
       continue;  // its contents would only add errors that follow from this one
+    }
+    // A branch of an outline's `if` is straight-line: the runtime solves the choice and the
+    // branch as part of one segment, and a loop is a sequence of segments (docs/language.md).
+    bool loop = std::holds_alternative<Foreach>(stmt->node) || std::holds_alternative<WhileExists>(stmt->node);
+    if (loop && outlineIfDepth_ > 0) {
+      diags_.error(DiagKind::LoopInOutlineIf, stmt->span,
+                   "{} cannot stand in a branch of an outline's `if`; a branch holds action calls, `skip`, "
+                   "`abort` and nested `if`s (put the `if` inside the loop instead)",
+                   stmtDescription(*stmt));
+      continue;
     }
     std::visit([&](auto& node) { checkStmt(node, kind); }, stmt->node);
   }
@@ -171,10 +183,19 @@ void Checker::checkStmt(Call& call, BlockKind) {
     }
   }
   if (call.where) checkExpr(*call.where, Expect{kBoolSort, false, "a `where` clause"});
+  if (auto handler = handledActions_.find(call.action); handler != handledActions_.end() && outlineIfDepth_ > 0) {
+    diags_.error(DiagKind::HandledCallInOutlineIf, call.actionSpan,
+                 "`{}` has a handler, so it cannot be called in a branch of an outline's `if` (the "
+                 "handler would run between the choice and the branch's other steps)",
+                 call.action);
+    diags_.note(handler->second, "the handler of `{}` is here", call.action);
+  }
 }
 
 void Checker::checkStmt(If& node, BlockKind kind) {
+  if (kind == BlockKind::Outline) ++outlineIfDepth_;
   for (auto& branch : node.branches) checkGuarded(branch, kind);
+  if (kind == BlockKind::Outline) --outlineIfDepth_;
 }
 
 void Checker::checkStmt(Do& node, BlockKind kind) {

@@ -53,12 +53,18 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
             execute(n.body, state, q, plan, model);
             model.stepsOf(n, before, state, q, plan);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
-            for (const auto& b : n.branches)
-              if (q.evaluate(b.guard).isTrue()) {
-                execute(b.body, state, q, plan, model);
-                return;
-              }
-            throw std::logic_error("no guard of an `if` holds");
+            // An outline's `if` is the solver's choice: its guards carry the selectors of the
+            // choice holes (gcl.h), so the model enables exactly the branch the solver chose.
+            // Taking the first enabled guard of guards that could overlap would be wrong there.
+            const gcl::Guarded* chosen = nullptr;
+            for (const auto& b : n.branches) {
+              if (!q.evaluate(b.guard).isTrue()) continue;
+              if (chosen != nullptr)
+                throw std::logic_error("two branches of an outline's `if` are enabled by one choice");
+              chosen = &b;
+            }
+            if (chosen == nullptr) throw std::logic_error("no guard of an `if` holds");
+            execute(chosen->body, state, q, plan, model);
           } else if constexpr (std::is_same_v<T, gcl::Abort>) {
             throw std::logic_error("`abort` reached");
           } else if constexpr (std::is_same_v<T, gcl::Do>) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "frontend/builtins.h"
+#include "wp/initial.h"
 #include "wp/print.h"  // only to quote the goal in a message
 
 namespace tampc::runtime {
@@ -23,10 +24,22 @@ namespace {
 // A state application the checker replays: one of the stdlib's physical symbols, by name and
 // signature (stdlib_symbols.h), so an outline's own `state loc: Object -> Int` is not mistaken
 // for the replayed one.
+// `initial(loc)` is replayed when `loc` is: it reads the initial state (wp/initial.h).
 bool replayed(const Term& app) {
   std::vector<wp::Sort> args;
   for (const auto& a : app.args()) args.push_back(a.sort());
-  return physicalSymbol(app.name(), args, app.sort()).has_value();
+  return physicalSymbol(wp::initialOf(app.name()).value_or(app.name()), args, app.sort()).has_value();
+}
+
+// The scene's state before any step, as the replay starts it.
+ReplayedState sceneState(const world::World& world) {
+  ReplayedState state;
+  if (!world.scene) return state;
+  state.robot = world.scene->robot();
+  state.holding = world.scene->held();
+  for (const auto& o : world.scene->objects()) state.loc.push_back(o.slot);
+  state.processedIn.assign(world.scene->objects().size(), {});
+  return state;
 }
 
 // The language's comparison: an atom over an undefined value is false; entities are equal when
@@ -99,7 +112,8 @@ struct GoalEvaluator::Env {
 GoalEvaluator::GoalEvaluator(const world::World& world, const world::EdgeFilter& allowedPaths)
     : world_(world),
       routes_(world::Routes::compute(world.domain, allowedPaths)),
-      baseCount_(static_cast<std::uint32_t>(world.domain.bases().size())) {
+      baseCount_(static_cast<std::uint32_t>(world.domain.bases().size())),
+      initial_(sceneState(world)) {
   domains_ = world::sortDomains<GoalValue>(
       world, routes_, [](BaseSort sort, std::uint32_t i) { return GoalValue::entity(sort, i); },
       [](bool b) { return GoalValue::boolean(b); });
@@ -155,7 +169,10 @@ GoalValue GoalEvaluator::builtin(int which, const std::vector<GoalValue>& args) 
   return GoalValue::undefined();
 }
 
-GoalValue GoalEvaluator::stateRead(const Term& t, const std::vector<GoalValue>& args, const ReplayedState& state) const {
+GoalValue GoalEvaluator::stateRead(const Term& t, const std::vector<GoalValue>& args, const ReplayedState& current) const {
+  // `initial(f)(args)`: f in the initial state, at arguments evaluated in the current one.
+  std::optional<std::string> initialName = wp::initialOf(t.name());
+  const ReplayedState& state = initialName ? initial_ : current;
   // An argument that is not an entity (`loc(holding)` while the hand is empty) has no cell.
   std::optional<std::uint32_t> object;
   if (!args.empty()) {
@@ -164,7 +181,7 @@ GoalValue GoalEvaluator::stateRead(const Term& t, const std::vector<GoalValue>& 
   }
   std::vector<wp::Sort> sorts;
   for (const auto& a : t.args()) sorts.push_back(a.sort());
-  auto physical = physicalSymbol(t.name(), sorts, t.sort());
+  auto physical = physicalSymbol(initialName.value_or(t.name()), sorts, t.sort());
   if (!physical) return GoalValue::undefined();  // unreachable after `unjudgeable`
   switch (*physical) {
     case Physical::Robot: return GoalValue::entity(BaseSort::Base, state.robot.index);

@@ -17,7 +17,10 @@
 //     the value is that of the first instance that decides it, else true (forall) / false;
 //   - the state functions the checker replays are the stdlib's (stdlib/tamp.tp), by name and
 //     signature: robot: Base, holding: Object?, loc: Object -> Slot?, processed: Object -> Bool,
-//     traveled: Int.
+//     traveled: Int;
+//   - `initial(f)` (wp/initial.h) reads f in the initial state: by default the scene's, as the
+//     replay starts it; `setInitial` gives another (a replay that tracks more than the stdlib's
+//     state passes its own first state).
 //
 // Expects: a Bool term whose free variables are outline parameters given in `params`.
 // Guarantees: a formula it cannot judge (a hole, a free variable without a value, a user
@@ -72,6 +75,9 @@ class GoalEvaluator {
 
   // The value of `formula`, which `unjudgeable` must have accepted.
   GoalValue evaluate(const wp::Term& formula, const ReplayedState& state, const GoalParams& params) const;
+  // The state `initial(f)` reads (the scene's until this is called).
+  void setInitial(ReplayedState initial) { initial_ = std::move(initial); }
+  const ReplayedState& initial() const { return initial_; }
 
  private:
   struct Env;
@@ -85,6 +91,7 @@ class GoalEvaluator {
   world::Routes routes_;
   std::uint32_t baseCount_ = 0;
   std::vector<std::vector<GoalValue>> domains_;  // by BaseSort
+  ReplayedState initial_;
 };
 
 // The checker's goal for an outline's `require final` `formula` with parameter values

@@ -1,8 +1,11 @@
 #include "runtime/state.h"
 
 #include "runtime/stdlib_symbols.h"
+#include "wp/initial.h"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace tampc::runtime {
 
@@ -104,13 +107,36 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
     }
   }
   if (!ok) return std::nullopt;
+  // `initial(f)` (wp/initial.h) for every declared f: a copy of f's initial table that nothing
+  // assigns. Added for all, not only for those the outline reads, because the symbols are few
+  // and small, and the lowered terms are not at hand here.
+  std::size_t declared = state.symbols().size();
+  for (std::size_t id = 0; id < declared; ++id) {
+    StateSymbol snapshot = state.symbols()[id];
+    snapshot.name = wp::initialSymbol(snapshot.name);
+    std::size_t copy = state.add(std::move(snapshot), world, Value::undefined());
+    state.copyCells(id, copy);
+  }
   return state;
+}
+
+void State::copyCells(std::size_t from, std::size_t to) {
+  auto end = [&](std::size_t symbol) { return symbol + 1 < offsets_.size() ? offsets_[symbol + 1] : cells_.size(); };
+  std::copy(cells_.begin() + static_cast<std::ptrdiff_t>(offsets_[from]),
+            cells_.begin() + static_cast<std::ptrdiff_t>(end(from)),
+            cells_.begin() + static_cast<std::ptrdiff_t>(offsets_[to]));
 }
 
 std::vector<bool> State::held(smt::BaseSort sort, std::size_t entityCount) const {
   std::vector<bool> out(entityCount, false);
-  for (const Value& v : cells_)
-    if (v.tag == Value::Tag::Entity && v.sort == sort && v.index() < entityCount) out[v.index()] = true;
+  for (std::size_t symbol = 0; symbol < symbols_.size(); ++symbol) {
+    if (wp::initialOf(symbols_[symbol].name)) continue;  // what stood there at the start
+    std::size_t end = symbol + 1 < offsets_.size() ? offsets_[symbol + 1] : cells_.size();
+    for (std::size_t i = offsets_[symbol]; i < end; ++i) {
+      const Value& v = cells_[i];
+      if (v.tag == Value::Tag::Entity && v.sort == sort && v.index() < entityCount) out[v.index()] = true;
+    }
+  }
   return out;
 }
 

@@ -10,6 +10,9 @@
 // takes that attribute. Everything else starts at its sort's zero: 0, false, none; a state of a
 // plain entity sort (`state here: Base;` that is not `robot`) has no sensible zero and is
 // reported by `initialState` as E0510 at the declaration.
+//
+// Every declared symbol f also has a constant twin `initial(f)` (wp/initial.h) holding f's
+// initial table, which `initial(f)` in an outline or action reads; `held` ignores the twins.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,6 +45,7 @@ class State : public smt::StateView {
   std::optional<std::size_t> symbolId(const std::string& name) const override;
   void write(std::size_t symbol, std::span<const Value> args, Value value);
   void fill(std::size_t symbol, Value value);  // every cell
+  void copyCells(std::size_t from, std::size_t to);  // two symbols of one signature
   // Per entity of `sort`: whether some cell holds it (the slots objects stand on).
   std::vector<bool> held(smt::BaseSort sort, std::size_t entityCount) const;
 

@@ -200,6 +200,7 @@ gcl::Block renameBlock(const gcl::Block& block, const Renaming& r, const wp::Sub
             copy.node = std::move(call);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             gcl::If i;
+            i.angelic = n.angelic;
             for (const auto& b : n.branches) i.branches.push_back({rename(b.guard), renameBlock(b.body, r, s), b.span});
             copy.node = std::move(i);
           } else if constexpr (std::is_same_v<T, gcl::Do>) {

@@ -80,8 +80,19 @@ struct Guarded {
   bool operator==(const Guarded&) const = default;
 };
 
+// Two meanings of `if G1 -> S1 [] ... fi` (docs/wp.md, "Two kinds of `if`"):
+//   - Dijkstra's (teaching programs, `angelic` false): demonic; some guard must hold and every
+//     branch whose guard holds must establish the postcondition:
+//     wp = (G1 ∨ … ∨ Gn) ∧ (G1 ⇒ wp(S1, R)) ∧ … ∧ (Gn ⇒ wp(Sn, R)).
+//   - An outline's (`angelic` true): the solver picks one branch whose guard holds, as Golog's
+//     `|`; no pick is an `abort` along that choice: wp = (G1 ∧ wp(S1, R)) ∨ … ∨ (Gn ∧ wp(Sn, R)).
+//     The lowering has already conjoined each guard with its branch's *selector* over hidden Bool
+//     choice holes (lower.h), so that for any value of those holes at most one guard holds:
+//     the model of a solved segment says which branch the solver meant, and execution takes the
+//     one branch whose (selector-strengthened) guard holds.
 struct If {
   std::vector<Guarded> branches;
+  bool angelic = false;
   bool operator==(const If&) const = default;
 };
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "frontend/builtins.h"
+#include "wp/initial.h"
 #include "wp/print.h"
 #include "wp/subst.h"
 
@@ -94,6 +95,8 @@ class Lowerer {
     }
     out.final = mkAnd(std::move(finals));
     loopIndex_ = 0;
+    ifIndex_ = 0;
+    inOutline_ = true;
     pieces(o.body, {}, "", true, out.final, out.pieces, out.body);
     for (const auto& h : o.handlers) {
       OutlineHandler handler{h.when, h.action, {}, {}};
@@ -109,6 +112,7 @@ class Lowerer {
     }
     always_.clear();
     paths_.clear();
+    inOutline_ = false;
     return out;
   }
 
@@ -141,7 +145,7 @@ class Lowerer {
   Term lower(const ast::Expr& e, const ast::NameRef& n, Sort) {
     switch (n.ref) {
       case ast::RefKind::Local: return local(n.name, e.sort);
-      case ast::RefKind::State: return stateVar(n.name, e.sort);
+      case ast::RefKind::State: return stateVar(n.initial ? initialSymbol(n.name) : n.name, e.sort);
       case ast::RefKind::Builtin: return app(SymbolKind::Builtin, n.name, {}, e.sort, n.builtin);
       case ast::RefKind::Predicate:
       case ast::RefKind::Function: return call(n.name, n.decl, {}, e.sort);
@@ -174,7 +178,8 @@ class Lowerer {
     std::vector<Term> args;
     for (std::size_t i = 0; i < a.args.size(); ++i) args.push_back(expr(*a.args[i], sorts[i]));
     switch (a.ref) {
-      case ast::RefKind::State: return app(SymbolKind::State, a.callee, std::move(args), e.sort);
+      case ast::RefKind::State:
+        return app(SymbolKind::State, a.initial ? initialSymbol(a.callee) : a.callee, std::move(args), e.sort);
       case ast::RefKind::Builtin: return app(SymbolKind::Builtin, a.callee, std::move(args), e.sort, a.builtin);
       case ast::RefKind::Predicate:
       case ast::RefKind::Function: return call(a.callee, a.decl, std::move(args), e.sort);
@@ -347,8 +352,35 @@ class Lowerer {
     out.push_back({s.span, gcl::ForallUpdate{std::move(binders), guard, t, value}});
   }
 
+  // A program's `if` is Dijkstra's. An outline's is the solver's choice (gcl.h): n-1 hidden Bool
+  // holes `?ifK.1`, ..., `?ifK.(n-1)` (K numbers the outline's `if`s in source order, handlers
+  // included), where branch j < n is selected when `?ifK.j` holds and no earlier hole does, and
+  // the last when none does; each guard is conjoined with its selector, so one value of the holes
+  // enables at most one branch, and the model names the branch execution must take.
   void lowerStmt(const ast::Stmt& s, const ast::If& i, gcl::Block& out) {
-    out.push_back({s.span, gcl::If{branches(i.branches)}});
+    if (!inOutline_) {
+      out.push_back({s.span, gcl::If{branches(i.branches)}});
+      return;
+    }
+    std::string name = "if" + std::to_string(++ifIndex_);
+    gcl::If choice;
+    choice.angelic = true;
+    choice.branches = branches(i.branches);
+    std::vector<NameSort> holes;
+    std::vector<Term> notEarlier;
+    for (std::size_t j = 0; j < choice.branches.size(); ++j) {
+      std::vector<Term> selector = notEarlier;
+      if (j + 1 < choice.branches.size()) {
+        holes.push_back({name + "." + std::to_string(j + 1), Sort{BaseSort::Bool, false}});
+        Term pick = hole(holes.back().name, holes.back().sort);
+        selector.push_back(pick);
+        notEarlier.push_back(mkNot(pick));
+      }
+      selector.push_back(choice.branches[j].guard);
+      choice.branches[j].guard = mkAnd(std::move(selector));
+    }
+    if (!holes.empty()) out.push_back({s.span, gcl::HoleIntro{std::move(holes)}});
+    out.push_back({s.span, std::move(choice)});
   }
 
   void lowerStmt(const ast::Stmt& s, const ast::Do& d, gcl::Block& out) {
@@ -509,6 +541,8 @@ class Lowerer {
   std::vector<Condition> paths_;
   int doIndex_ = 0;
   int loopIndex_ = 0;
+  int ifIndex_ = 0;         // the outline's `if`s so far, which name their choice holes
+  bool inOutline_ = false;  // an `if` here is the solver's choice, not Dijkstra's
 };
 
 }  // namespace

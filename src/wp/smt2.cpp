@@ -1,6 +1,7 @@
 #include "wp/smt2.h"
 
 #include <algorithm>
+#include <cctype>
 #include <set>
 
 namespace tampc::wp {
@@ -16,7 +17,16 @@ bool reserved(const std::string& name) {
   return words.count(name) > 0;
 }
 
-std::string symbol(const std::string& name) { return reserved(name) ? "|" + name + "|" : name; }
+// A simple symbol of SMT-LIB, or one that needs quoting: a reserved word, or a name with other
+// characters (`initial(loc)`, wp/initial.h).
+bool simple(const std::string& name) {
+  static const std::string extra = "~!@$%^&*_-+=<>.?/";
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || extra.find(c) != std::string::npos;
+  });
+}
+
+std::string symbol(const std::string& name) { return reserved(name) || !simple(name) ? "|" + name + "|" : name; }
 
 std::string smtSort(Sort s) {
   switch (s.base) {

@@ -131,6 +131,11 @@ class Transformer {
   }
 
   Term rule(const gcl::If& i, const gcl::Command& c, const Term& post, int depth) {
+    if (i.angelic) {
+      std::vector<Term> choices;
+      for (const auto& branch : i.branches) choices.push_back(mkAnd(branch.guard, block(branch.body, post, depth + 1)));
+      return finish(ctx_, depth, "choice", "", print(c, ctx_.format), post, mkOr(std::move(choices)));
+    }
     std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
     for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
     return finish(ctx_, depth, "if", "2.26", print(c, ctx_.format), post, mkAnd(std::move(parts)));

@@ -6,6 +6,8 @@
 // shortest distances itself (Floyd–Warshall over the world's paths) and enumerates every order of
 // the waiting objects and every slot choice in both phases, applying the outline's rules as
 // stdlib/tamp.tp states them:
+//   the put-down `if`    an object held at the start is placed first on any free, clear slot
+//                        (both outlines begin so); without one held, nothing happens;
 //   findPlace(?slot, r)  ?slot in r, free and clear, judged before the pickup (so the object in
 //                        hand still counts where it stands);
 //   pickup(o, ?p)        empty hand, o on a slot, that slot clear; the robot travels there;
@@ -136,8 +138,24 @@ class BruteForce {
 
   bool planExists() {
     std::vector<bool> done(waiting_.size(), false);
-    return phase(kMachine, done, 0, w_.robot, 0);
+    if (!holding_) return phase(kMachine, done, 0, w_.robot, 0);
+    // The outlines' first `if`: the held object goes down on some free, clear slot.
+    std::size_t held = 0;
+    while (loc_[held]) ++held;
+    holding_ = false;
+    bool found = false;
+    for (int s = 0; s < static_cast<int>(w_.slotBase.size()) && !found; ++s) {
+      std::int64_t t = 0;
+      if (occupied(s) || !clear(s) || !travel(w_.robot, w_.slotBase[s], t)) continue;
+      loc_[held] = s;
+      found = phase(kMachine, done, 0, w_.slotBase[s], t);
+      loc_[held].reset();
+    }
+    holding_ = true;
+    return found;
   }
+  // Whether the robot holds an object at the start (the scenes the put-down `if` is for).
+  bool startsHolding() const { return holding_; }
 
  private:
   bool occupied(int slot) const {
@@ -179,7 +197,6 @@ class BruteForce {
       std::vector<bool> again(waiting_.size(), false);
       return phase(kStorage, again, 0, robot, traveled);
     }
-    if (holding_) return false;  // the first pickup needs an empty hand
     for (std::size_t i = 0; i < waiting_.size(); ++i) {
       if (done[i]) continue;
       int o = waiting_[i];

@@ -1,0 +1,190 @@
+// Property test of outline conditionals (the solver's choice, docs/language.md): on small random
+// worlds (random_worlds.h), tests/golden/plan/either_region.tp, whose `if` has three branches with
+// overlapping guards, has a plan exactly when a brute force over every order of the objects,
+// every branch choice and every slot finds one; every plan found passes the checker.
+//
+// The brute force shares nothing with the planner: it applies the rules as stdlib/tamp.tp states
+// them (findPlace judged before the pickup; pickup needs an empty hand, the object on a clear
+// slot; place a free, clear slot; every call's travel within `max_length`, inclusive).
+#include <doctest/doctest.h>
+
+#include "random_worlds.h"
+
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "frontend/frontend.h"
+#include "runtime/checker.h"
+#include "runtime/planner_setup.h"
+#include "world/loader.h"
+
+using namespace tampc;
+
+namespace {
+
+using testing::RandomWorld;
+using testing::Rng;
+
+class EitherBruteForce {
+ public:
+  explicit EitherBruteForce(const RandomWorld& w) : w_(w) {
+    for (std::size_t o = 0; o < w.objects.size(); ++o) {
+      loc_.push_back(w.objects[o].slot);
+      if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
+    }
+  }
+
+  bool planExists() {
+    std::vector<bool> done(waiting_.size(), false);
+    std::size_t held = 0;
+    while (held < loc_.size() && loc_[held]) ++held;
+    if (held == loc_.size()) return objects(done, 0, w_.robot, 0);  // the `skip` branch
+    for (int s = 0; s < slots(); ++s) {  // the put-down branch, on every free, clear slot
+      std::int64_t t = 0;
+      if (occupied(s) || !clear(s) || !travel(w_.robot, w_.slotBase[s], t)) continue;
+      loc_[held] = s;
+      bool found = objects(done, 0, w_.slotBase[s], t);
+      loc_[held].reset();
+      if (found) return true;
+    }
+    return false;
+  }
+
+ private:
+  int slots() const { return static_cast<int>(w_.slotBase.size()); }
+  bool occupied(int slot) const {
+    for (const auto& l : loc_)
+      if (l && *l == slot) return true;
+    return false;
+  }
+  bool clear(int slot) const {
+    for (const auto& l : loc_)
+      if (l && w_.blocks[*l][slot]) return false;
+    return true;
+  }
+  bool travel(int from, int to, std::int64_t& traveled) const {
+    if (w_.dist[from][to] == testing::kNoRoute) return false;
+    traveled += w_.dist[from][to];
+    return traveled <= w_.maxLength;
+  }
+  bool settled(int o) const {
+    return loc_[o] && (w_.inRegion(*loc_[o], testing::kMachine) || w_.inRegion(*loc_[o], testing::kStorage));
+  }
+
+  // The foreach: any remaining object next, then any branch whose guard holds.
+  bool objects(std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
+    if (count == waiting_.size()) {
+      for (int o : waiting_)
+        if (!settled(o)) return false;
+      return true;
+    }
+    for (std::size_t i = 0; i < waiting_.size(); ++i) {
+      if (done[i]) continue;
+      int o = waiting_[i];
+      done[i] = true;
+      bool found = (settled(o) && objects(done, count + 1, robot, traveled)) ||
+                   move(o, testing::kMachine, done, count, robot, traveled) ||
+                   move(o, testing::kStorage, done, count, robot, traveled);
+      done[i] = false;
+      if (found) return true;
+    }
+    return false;
+  }
+
+  // findPlace(?slot, region); pickup(o, ?p1); place(o, ?slot, ?p2), for every slot.
+  bool move(int o, int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
+    auto from = loc_[o];
+    if (!from || !clear(*from)) return false;
+    for (int s = 0; s < slots(); ++s) {
+      if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;
+      std::int64_t t = traveled;
+      int pickupBase = w_.slotBase[*from];
+      if (!travel(robot, pickupBase, t)) continue;
+      loc_[o].reset();
+      bool found = !occupied(s) && clear(s) && travel(pickupBase, w_.slotBase[s], t);
+      if (found) {
+        loc_[o] = s;
+        found = objects(done, count + 1, w_.slotBase[s], t);
+      }
+      loc_[o] = from;
+      if (found) return true;
+    }
+    return false;
+  }
+
+  const RandomWorld& w_;
+  std::vector<std::optional<int>> loc_;
+  std::vector<int> waiting_;
+};
+
+struct Answer {
+  runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
+  bool checkerAccepts = false;
+  std::string problems;
+};
+
+Answer plan(const RandomWorld& w) {
+  Answer answer;
+  frontend::SourceManager sources;
+  std::ostringstream err;
+  frontend::Diagnostics diags(sources, err);
+  std::string root = TAMPC_SOURCE_ROOT;
+  auto unit = frontend::loadUnit(root + "/tests/golden/plan/either_region.tp", sources, diags, {{}, root});
+  frontend::FileId file = sources.add("random.tp", w.text);
+  auto world = world::loadWorld(file, file, sources, diags);
+  frontend::ast::Decl* outline = unit ? runtime::findOutline(*unit, diags) : nullptr;
+  std::optional<runtime::PreparedOutline> prepared;
+  if (outline && world) {
+    runtime::PlanRequest request;
+    request.maxLength = w.maxLength;
+    request.binds = {"machine=machine", "storage=storage"};
+    prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
+  }
+  diags.flush();
+  if (!prepared) {
+    answer.problems = err.str();
+    return answer;
+  }
+  runtime::PlanOptions options;
+  options.timeoutSeconds = 20;
+  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                          options, sources);
+  answer.kind = outcome.kind;
+  if (outcome.kind == runtime::PlanOutcome::Kind::Found) {
+    auto report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
+    answer.checkerAccepts = report.valid();
+    for (const auto& v : report.violations) answer.problems += v.describe() + "\n";
+  }
+  return answer;
+}
+
+}  // namespace
+
+TEST_CASE("an outline `if` with overlapping guards agrees with a brute force over its branch choices") {
+  constexpr int kWorlds = 200;
+  Rng rng(20261219);
+  int found = 0, held = 0;
+  for (int i = 0; i < kWorlds; ++i) {
+    RandomWorld w = generate(rng);
+    bool exists = EitherBruteForce(w).planExists();
+    Answer answer = plan(w);
+    CAPTURE(i);
+    CAPTURE(w.maxLength);
+    CAPTURE(w.text);
+    CAPTURE(answer.problems);
+    REQUIRE(answer.kind != runtime::PlanOutcome::Kind::Unknown);
+    bool planned = answer.kind == runtime::PlanOutcome::Kind::Found;
+    CHECK(planned == exists);
+    if (planned) {
+      ++found;
+      CHECK(answer.checkerAccepts);
+    }
+    for (const auto& o : w.objects) held += !o.slot;
+  }
+  // Both verdicts often, and some worlds where the robot starts with an object in its hand.
+  CHECK(found > kWorlds / 5);
+  CHECK(found < kWorlds * 4 / 5);
+  CHECK(held > 5);
+}
