@@ -229,9 +229,9 @@ class Dumper {
           } else if constexpr (std::is_same_v<T, HoleRef>) {
             line(depth, fmt::format("hole ?{}", node.name), e.span);
           } else if constexpr (std::is_same_v<T, NameRef>) {
-            line(depth, fmt::format(node.initial ? "name initial({})" : "name {}", node.name), e.span);
+            line(depth, node.initial ? fmt::format("name initial({})", node.name) : fmt::format("name {}", node.name), e.span);
           } else if constexpr (std::is_same_v<T, Apply>) {
-            line(depth, fmt::format(node.initial ? "apply initial({})" : "apply {}", node.callee), e.span);
+            line(depth, node.initial ? fmt::format("apply initial({})", node.callee) : fmt::format("apply {}", node.callee), e.span);
             for (const auto& a : node.args) expr(depth + 1, *a);
           } else if constexpr (std::is_same_v<T, Unary>) {
             line(depth, fmt::format("unary {}", opSpelling(node.op)), e.span);
