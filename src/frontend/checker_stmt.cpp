@@ -19,7 +19,7 @@ const char* blockDescription(BlockKind kind) {
   switch (kind) {
     case BlockKind::Effects: return "an action's effects, which hold only assignments to state";
     case BlockKind::Outline:
-      return "an outline, which holds action calls, `if`, `foreach` and `while exists` loops";
+      return "an outline, which holds action calls, `skip`, `abort`, `if`, `foreach` and `while exists` loops";
     case BlockKind::Program:
       return "a program, which holds `skip`, `abort`, assignments, `if` and `do`";
   }
