@@ -77,6 +77,7 @@ class Measurer {
 
   std::optional<Piece> pieceOf(const Segment& segment);
   bool straight(const Segment& segment, Piece& piece);
+  void dropImpossibleBranches(Piece& piece, const std::vector<CellDomain>& open);
   bool loop(const std::vector<Segment>& segments, std::size_t& i, Piece& piece, LeastTravel& travel);
   bool loopEnds(const ForeachNode& loop, const std::vector<Value>& elements, const Term& element, Piece& piece,
                 LeastTravel::Loop& costs);
@@ -200,6 +201,7 @@ std::optional<Piece> Measurer::pieceOf(const Segment& segment) {
 // cells they write.
 bool Measurer::straight(const Segment& segment, Piece& piece) {
   auto open = openCells({});
+  dropImpossibleBranches(piece, open);
   auto growth = leastGrowth(piece.effects, piece.reqs, open);
   if (!growth || !addLeast(*growth)) return false;
   stages_.push_back({segment.position, nullptr, least_});
@@ -214,6 +216,35 @@ bool Measurer::straight(const Segment& segment, Piece& piece) {
   }
   for (const auto& name : piece.updated) unknownSymbol(*initial_.symbolId(name));
   return true;
+}
+
+// The branches of an outline `if` (the solver's choice, gcl.h) that no choice can take from the
+// state as known are dropped: without them the wp is the same under the piece's requirements,
+// and their writes (the put-down `loc(?held) := ?spot` when the hand is empty) no longer make a
+// whole symbol unknown, which would weaken every bound after them.
+void Measurer::dropImpossibleBranches(Piece& piece, const std::vector<CellDomain>& open) {
+  bool dropped = false;
+  for (std::size_t k = 0; k < piece.effects.size(); ++k) {
+    auto* choice = std::get_if<gcl::If>(&piece.effects[k].node);
+    if (!choice || !choice->angelic || choice->branches.size() < 2) continue;
+    gcl::Block prefix(piece.effects.begin(), piece.effects.begin() + static_cast<std::ptrdiff_t>(k));
+    std::vector<gcl::Guarded> possible;
+    for (const auto& b : choice->branches) {
+      wp::WpContext ctx;
+      Term taken = wp::wp(prefix, wp::mkAnd(b.guard, wp::wp(b.body, wp::trueTerm(), ctx)), ctx);
+      std::vector<Requirement> all = piece.reqs;
+      all.push_back({taken, label_});
+      if (!context_.refuter.unsatisfiable(state_, open, all, kPreflightBudget)) possible.push_back(b);
+    }
+    if (possible.empty() || possible.size() == choice->branches.size()) continue;
+    choice->branches = std::move(possible);
+    dropped = true;
+  }
+  if (!dropped) return;
+  piece.targets.clear();
+  piece.updated.clear();
+  writeTargets(piece.effects, piece.targets, piece.updated);
+  std::erase_if(piece.targets, [&](const Term& t) { return t.name() == bound_.symbol; });
 }
 
 // A loop whose iterations are segments[i, end): each element's iteration costs at least its

@@ -376,7 +376,7 @@ class Lowerer {
         selector.push_back(pick);
         notEarlier.push_back(mkNot(pick));
       }
-      selector.push_back(choice.branches[j].guard);
+      if (!choice.branches[j].guard.isTrue()) selector.push_back(choice.branches[j].guard);
       choice.branches[j].guard = mkAnd(std::move(selector));
     }
     if (!holes.empty()) out.push_back({s.span, gcl::HoleIntro{std::move(holes)}});

@@ -72,10 +72,13 @@ TEST_CASE("a call's effects update the state its later requires read") {
   load(l, "outlines/pack_process_store.tp");
   REQUIRE(l.unit.outlines.size() == 1);
   const auto& pieces = l.unit.outlines.front().pieces;
-  REQUIRE(pieces.size() >= 3);
-  CHECK(pieces.front().title.rfind("loop 1", 0) == 0);
+  REQUIRE(pieces.size() >= 4);
+  // The put-down `if` first (steps before the loop), then the first loop's body.
+  CHECK(pieces.front().title.rfind("steps from line", 0) == 0);
+  const auto& loop = pieces[1];
+  CHECK(loop.title.rfind("loop 1", 0) == 0);
   CHECK(pieces.back().title == "at the end");
-  wp::Term body = wpOf(pieces.front().body, pieces.front().post);
+  wp::Term body = wpOf(loop.body, loop.post);
   std::string text = wp::print(body);
   // place's `free(s)` sees loc after pickup's `loc(o) := none`.
   CHECK(text.find("ite(o1 == o, none, loc(o1)) != ?slot") != std::string::npos);

@@ -60,7 +60,7 @@ TEST_CASE("Dijkstra's if needs every enabled branch; the outline's choice needs 
   Term post = wp::eq(wp::var("y", kInt), wp::intConst(2));
   // Demonic: some guard holds, and where x > 0 the first branch (y := 1) must establish y == 2,
   // which it cannot; so x <= 0 is required (and then x < 5 holds).
-  CHECK(wp::print(wpOf(overlapping(false), post)) == "(x > 0 || x < 5) && !(x > 0) && x < 5");
+  CHECK(wp::print(wpOf(overlapping(false), post)) == "x < 5 && x <= 0");
   // Angelic: the second branch suffices wherever its guard holds.
   CHECK(wp::print(wpOf(overlapping(true), post)) == "x < 5");
 }
@@ -107,8 +107,9 @@ TEST_CASE("three branches: n-1 holes, selectors that exclude each other") {
   CHECK(holes == std::vector<std::string>{"if1.1", "if2.1", "if2.2"});
   REQUIRE(inner != nullptr);
   CHECK(wp::print(inner->branches[0].guard).rfind("?if2.1 && ", 0) == 0);
-  CHECK(wp::print(inner->branches[1].guard).rfind("!?if2.1 && ?if2.2 && ", 0) == 0);
-  CHECK(wp::print(inner->branches[2].guard).rfind("!?if2.1 && !?if2.2 && ", 0) == 0);
+  // The other two guards are `true` in the source: only their selectors are left.
+  CHECK(wp::print(inner->branches[1].guard) == "!?if2.1 && ?if2.2");
+  CHECK(wp::print(inner->branches[2].guard) == "!?if2.1 && !?if2.2");
 }
 
 TEST_CASE("initial(f) is a constant of the run: assignments to f do not reach it") {
