@@ -175,10 +175,22 @@ TEST_CASE("holes: where they may stand and how they get their sorts") {
 
 TEST_CASE("each kind of block allows its own statements") {
   expectOnly("action a() { skip; }", "E0211");
-  expectOnly("outline o() { skip; }", "E0211");
+  expectOnly("outline o() { do true -> skip od }", "E0211");
+  // An outline's `if` (the solver's choice): no loop in a branch, no call that has a handler.
+  expectOnly("outline o(m: Region) { if true -> foreach x in Object { run(m); } fi }", "E0230");
+  expectOnly("outline o(m: Region) { if true -> while exists ?x: Object. true { run(m); } fi }", "E0230");
+  expectOnly("outline o(m: Region) { before run(_) { } if true -> run(m) [] true -> skip fi }", "E0231");
   expectOnly("outline o(m: Region) { run(m); traveled := 0; }", "E0211");
   expectOnly("program p() { run(m); }", "E0211");
   expectOnly("action a(m: Region) { foreach x in Object { run(m); } }", "E0211");
+}
+
+TEST_CASE("initial(f) reads state only, and only where a scene exists") {
+  expectOnly("predicate p(s: Slot) = initial(base)(s) == base(s);", "E0232");
+  expectOnly("predicate p() = initial(free)(robot);", "E0232");
+  expectOnly("predicate p() = initial(loc) == none;", "E0203");
+  expectOnly("axiom initial(traveled) == 0;", "E0233");
+  expectOnly("program p() { x := initial(traveled) }", "E0233");
 }
 
 TEST_CASE("declarations: duplicates, order, sorts") {
