@@ -18,7 +18,7 @@ const std::vector<std::string_view>& reservedWords() {
   static const std::vector<std::string_view> words = {
       "abort",  "action",   "after",   "axiom",     "before",  "decreases", "do",      "domain",
       "ensures", "exists",  "false",   "fi",        "forall",  "foreach",   "function", "if",
-      "import", "invariant", "none",   "od",        "out",     "outline",   "predicate", "program",
+      "import", "initial", "invariant", "none",   "od",        "out",     "outline",   "predicate", "program",
       "require", "requires", "scene",  "skip",      "state",   "true",      "where",   "while"};
   return words;
 }
