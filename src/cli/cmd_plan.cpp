@@ -12,6 +12,7 @@
 #include "frontend/frontend.h"
 #include "runtime/checker.h"
 #include "runtime/plan_writer.h"
+#include "runtime/replay.h"
 #include "runtime/planner_setup.h"
 #include "world/loader.h"
 
@@ -110,10 +111,14 @@ int runPlan(const Args& args) {
     if (!writeResult(args, text)) return kExitBadInput;
     return outcome.kind == runtime::PlanOutcome::Kind::NoPlan ? kExitNo : kExitUnknown;
   }
-  runtime::CheckReport report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
+  // Every plan is replayed by the outline-aware checker (runtime/replay.h) before it is printed:
+  // the outline's own actions and requirements, evaluated on the AST, not on the wp lowering or
+  // the grounding the search used.
+  runtime::OutlineReport report = runtime::checkOutlinePlan(outcome.plan, *unit, *outline, *world,
+                                                            runtime::checkParams(prepared->bindings), sources);
   if (!report.valid()) {
-    // A goal the checker cannot judge is a limit of the checker, not a wrong plan; either way the
-    // plan is not printed unchecked.
+    // A requirement the checker cannot judge is a limit of the checker, not a wrong plan; either
+    // way the plan is not printed unchecked.
     bool unjudged = std::any_of(report.violations.begin(), report.violations.end(),
                                 [](const runtime::Violation& v) { return v.rule == runtime::Rule::Unsupported; });
     std::cerr << "tampc: internal error: "

@@ -54,11 +54,13 @@ const std::vector<Command>& commands() {
         {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", "", "DECLS"},
         {"timeout", true, false, "solver timeout in seconds", "", "SEC"}},
        runWp},
-      {"check", "tampc check PLAN.json --domain D --scene S [--max-length N] [--machine R] [--storage R]",
-       {kDomain, kScene,
-        {"max-length", true, false, "the bound the plan's travel must stay under", "", "N"},
-        {"machine", true, false, "the region whose `run` processes objects (default masina_za_obradu)", "", "REGION"},
-        {"storage", true, false, "the region where processed objects must end (default skladiste)", "", "REGION"}},
+      {"check", "tampc check PLAN.json [OUTLINE.tp] --domain D --scene S [--bind NAME=VALUE ...] [--max-length N]\n"
+                "       [--machine R] [--storage R]",
+       {kInclude, kDomain, kScene,
+        {"bind", true, true, "bind an outline parameter (with OUTLINE.tp)", "", "NAME=ENTITY|NAME=INT"},
+        {"max-length", true, false, "without an outline: the bound the travel must stay under; with one: binds `max_length`", "", "N"},
+        {"machine", true, false, "without an outline: the region whose `run` processes objects (default masina_za_obradu)", "", "REGION"},
+        {"storage", true, false, "without an outline: the region where processed objects must end (default skladiste)", "", "REGION"}},
        runCheck},
   };
   return table;

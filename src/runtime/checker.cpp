@@ -16,6 +16,10 @@ const char* ruleName(Rule rule) {
     case Rule::Goal: return "goal";
     case Rule::Entity: return "entity";
     case Rule::Unsupported: return "unsupported";
+    case Rule::Call: return "call";
+    case Rule::Requires: return "requires";
+    case Rule::Always: return "always";
+    case Rule::Path: return "path";
   }
   return "?";
 }
@@ -62,6 +66,78 @@ GoalCheck processedAndStored(const world::World& world, world::RegionId machine,
     }
     return failures;
   };
+}
+
+namespace {
+
+// The length of the shortest allowed path joining `a` and `b`, if there is one; `forbidden`
+// tells whether a path exists that the filter rejects.
+std::optional<std::int64_t> hopLength(const world::Domain& domain, world::BaseId a, world::BaseId b,
+                                      const world::EdgeFilter& allowed, bool& forbidden) {
+  std::optional<std::int64_t> best;
+  forbidden = false;
+  for (world::PathId id : domain.pathsAt(a)) {
+    const world::Path& path = domain.path(id);
+    if (path.otherEnd(a) != b) continue;
+    if (allowed && !allowed(path)) {
+      forbidden = true;
+      continue;
+    }
+    if (!best || path.length < *best) best = path.length;
+  }
+  return best;
+}
+
+}  // namespace
+
+MoveCheck checkMove(const world::Domain& domain, world::BaseId robot, const MoveStep& move,
+                    const world::EdgeFilter& allowed) {
+  MoveCheck check;
+  auto violate = [&](Rule rule, std::string message) { check.violations.emplace_back(rule, std::move(message)); };
+  const auto& route = move.route;
+  for (world::BaseId base : route) {
+    if (base.index >= domain.bases().size()) {
+      violate(Rule::Entity, fmt::format("move through base #{}, which the domain does not have", base.index));
+      check.unknownBase = true;
+      return check;
+    }
+  }
+  auto name = [&](world::BaseId id) -> const std::string& { return domain.base(id).name; };
+  std::vector<std::string> names;
+  for (world::BaseId base : route) names.push_back(name(base));
+  std::string routeText = fmt::format("{}", fmt::join(names, " -> "));
+  check.travel = move.length;
+  if (route.size() < 2) {
+    violate(Rule::Move, fmt::format("move along the route `{}`, but a move needs at least two bases", routeText));
+    return check;
+  }
+  if (route.front() != robot)
+    violate(Rule::Move, fmt::format("move starting at {}, but the robot stands at {}", name(route.front()), name(robot)));
+
+  std::int64_t real = 0;
+  bool allReal = true;  // every hop has a path, so `real` is the route's length
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    bool forbidden = false;
+    auto hop = hopLength(domain, route[i], route[i + 1], allowed, forbidden);
+    if (!hop) {
+      if (forbidden)
+        violate(Rule::Move, fmt::format("move from {} to {}, but every path joining them is forbidden by a path requirement",
+                                        name(route[i]), name(route[i + 1])));
+      else
+        violate(Rule::Move, fmt::format("move from {} to {}, but no path joins them", name(route[i]), name(route[i + 1])));
+      allReal = false;
+    } else if (__builtin_add_overflow(real, *hop, &real)) {
+      violate(Rule::Bound, fmt::format("the length of the route `{}` overflows 64 bits", routeText));
+      check.overflow = true;
+      return check;
+    }
+  }
+  if (allReal && real != move.length)
+    violate(Rule::Length,
+            fmt::format("move along `{}` states length {}, but its paths add up to {}", routeText, move.length, real));
+  // The robot travels the real paths; the stated length counts only when they are unknown.
+  if (allReal) check.travel = real;
+  return check;
 }
 
 namespace {
@@ -131,66 +207,13 @@ class Replay {
     return true;
   }
 
-  // The length of the shortest allowed path joining `a` and `b`, if there is one; `forbidden`
-  // tells whether a path exists that the filter rejects.
-  std::optional<std::int64_t> hopLength(world::BaseId a, world::BaseId b, bool& forbidden) const {
-    std::optional<std::int64_t> best;
-    forbidden = false;
-    for (world::PathId id : domain_.pathsAt(a)) {
-      const world::Path& path = domain_.path(id);
-      if (path.otherEnd(a) != b) continue;
-      if (options_.allowedPaths && !options_.allowedPaths(path)) {
-        forbidden = true;
-        continue;
-      }
-      if (!best || path.length < *best) best = path.length;
-    }
-    return best;
-  }
-
   bool apply(const MoveStep& move) {
-    const auto& route = move.route;
-    for (world::BaseId base : route) {
-      if (!known(base)) {
-        violate(Rule::Entity, "move through base #{}, which the domain does not have", base.index);
-        return true;
-      }
-    }
-    std::vector<std::string> names;
-    for (world::BaseId base : route) names.push_back(name(base));
-    std::string routeText = fmt::format("{}", fmt::join(names, " -> "));
-    if (route.size() < 2) {
-      violate(Rule::Move, "move along the route `{}`, but a move needs at least two bases", routeText);
-      if (!route.empty()) state_.robot = route.back();
-      return addTravel(move.length);
-    }
-    if (route.front() != state_.robot)
-      violate(Rule::Move, "move starting at {}, but the robot stands at {}", name(route.front()),
-              name(state_.robot));
-
-    std::int64_t real = 0;
-    bool allReal = true;  // every hop has a path, so `real` is the route's length
-    for (std::size_t i = 0; i + 1 < route.size(); ++i) {
-      bool forbidden = false;
-      auto hop = hopLength(route[i], route[i + 1], forbidden);
-      if (!hop) {
-        if (forbidden)
-          violate(Rule::Move, "move from {} to {}, but every path joining them is forbidden by a path requirement",
-                  name(route[i]), name(route[i + 1]));
-        else
-          violate(Rule::Move, "move from {} to {}, but no path joins them", name(route[i]), name(route[i + 1]));
-        allReal = false;
-      } else if (__builtin_add_overflow(real, *hop, &real)) {
-        violate(Rule::Bound, "the length of the route `{}` overflows 64 bits", routeText);
-        return false;
-      }
-    }
-    if (allReal && real != move.length)
-      violate(Rule::Length, "move along `{}` states length {}, but its paths add up to {}", routeText,
-              move.length, real);
-    state_.robot = route.back();
-    // The robot travels the real paths; the stated length counts only when they are unknown.
-    return addTravel(allReal ? real : move.length);
+    MoveCheck check = checkMove(domain_, state_.robot, move, options_.allowedPaths);
+    for (auto& [rule, message] : check.violations) report_.violations.push_back({step_, rule, std::move(message)});
+    if (check.overflow) return false;
+    if (check.unknownBase) return true;
+    if (!move.route.empty()) state_.robot = move.route.back();
+    return addTravel(check.travel);
   }
 
   bool apply(const PickupStep& pickup) {

@@ -20,6 +20,15 @@
 //   unsupported  the goal is one the checker cannot judge (goal.h: it reads state the replay
 //             does not track, or calls a function without a definition); the plan is then not
 //             accepted, since the checker never guesses.
+// The outline-aware check (replay.h) adds:
+//   call      the step is a call of one of the outline's actions: the action exists, the
+//             arguments fit its parameters (number, names, sorts, entities of the world), a
+//             move is followed by the call that drives along it, and the robot ends where the
+//             move does;
+//   requires  every `requires` of the called action holds on the replayed state;
+//   always    every `require always` holds after the call;
+//   path      every `require path` holds on the route of each out-parameter of sort Path;
+// and judges `goal` by the outline's `require final`.
 // An outline's `require final` is judged by the checker's own evaluator (goal.h), not by the
 // planner's grounding.
 // A run of a region has no precondition: it processes every object standing on a slot of that
@@ -38,6 +47,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/plan.h"
@@ -46,7 +56,7 @@
 
 namespace tampc::runtime {
 
-enum class Rule { Move, Length, Pickup, Place, Bound, Goal, Entity, Unsupported };
+enum class Rule { Move, Length, Pickup, Place, Bound, Goal, Entity, Unsupported, Call, Requires, Always, Path };
 const char* ruleName(Rule rule);  // "move", "length", ...
 
 // The state the replay tracks, named as in stdlib/tamp.tp so that a goal built from an outline's
@@ -109,6 +119,20 @@ struct CheckReport {
 
   bool valid() const { return violations.empty(); }
 };
+
+// The `move` and `length` rules for one move by a robot standing at `robot`, over the paths
+// `allowed` allows (empty: all). `travel` is what the robot drives: the real length of the route
+// when every hop has a path, else the stated one. `unknownBase`: the route names a base the
+// domain does not have (an `entity` violation; nothing else is judged). `overflow`: the route's
+// length overflows (a `bound` violation; the replay must stop).
+struct MoveCheck {
+  std::vector<std::pair<Rule, std::string>> violations;
+  std::int64_t travel = 0;
+  bool unknownBase = false;
+  bool overflow = false;
+};
+MoveCheck checkMove(const world::Domain& domain, world::BaseId robot, const MoveStep& move,
+                    const world::EdgeFilter& allowed);
 
 // Replays `plan` from the scene's initial state. A world without a scene has no initial state:
 // the report then holds one `entity` violation and a default state.

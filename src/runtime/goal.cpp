@@ -1,7 +1,6 @@
 #include "runtime/goal.h"
 
 #include "runtime/stdlib_symbols.h"
-#include "world/sort_domains.h"
 
 #include <fmt/format.h>
 
@@ -29,25 +28,13 @@ bool replayed(const Term& app) {
   return physicalSymbol(app.name(), args, app.sort()).has_value();
 }
 
-// The language's comparison: an atom over an undefined value is false; entities are equal when
-// sort and index are; `<` and `<=` compare integers only.
-GoalValue compare(Kind kind, const GoalValue& a, const GoalValue& b) {  // Eq, Ne, Lt, Le
-  if (!a.defined() || !b.defined()) return GoalValue::boolean(false);
-  bool equal = a.tag == b.tag && a.v == b.v && (a.tag != GoalValue::Tag::Entity || a.sort == b.sort);
-  if (kind == Kind::Eq) return GoalValue::boolean(equal);
-  if (kind == Kind::Ne) return GoalValue::boolean(!equal);
-  if (a.tag != GoalValue::Tag::Int || b.tag != GoalValue::Tag::Int) return GoalValue::boolean(false);
-  return GoalValue::boolean(kind == Kind::Lt ? a.v < b.v : a.v <= b.v);
-}
-
-// Integer arithmetic in 64 bits; anything else, or an overflow, has no value.
-GoalValue arithmetic(Kind kind, const GoalValue& a, const GoalValue& b) {  // Add, Sub, Mul
-  if (a.tag != GoalValue::Tag::Int || b.tag != GoalValue::Tag::Int) return GoalValue::undefined();
-  std::int64_t r = 0;
-  bool overflow = kind == Kind::Add   ? __builtin_add_overflow(a.v, b.v, &r)
-                  : kind == Kind::Sub ? __builtin_sub_overflow(a.v, b.v, &r)
-                                      : __builtin_mul_overflow(a.v, b.v, &r);
-  return overflow ? GoalValue::undefined() : GoalValue::integer(r);
+Comparison comparison(Kind kind) {
+  switch (kind) {
+    case Kind::Eq: return Comparison::Eq;
+    case Kind::Ne: return Comparison::Ne;
+    case Kind::Lt: return Comparison::Lt;
+    default: return Comparison::Le;
+  }
 }
 
 }  // namespace
@@ -97,62 +84,11 @@ struct GoalEvaluator::Env {
 };
 
 GoalEvaluator::GoalEvaluator(const world::World& world, const world::EdgeFilter& allowedPaths)
-    : world_(world),
-      routes_(world::Routes::compute(world.domain, allowedPaths)),
-      baseCount_(static_cast<std::uint32_t>(world.domain.bases().size())) {
-  domains_ = world::sortDomains<GoalValue>(
-      world, routes_, [](BaseSort sort, std::uint32_t i) { return GoalValue::entity(sort, i); },
-      [](bool b) { return GoalValue::boolean(b); });
-}
-
-const std::vector<GoalValue>& GoalEvaluator::domain(BaseSort sort) const {
-  return domains_[static_cast<std::size_t>(sort)];
-}
+    : world_(world, allowedPaths) {}
 
 GoalValue GoalEvaluator::evaluate(const Term& formula, const ReplayedState& state, const GoalParams& params) const {
   Env env{state, params, {}};
   return eval(formula, env);
-}
-
-GoalValue GoalEvaluator::builtin(int which, const std::vector<GoalValue>& args) const {
-  for (const auto& arg : args)
-    if (arg.tag != GoalValue::Tag::Entity) return GoalValue::undefined();  // a world function of `none`
-  const auto& d = world_.domain;
-  auto index = [&](std::size_t i) { return args[i].index(); };
-  // A path's two ends, or nothing for a value that is no route of the outline's graph.
-  auto ends = [&](std::size_t i) -> std::optional<std::pair<world::BaseId, world::BaseId>> {
-    if (args[i].sort != BaseSort::Path || baseCount_ == 0) return std::nullopt;
-    return std::pair{world::BaseId{index(i) / baseCount_}, world::BaseId{index(i) % baseCount_}};
-  };
-  const world::Scene* scene = world_.scene ? &*world_.scene : nullptr;
-  switch (static_cast<Builtin>(which)) {
-    case Builtin::BaseOf: return GoalValue::entity(BaseSort::Base, d.slot(world::SlotId{index(0)}).base.index);
-    case Builtin::RegionOf: return GoalValue::entity(BaseSort::Region, d.regionOf(world::BaseId{index(0)}).index);
-    case Builtin::In: return GoalValue::boolean(d.regionOf(world::SlotId{index(0)}).index == index(1));
-    case Builtin::Blocks: return GoalValue::boolean(d.blocks(world::SlotId{index(0)}, world::SlotId{index(1)}));
-    case Builtin::Size:
-      if (!scene || index(0) >= scene->objects().size()) return GoalValue::undefined();
-      return GoalValue::integer(scene->object(world::ObjectId{index(0)}).size);
-    case Builtin::Waiting0:
-      if (!scene || index(0) >= scene->objects().size()) return GoalValue::undefined();
-      return GoalValue::boolean(scene->object(world::ObjectId{index(0)}).waiting);
-    case Builtin::Route: {
-      world::BaseId a{index(0)}, b{index(1)};
-      if (!routes_.reachable(a, b)) return GoalValue::undefined();
-      return GoalValue::entity(BaseSort::Path, a.index * baseCount_ + b.index);
-    }
-    case Builtin::Length: {
-      if (baseCount_ == 0) return GoalValue::undefined();
-      auto distance = routes_.distance(world::BaseId{index(0) / baseCount_}, world::BaseId{index(0) % baseCount_});
-      return distance ? GoalValue::integer(*distance) : GoalValue::undefined();
-    }
-    case Builtin::Crosses: {
-      auto e = ends(0);
-      auto route = e ? routes_.route(e->first, e->second) : std::nullopt;
-      return route ? GoalValue::boolean(route->crosses(d, world::AreaId{index(1)})) : GoalValue::undefined();
-    }
-  }
-  return GoalValue::undefined();
 }
 
 GoalValue GoalEvaluator::stateRead(const Term& t, const std::vector<GoalValue>& args, const ReplayedState& state) const {
@@ -197,51 +133,42 @@ GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
       std::vector<GoalValue> args;
       args.reserve(t.arity());
       for (const auto& a : t.args()) args.push_back(eval(a, env));
-      if (t.symbol() == wp::SymbolKind::Builtin) return builtin(t.builtin(), args);
+      if (t.symbol() == wp::SymbolKind::Builtin) return world_.apply(t.builtin(), args);
       if (t.symbol() == wp::SymbolKind::State) return stateRead(t, args, env.state);
       return GoalValue::undefined();  // a user function: rejected by `unjudgeable`
     }
     case Kind::Ite: return eval(t.arg(truth(t.arg(0)) ? 1 : 2), env);
-    case Kind::Not: return GoalValue::boolean(!truth(t.arg(0)));
-    case Kind::And:  // the first part that is not true, so an undefined part stays undefined
-      for (const auto& a : t.args())
-        if (GoalValue v = eval(a, env); !v.isTrue()) return v;
-      return GoalValue::boolean(true);
-    case Kind::Or:
-      for (const auto& a : t.args())
-        if (truth(a)) return GoalValue::boolean(true);
-      return GoalValue::boolean(false);
-    case Kind::Implies: return truth(t.arg(0)) ? eval(t.arg(1), env) : GoalValue::boolean(true);
+    case Kind::Not: return logicalNot(eval(t.arg(0), env));
+    case Kind::And: return conjunction(t.arity(), [&](std::size_t i) { return eval(t.arg(i), env); });
+    case Kind::Or: return disjunction(t.arity(), [&](std::size_t i) { return eval(t.arg(i), env); });
+    case Kind::Implies: return implication(eval(t.arg(0), env), [&] { return eval(t.arg(1), env); });
     case Kind::Iff: {
       GoalValue a = eval(t.arg(0), env), b = eval(t.arg(1), env);
-      return compare(Kind::Eq, a, b);
+      return compare(Comparison::Eq, a, b);
     }
     case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: {
       GoalValue a = eval(t.arg(0), env), b = eval(t.arg(1), env);
-      return compare(t.kind(), a, b);
+      return compare(comparison(t.kind()), a, b);
     }
     case Kind::Gt: case Kind::Ge: {  // `a > b` is `b < a`
       GoalValue a = eval(t.arg(0), env), b = eval(t.arg(1), env);
-      return compare(t.kind() == Kind::Gt ? Kind::Lt : Kind::Le, b, a);
+      return compare(t.kind() == Kind::Gt ? Comparison::Lt : Comparison::Le, b, a);
     }
     case Kind::Add: case Kind::Mul: {
       // Left to right; one part is its own value, no part is the operator's unit.
+      Arithmetic op = t.kind() == Kind::Add ? Arithmetic::Add : Arithmetic::Mul;
       GoalValue acc = GoalValue::integer(t.kind() == Kind::Add ? 0 : 1);
       for (std::size_t i = 0; i < t.arity(); ++i) {
         GoalValue v = eval(t.arg(i), env);
-        acc = i == 0 ? v : arithmetic(t.kind(), acc, v);
+        acc = i == 0 ? v : arithmetic(op, acc, v);
       }
       return acc;
     }
     case Kind::Sub: {
       GoalValue a = eval(t.arg(0), env), b = eval(t.arg(1), env);
-      return arithmetic(Kind::Sub, a, b);
+      return arithmetic(Arithmetic::Sub, a, b);
     }
-    case Kind::Neg: {
-      GoalValue a = eval(t.arg(0), env);
-      if (a.tag != GoalValue::Tag::Int || a.v == INT64_MIN) return GoalValue::undefined();
-      return GoalValue::integer(-a.v);
-    }
+    case Kind::Neg: return negate(eval(t.arg(0), env));
     case Kind::Forall:
     case Kind::Exists: return quantifier(t, env);
   }
@@ -249,29 +176,17 @@ GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
 }
 
 GoalValue GoalEvaluator::quantifier(const Term& t, Env& env) const {
-  bool isForall = t.kind() == Kind::Forall;
   const auto& binders = t.binders();
-  for (const auto& b : binders)
+  std::vector<BaseSort> sorts;
+  for (const auto& b : binders) {
     if (b.sort.base == BaseSort::Int) return GoalValue::undefined();  // rejected by `unjudgeable`
-  for (const auto& b : binders)
-    if (domain(b.sort.base).empty()) return GoalValue::boolean(isForall);
-  // An odometer over the binders' domains, the last binder fastest; the first instance that
-  // decides the quantifier is its value (so a forall over an undefined instance is undefined).
-  std::vector<std::size_t> at(binders.size(), 0);
-  std::size_t mark = env.bound.size();
-  GoalValue result = GoalValue::boolean(isForall);
-  while (true) {
-    env.bound.resize(mark);
-    for (std::size_t i = 0; i < binders.size(); ++i)
-      env.bound.emplace_back(&binders[i].name, domain(binders[i].sort.base)[at[i]]);
-    if (GoalValue v = eval(t.body(), env); v.isTrue() != isForall) {
-      result = v;
-      break;
-    }
-    std::size_t i = binders.size();
-    while (i > 0 && ++at[i - 1] == domain(binders[i - 1].sort.base).size()) at[--i] = 0;
-    if (i == 0) break;
+    sorts.push_back(b.sort.base);
   }
+  std::size_t mark = env.bound.size();
+  for (const auto& b : binders) env.bound.emplace_back(&b.name, GoalValue::undefined());
+  GoalValue result = quantify(
+      t.kind() == Kind::Forall, sorts, world_, [&](std::size_t i, const GoalValue& v) { env.bound[mark + i].second = v; },
+      [&] { return eval(t.body(), env); });
   env.bound.resize(mark);
   return result;
 }

@@ -5,10 +5,8 @@
 // right. Only wp::Term, the data structure the outline's goal arrives in, is shared.
 //
 // Meaning (docs/language.md, and exactly what smt::GroundQuery::evaluate computes, which
-// tests/unit/runtime/test_goal.cpp compares on random formulas):
-//   - a world function or state function of `none` is undefined, as are route(a, b) without a
-//     route, length/crosses of an undefined path and arithmetic that overflows 64 bits;
-//   - every comparison (==, !=, <, <=, >, >=, <==>) with an undefined side is false;
+// tests/unit/runtime/test_goal.cpp compares on random formulas): the values, comparisons,
+// arithmetic and world functions of check_value.h, shared with the outline-aware replay; and
 //   - `!c` is true unless c is true; `a && b` is the first part that is not true (which may
 //     stay undefined); `a || b` is true when some part is true, else false; `a ==> b` is true
 //     when a is not true, else b; `if` takes its `then` side when the condition is true;
@@ -30,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/check_value.h"
 #include "runtime/checker.h"
 #include "wp/formula.h"
 #include "world/routes.h"
@@ -37,26 +36,8 @@
 
 namespace tampc::runtime {
 
-// A value of the checker's evaluation. Entities are dense world indices; a Path is the route
-// from base `a` to base `b`, encoded as `a * baseCount + b` (the same encoding as
-// smt::Value, so that parameter values convert one to one).
-struct GoalValue {
-  enum class Tag : std::uint8_t { Undefined, None, Bool, Int, Entity };
-  Tag tag = Tag::Undefined;
-  wp::BaseSort sort = wp::BaseSort::Error;  // Entity only
-  std::int64_t v = 0;
-
-  static GoalValue undefined() { return {}; }
-  static GoalValue none() { return {Tag::None, wp::BaseSort::None, 0}; }
-  static GoalValue boolean(bool b) { return {Tag::Bool, wp::BaseSort::Bool, b ? 1 : 0}; }
-  static GoalValue integer(std::int64_t i) { return {Tag::Int, wp::BaseSort::Int, i}; }
-  static GoalValue entity(wp::BaseSort sort, std::uint32_t index) { return {Tag::Entity, sort, index}; }
-
-  bool defined() const { return tag != Tag::Undefined; }
-  bool isTrue() const { return tag == Tag::Bool && v != 0; }
-  std::uint32_t index() const { return static_cast<std::uint32_t>(v); }
-  bool operator==(const GoalValue&) const = default;
-};
+// The checker's values (check_value.h), under the name the goal's callers know.
+using GoalValue = CheckValue;
 
 using GoalParams = std::map<std::string, GoalValue>;
 
@@ -77,14 +58,9 @@ class GoalEvaluator {
   struct Env;
   GoalValue eval(const wp::Term& t, Env& env) const;
   GoalValue quantifier(const wp::Term& t, Env& env) const;
-  GoalValue builtin(int builtin, const std::vector<GoalValue>& args) const;
   GoalValue stateRead(const wp::Term& t, const std::vector<GoalValue>& args, const ReplayedState& state) const;
-  const std::vector<GoalValue>& domain(wp::BaseSort sort) const;
 
-  const world::World& world_;
-  world::Routes routes_;
-  std::uint32_t baseCount_ = 0;
-  std::vector<std::vector<GoalValue>> domains_;  // by BaseSort
+  WorldFunctions world_;
 };
 
 // The checker's goal for an outline's `require final` `formula` with parameter values

@@ -122,8 +122,9 @@ void findAvoided(const wp::Term& t, const std::map<std::string, Value>& bindings
   if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
 }
 
-// A parameter's value as the checker's evaluator holds it: the same tags and encoding.
-GoalValue goalValueOf(const Value& v) {
+}  // namespace
+
+CheckValue checkValueOf(const Value& v) {
   switch (v.tag) {
     case Value::Tag::Undefined: return GoalValue::undefined();
     case Value::Tag::None: return GoalValue::none();
@@ -133,6 +134,14 @@ GoalValue goalValueOf(const Value& v) {
   }
   return GoalValue::undefined();
 }
+
+OutlineParams checkParams(const std::map<std::string, Value>& bindings) {
+  OutlineParams params;
+  for (const auto& [name, value] : bindings) params[name] = checkValueOf(value);
+  return params;
+}
+
+namespace {
 
 void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Value>& bindings,
                      std::vector<world::AreaId>& out) {
@@ -148,7 +157,7 @@ void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Va
 // internal error: it is refused before the search, at the requirement, instead.
 bool goalJudgeable(const PreparedOutline& prepared, frontend::Diagnostics& diags) {
   GoalParams params;
-  for (const auto& [name, value] : prepared.bindings) params[name] = goalValueOf(value);
+  for (const auto& [name, value] : prepared.bindings) params[name] = checkValueOf(value);
   bool ok = true;
   for (const auto& [condition, span] : prepared.program.finalParts) {
     OutlineGoal goal = outlineGoal(condition, params, prepared.view->world(), world::EdgeFilter{});
@@ -164,8 +173,8 @@ bool goalJudgeable(const PreparedOutline& prepared, frontend::Diagnostics& diags
 
 }  // namespace
 
-std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
-                                              const PlanRequest& request, frontend::Diagnostics& diags) {
+std::optional<std::map<std::string, Value>> bindParameters(const ast::Decl& outline, const world::World& world,
+                                                           const PlanRequest& request, frontend::Diagnostics& diags) {
   const auto& decl = std::get<ast::OutlineDecl>(outline.node);
   std::map<std::string, std::string> given;
   bool ok = true;
@@ -183,6 +192,15 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
       continue;
     }
     given[name] = bind.substr(eq + 1);
+  }
+  // `--max-length N` is `--bind max_length=N` for an Int parameter of that name; silently
+  // ignoring it would answer a question the user did not ask.
+  if (request.maxLength && std::none_of(decl.params.begin(), decl.params.end(), [](const ast::Param& p) {
+        return p.name == "max_length" && p.sort.sort == ast::Sort{ast::BaseSort::Int, false};
+      })) {
+    diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `max_length: Int` for `--max-length` to bind",
+                outline.name);
+    ok = false;
   }
   std::map<std::string, Value> bindings;
   for (const auto& p : decl.params) {
@@ -215,6 +233,15 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
     }
   }
   if (!ok) return std::nullopt;
+  return bindings;
+}
+
+std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
+                                              const PlanRequest& request, frontend::Diagnostics& diags) {
+  auto bound = bindParameters(outline, world, request, diags);
+  if (!bound) return std::nullopt;
+  std::map<std::string, Value> bindings = std::move(*bound);
+  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
 
   // lowerUnit lowers the whole root module; the program is built from this outline's IR alone.
   wp::LoweredUnit lowered = wp::lowerUnit(unit, diags);
@@ -251,7 +278,7 @@ CheckOptions checkOptionsFor(const PreparedOutline& prepared) {
     // The checker judges `require final` with its own evaluator (goal.h), never through the
     // planner's grounding; only the parameter values cross over.
     GoalParams params;
-    for (const auto& [name, value] : prepared.bindings) params[name] = goalValueOf(value);
+    for (const auto& [name, value] : prepared.bindings) params[name] = checkValueOf(value);
     OutlineGoal goal = outlineGoal(prepared.program.final, std::move(params), prepared.view->world(),
                                    options.allowedPaths);
     options.goal = std::move(goal.check);

@@ -17,6 +17,7 @@
 #include "frontend/diagnostics.h"
 #include "runtime/checker.h"
 #include "runtime/planner.h"
+#include "runtime/replay.h"
 #include "world/routes.h"
 
 namespace tampc::runtime {
@@ -42,6 +43,16 @@ struct PreparedOutline {
 // The outline to run: the root module's only outline (E0503 when there is none; the first
 // when several, with a note naming it).
 frontend::ast::Decl* findOutline(frontend::ast::Unit& unit, frontend::Diagnostics& diags);
+
+// The value of every outline parameter, by the binding rules above; returns nothing after
+// reporting E0501 or E0502 (also for `--max-length` given to an outline without an Int
+// parameter `max_length`). `tampc check PLAN OUTLINE` binds with it too.
+std::optional<std::map<std::string, smt::Value>> bindParameters(const frontend::ast::Decl& outline,
+                                                                const world::World& world, const PlanRequest& request,
+                                                                frontend::Diagnostics& diags);
+// The bindings as the checker holds them (the same tags and encoding).
+CheckValue checkValueOf(const smt::Value& v);
+OutlineParams checkParams(const std::map<std::string, smt::Value>& bindings);
 
 // Returns nothing after reporting errors: E0501, E0502 (bindings), E0510 (initial state) and
 // E0506-E0509 (constructs the planner cannot ground, src/runtime/supported.h).

@@ -1,6 +1,6 @@
 #include "runtime/state.h"
 
-#include "runtime/stdlib_symbols.h"
+#include "runtime/initial_values.h"
 
 #include <fmt/format.h>
 
@@ -69,31 +69,10 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
       StateSymbol symbol{decl->name, {}, s->result.sort};
       for (const auto& a : s->argSorts) symbol.args.push_back(a.sort);
       Sort r = symbol.result;
-      Value zero;
-      if (r.optional) zero = Value::none();
-      else if (r.base == BaseSort::Int) zero = Value::integer(0);
-      else if (r.base == BaseSort::Bool) zero = Value::boolean(false);
-      bool objectFunction = symbol.args.size() == 1 && symbol.args[0].base == BaseSort::Object;
-      std::size_t id = state.add(symbol, world, zero);
-      auto physical = physicalSymbol(symbol.name, symbol.args, r);
-      if (physical == Physical::Robot) {
-        state.write(id, {}, Value::entity(BaseSort::Base, scene.robot().index));
-      } else if (physical == Physical::Holding) {
-        if (auto held = scene.held()) state.write(id, {}, Value::entity(BaseSort::Object, held->index));
-      } else if (physical == Physical::Loc) {
-        for (std::uint32_t o = 0; o < scene.objects().size(); ++o) {
-          Value arg = Value::entity(BaseSort::Object, o);
-          const auto& slot = scene.objects()[o].slot;
-          state.write(id, std::span<const Value>(&arg, 1),
-                      slot ? Value::entity(BaseSort::Slot, slot->index) : Value::none());
-        }
-      } else if (objectFunction && r.base == BaseSort::Int && !r.optional) {
-        for (std::uint32_t o = 0; o < scene.objects().size(); ++o)
-          if (auto v = scene.objects()[o].attribute(decl->name)) {
-            Value arg = Value::entity(BaseSort::Object, o);
-            state.write(id, std::span<const Value>(&arg, 1), Value::integer(*v));
-          }
-      } else if (!zero.defined()) {
+      std::size_t id = state.add(symbol, world, initialZero<Value>(r).value_or(Value::undefined()));
+      bool valued = initialCells<Value>(symbol.name, symbol.args, r, scene,
+                                        [&](const std::vector<Value>& args, Value v) { state.write(id, args, v); });
+      if (!valued) {
         // Every such declaration is reported, so that one run names them all.
         diags.error(frontend::DiagKind::PlanNoInitialValue, decl->nameSpan,
                     "state `{}` has no initial value: the scene gives none and `{}` has no zero; "

@@ -4,7 +4,8 @@
 // (a foreach loop's set of remaining elements). A state function's table has one cell per tuple
 // of its argument sorts' entities.
 //
-// Initial values come from the scene where the stdlib's names say what they mean: `robot: Base`
+// Initial values follow the rules of initial_values.h (shared with the checker's replay): they
+// come from the scene where the stdlib's names say what they mean: `robot: Base`
 // (the scene's robot), `holding: Object?` (the held object), `loc: Object -> Slot?` (each
 // object's slot), and an `Object -> Int` function named like an object attribute (`weight`)
 // takes that attribute. Everything else starts at its sort's zero: 0, false, none; a state of a

@@ -1,6 +1,7 @@
 #include "runtime/stdlib_symbols.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace tampc::runtime {
 
@@ -28,6 +29,42 @@ std::optional<Physical> physicalSymbol(std::string_view name, std::span<const So
     if (p.name == name && p.result == result && std::equal(p.args.begin(), p.args.end(), args.begin(), args.end(), sameBase))
       return p.which;
   return std::nullopt;
+}
+
+namespace {
+
+struct ActionShape {
+  StdlibAction which;
+  std::string_view name;
+  std::vector<std::pair<BaseSort, bool>> params;  // sort, out
+  std::string_view signature;
+};
+
+const std::vector<ActionShape>& actionShapes() {
+  static const std::vector<ActionShape> shapes = {
+      {StdlibAction::Pickup, "pickup", {{BaseSort::Object, false}, {BaseSort::Path, true}}, "pickup(o: Object, out ?p: Path)"},
+      {StdlibAction::Place, "place", {{BaseSort::Object, false}, {BaseSort::Slot, false}, {BaseSort::Path, true}},
+       "place(o: Object, s: Slot, out ?p: Path)"},
+      {StdlibAction::Run, "run", {{BaseSort::Region, false}}, "run(m: Region)"},
+  };
+  return shapes;
+}
+
+}  // namespace
+
+std::optional<StdlibAction> stdlibAction(std::string_view name, const std::vector<frontend::ast::Param>& params) {
+  for (const auto& shape : actionShapes()) {
+    if (shape.name != name || shape.params.size() != params.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < params.size(); ++i)
+      same = same && params[i].sort.sort == Sort{shape.params[i].first, false} && params[i].isOut == shape.params[i].second;
+    if (same) return shape.which;
+  }
+  return std::nullopt;
+}
+
+std::string_view stdlibActionSignature(StdlibAction which) {
+  return actionShapes()[static_cast<std::size_t>(which)].signature;
 }
 
 std::optional<std::string_view> thesisRegionName(std::string_view param) {

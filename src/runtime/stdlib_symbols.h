@@ -37,6 +37,15 @@ const PhysicalSymbol& physicalSymbol(Physical which);
 std::optional<Physical> physicalSymbol(std::string_view name, std::span<const frontend::ast::Sort> args,
                                        frontend::ast::Sort result);
 
+// The stdlib's actions that plans print in their readable forms (plan.h): pickup(o: Object,
+// out ?p: Path), place(o: Object, s: Slot, out ?p: Path), run(m: Region). A declaration is one
+// of them by name *and* signature (parameter sorts and which are `out`), so that a library's
+// own pickup with extra effects (a battery) still is, and a `pickup(o: Object)` is not.
+enum class StdlibAction { Pickup, Place, Run };
+std::optional<StdlibAction> stdlibAction(std::string_view name, const std::vector<frontend::ast::Param>& params);
+// "pickup(o: Object, out ?p: Path)", for messages.
+std::string_view stdlibActionSignature(StdlibAction which);
+
 // The region the thesis's files give a parameter named `machine` or `storage`
 // (`masina_za_obradu`, `skladiste`; thesis-configs/README.md), or nothing.
 std::optional<std::string_view> thesisRegionName(std::string_view param);
