@@ -195,7 +195,7 @@ std::optional<std::map<std::string, Value>> bindParameters(const ast::Decl& outl
   }
   // `--max-length N` is `--bind max_length=N` for an Int parameter of that name; silently
   // ignoring it would answer a question the user did not ask.
-  if (request.maxLength && std::none_of(decl.params.begin(), decl.params.end(), [](const ast::Param& p) {
+  if (request.maxLength && request.maxLengthNeedsParameter && std::none_of(decl.params.begin(), decl.params.end(), [](const ast::Param& p) {
         return p.name == "max_length" && p.sort.sort == ast::Sort{ast::BaseSort::Int, false};
       })) {
     diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `max_length: Int` for `--max-length` to bind",
