@@ -150,7 +150,7 @@ TEST_CASE("a user action whose requires does not hold") {
   REQUIRE(!report.violations.empty());
   CHECK(report.violations[0].rule == Rule::Requires);
   CHECK(report.violations[0].describe() ==
-        "step 9: requires of `wash` (test.tp:3:12) does not hold in `wash(masina_za_obradu)`: `holding == none`");
+        "step 9: requires of `wash` (test.tp:3:3) does not hold in `wash(masina_za_obradu)`: `holding == none`");
 }
 
 TEST_CASE("a plan that claims a state the effects do not give fails at `require final`") {
@@ -230,6 +230,10 @@ TEST_CASE("stdlib steps are calls of the outline's actions with their routes") {
     OutlineReport report = f.check(plan);
     INFO(describe(report));
     REQUIRE(!report.violations.empty());
+    CHECK(report.violations[0].describe() == "step 9: the move of step 8 drives `b1 -> b2`, but no Path argument of `wash` is that route");
+    plan.steps[8] = Step{RunStep{*f.world.domain.findRegion("masina_za_obradu")}};
+    report = f.check(plan);
+    REQUIRE(!report.violations.empty());
     CHECK(report.violations[0].describe() == "step 8: move along `b1 -> b2`, but the next step is not a call that drives along it");
   }
   SUBCASE("the physical rules still hold") {
@@ -244,7 +248,8 @@ TEST_CASE("a library's own pickup is replayed with its own effects") {
   Plan plan = validPlan(f.world);
   OutlineReport report = f.check(plan);
   INFO(describe(report));
-  REQUIRE(report.violations.size() == 1);  // the fourth pickup uses a fourth charge
+  REQUIRE(report.violations.size() == 2);  // the fourth pickup uses a fourth charge, and it stays used
+  CHECK(report.violations[1].rule == Rule::Always);
   CHECK(report.violations[0].describe() ==
         "step 13: `require always` (test.tp:3:3) does not hold after `pickup(o0, b2 -> b1)`: `charges <= 3`");
   plan.steps.resize(12);  // without the last pickup, the goal fails instead
