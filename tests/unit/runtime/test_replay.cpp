@@ -252,7 +252,7 @@ TEST_CASE("a library's own pickup is replayed with its own effects") {
   CHECK(report.violations[1].rule == Rule::Always);
   CHECK(report.violations[0].describe() ==
         "step 13: `require always` (test.tp:3:3) does not hold after `pickup(o0, b2 -> b1)`: `charges <= 3`");
-  plan.steps.resize(12);  // without the last pickup, the goal fails instead
+  plan.steps.resize(11);  // without the last pickup, the goal fails instead
   report = f.check(plan);
   REQUIRE(report.violations.size() == 1);
   CHECK(report.violations[0].rule == Rule::Goal);
