@@ -5,14 +5,10 @@
 // right. Only wp::Term, the data structure the outline's goal arrives in, is shared.
 //
 // Meaning (docs/language.md, and exactly what smt::GroundQuery::evaluate computes, which
-// tests/unit/runtime/test_goal.cpp compares on random formulas):
-//   - a world function or state function of `none` is undefined, as are route(a, b) without a
-//     route, length/crosses of an undefined path and arithmetic that overflows 64 bits;
-//   - every comparison (==, !=, <, <=, >, >=, <==>) with an undefined side is false, and so is
-//     a Bool function (in, blocks, crosses, a Bool state function) at `none` or an undefined
-//     argument: a formula is never undefined (wp/defined.h, docs/language.md "Undefined values");
-//   - the connectives are the classical ones; `ite` takes its `then` side when the condition is
-//     true;
+// tests/unit/runtime/test_goal.cpp compares on random formulas): the values, comparisons,
+// arithmetic, world functions and connectives of check_value.h, shared with the outline-aware
+// replay (formulas are never undefined: a Bool function at `none` is false, and the
+// connectives are classical); `ite` takes its `then` side when the condition is true;
 //   - quantifiers range over the world's entities of their sort (Bool: false, true; Path: every
 //     route of the outline's path filter), in declaration order with the last binder fastest;
 //     the value is that of the first instance that decides it, else true (forall) / false;
@@ -20,8 +16,7 @@
 //     signature: robot: Base, holding: Object?, loc: Object -> Slot?, processed: Object -> Bool,
 //     traveled: Int;
 //   - `initial(f)` (wp/initial.h) reads f in the initial state: by default the scene's, as the
-//     replay starts it; `setInitial` gives another (a replay that tracks more than the stdlib's
-//     state passes its own first state).
+//     replay starts it; `setInitial` gives another.
 //
 // Expects: a Bool term whose free variables are outline parameters given in `params`.
 // Guarantees: a formula it cannot judge (a hole, a free variable without a value, a user
@@ -34,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/check_value.h"
 #include "runtime/checker.h"
 #include "wp/formula.h"
 #include "world/routes.h"
@@ -41,26 +37,8 @@
 
 namespace tampc::runtime {
 
-// A value of the checker's evaluation. Entities are dense world indices; a Path is the route
-// from base `a` to base `b`, encoded as `a * baseCount + b` (the same encoding as
-// smt::Value, so that parameter values convert one to one).
-struct GoalValue {
-  enum class Tag : std::uint8_t { Undefined, None, Bool, Int, Entity };
-  Tag tag = Tag::Undefined;
-  wp::BaseSort sort = wp::BaseSort::Error;  // Entity only
-  std::int64_t v = 0;
-
-  static GoalValue undefined() { return {}; }
-  static GoalValue none() { return {Tag::None, wp::BaseSort::None, 0}; }
-  static GoalValue boolean(bool b) { return {Tag::Bool, wp::BaseSort::Bool, b ? 1 : 0}; }
-  static GoalValue integer(std::int64_t i) { return {Tag::Int, wp::BaseSort::Int, i}; }
-  static GoalValue entity(wp::BaseSort sort, std::uint32_t index) { return {Tag::Entity, sort, index}; }
-
-  bool defined() const { return tag != Tag::Undefined; }
-  bool isTrue() const { return tag == Tag::Bool && v != 0; }
-  std::uint32_t index() const { return static_cast<std::uint32_t>(v); }
-  bool operator==(const GoalValue&) const = default;
-};
+// The checker's values (check_value.h), under the name the goal's callers know.
+using GoalValue = CheckValue;
 
 using GoalParams = std::map<std::string, GoalValue>;
 
@@ -84,14 +62,9 @@ class GoalEvaluator {
   struct Env;
   GoalValue eval(const wp::Term& t, Env& env) const;
   GoalValue quantifier(const wp::Term& t, Env& env) const;
-  GoalValue builtin(int builtin, const std::vector<GoalValue>& args) const;
   GoalValue stateRead(const wp::Term& t, const std::vector<GoalValue>& args, const ReplayedState& state) const;
-  const std::vector<GoalValue>& domain(wp::BaseSort sort) const;
 
-  const world::World& world_;
-  world::Routes routes_;
-  std::uint32_t baseCount_ = 0;
-  std::vector<std::vector<GoalValue>> domains_;  // by BaseSort
+  WorldFunctions world_;
   ReplayedState initial_;
 };
 
