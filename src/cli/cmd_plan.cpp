@@ -1,8 +1,8 @@
 // `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
 //        [--max-backtracks N] [--emit text|json] [-o FILE] [--timeout SEC]`:
-// plan with the incremental strategy (src/runtime/planner.h), replay the plan through the
-// checker, and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout, 4 the checker
-// rejected the plan (a bug in tampc, never printed as a plan).
+// plan with the incremental strategy (src/runtime/planner.h), check the plan (final_check.h),
+// and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout or a plan no checker can
+// replay yet, 4 the checker rejected the plan (a bug in tampc, never printed as a plan).
 #include <algorithm>
 #include <charconv>
 #include <type_traits>
@@ -10,7 +10,7 @@
 
 #include "cli/commands.h"
 #include "frontend/frontend.h"
-#include "runtime/checker.h"
+#include "runtime/final_check.h"
 #include "runtime/plan_writer.h"
 #include "runtime/planner_setup.h"
 #include "world/loader.h"
@@ -110,18 +110,27 @@ int runPlan(const Args& args) {
     if (!writeResult(args, text)) return kExitBadInput;
     return outcome.kind == runtime::PlanOutcome::Kind::NoPlan ? kExitNo : kExitUnknown;
   }
-  runtime::CheckReport report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
-  if (!report.valid()) {
-    // A goal the checker cannot judge is a limit of the checker, not a wrong plan; either way the
-    // plan is not printed unchecked.
-    bool unjudged = std::any_of(report.violations.begin(), report.violations.end(),
-                                [](const runtime::Violation& v) { return v.rule == runtime::Rule::Unsupported; });
-    std::cerr << "tampc: internal error: "
-              << (unjudged ? "the checker cannot judge the plan found for outline `"
-                           : "the plan found for outline `")
-              << outline->name << (unjudged ? "`" : "` fails the checker") << "; it is not printed:\n";
-    for (const auto& v : report.violations) std::cerr << "  " << v.describe() << "\n";
-    return kExitInternal;
+  // Never an unchecked plan (runtime/final_check.h): a plan no checker can replay yet is an
+  // answer the tool cannot give (exit 3), a plan the checker rejects is a bug in tampc (exit 4).
+  runtime::FinalCheck verdict = runtime::checkFoundPlan(*unit, *outline, *prepared, outcome.plan);
+  switch (verdict.kind) {
+    case runtime::FinalCheck::Kind::Valid: break;
+    case runtime::FinalCheck::Kind::Unchecked:
+      std::cerr << "tampc: the plan found for outline `" << outline->name
+                << "` is not printed, since tampc prints only checked plans: " << verdict.reason << "\n";
+      return kExitUnknown;
+    case runtime::FinalCheck::Kind::Rejected:
+    case runtime::FinalCheck::Kind::Unjudged: {
+      // A goal the checker cannot judge is a limit of the checker, not a wrong plan; either way
+      // the plan is not printed unchecked.
+      bool unjudged = verdict.kind == runtime::FinalCheck::Kind::Unjudged;
+      std::cerr << "tampc: internal error: "
+                << (unjudged ? "the checker cannot judge the plan found for outline `"
+                             : "the plan found for outline `")
+                << outline->name << (unjudged ? "`" : "` fails the checker") << "; it is not printed:\n";
+      for (const auto& v : verdict.violations) std::cerr << "  " << v.describe() << "\n";
+      return kExitInternal;
+    }
   }
   std::string text = format == "json" ? runtime::writePlanJson(outcome.plan, *world)
                                       : runtime::writePlanText(outcome.plan, *world);

@@ -13,7 +13,7 @@ namespace gcl = wp::gcl;
 using smt::Value;
 using wp::Term;
 
-void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StdlibModel& model) {
+void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StepRecorder& steps) {
   for (const auto& c : block) {
     std::visit(
         [&](const auto& n) {
@@ -50,12 +50,12 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
               throw std::logic_error(fmt::format("the chosen values violate {} ({})", n.origin, wp::print(n.condition)));
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
             State before = state;
-            execute(n.body, state, q, plan, model);
-            model.stepsOf(n, before, state, q, plan);
+            execute(n.body, state, q, plan, steps);
+            steps.record(n, before, state, q, plan);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             for (const auto& b : n.branches)
               if (q.evaluate(b.guard).isTrue()) {
-                execute(b.body, state, q, plan, model);
+                execute(b.body, state, q, plan, steps);
                 return;
               }
             throw std::logic_error("no guard of an `if` holds");

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+
+#include "runtime/plan_writer.h"
 
 namespace tampc::runtime {
 namespace {
@@ -30,7 +33,7 @@ struct JsonNode {
   Kind kind = Kind::Null;
   Span span;
   std::string text;         // String
-  std::int64_t integer = 0;  // Integer
+  std::int64_t integer = 0;  // Integer; Bool (0 or 1)
   std::vector<JsonNode> elements;   // Array
   std::vector<JsonMember> members;  // Object, in file order
 
@@ -103,7 +106,7 @@ class CountingIterator {
   std::size_t* consumed_;
 };
 
-// Plans nest four levels deep; the limit keeps the tree (and its recursive destructor) shallow
+// Plans nest five levels deep (a call's route argument); the limit keeps the tree (and its recursive destructor) shallow
 // whatever the input.
 constexpr std::size_t kMaxDepth = 32;
 
@@ -118,7 +121,11 @@ class TreeBuilder {
   std::optional<JsonNode> root;
 
   bool null() { return value(leaf(JsonNode::Kind::Null, 4)); }
-  bool boolean(bool b) { return value(leaf(JsonNode::Kind::Bool, b ? 4 : 5)); }
+  bool boolean(bool b) {
+    JsonNode node = leaf(JsonNode::Kind::Bool, b ? 4 : 5);
+    node.integer = b ? 1 : 0;
+    return value(std::move(node));
+  }
   bool number_integer(json::number_integer_t n) {
     JsonNode node = number(JsonNode::Kind::Integer);
     node.integer = n;
@@ -276,7 +283,8 @@ class TreeBuilder {
 
 class Decoder {
  public:
-  Decoder(const world::World& world, frontend::Diagnostics& diags) : world_(world), diags_(diags) {}
+  Decoder(const world::World& world, frontend::Diagnostics& diags, const ActionSignatures* actions)
+      : world_(world), diags_(diags), actions_(actions) {}
 
   std::optional<StoredPlan> decode(const JsonNode& root) {
     StoredPlan stored;
@@ -294,16 +302,20 @@ class Decoder {
       }
       if (status->text != "sat") error(status->span, "`status` must be `sat`, not `{}`", shown(status->text));
     }
-    unknownFields(root, {"status", "outline", "total_length", "steps"}, "the plan");
+    // An unknown version stops the reading: its other fields may mean anything.
+    if (!readVersion(root, stored.version)) return std::nullopt;
+    unknownFields(root, {"version", "status", "outline", "total_length", "steps"}, "the plan");
     if (const JsonNode* outline = field(root, "outline", JsonNode::Kind::String, "the plan"))
       stored.plan.outline = outline->text;
     const JsonNode* total = field(root, "total_length", JsonNode::Kind::Integer, "the plan");
     if (const JsonNode* steps = field(root, "steps", JsonNode::Kind::Array, "the plan")) {
       stored.steps = steps->span;
       for (std::size_t i = 0; i < steps->elements.size(); ++i) {
-        if (auto step = decodeStep(steps->elements[i], i + 1)) {
+        std::vector<Span> argSpans;
+        if (auto step = decodeStep(steps->elements[i], i + 1, stored.version, argSpans)) {
           stored.plan.steps.push_back(std::move(*step));
           stored.stepSpans.push_back(steps->elements[i].span);
+          stored.argSpans.push_back(std::move(argSpans));
         }
       }
     }
@@ -390,7 +402,215 @@ class Decoder {
     return resolve(node, "region", world_.domain.findRegion(node.text));
   }
 
-  std::optional<Step> decodeStep(const JsonNode& node, std::size_t number) {
+  // Version 1 files have no `version` field; version 2 writes it first (any position reads).
+  bool readVersion(const JsonNode& root, int& version) {
+    if (root.member("version") == nullptr) {
+      version = 1;
+      return true;
+    }
+    const JsonNode* node = field(root, "version", JsonNode::Kind::Integer, "the plan");
+    if (node == nullptr) return false;
+    if (node->integer != 1 && node->integer != kPlanJsonVersion) {
+      error(node->span,
+            "unknown plan format version {}; this tampc reads version {} and version 1 (written without a "
+            "`version` field)",
+            node->integer, kPlanJsonVersion);
+      return false;
+    }
+    version = static_cast<int>(node->integer);
+    return true;
+  }
+
+  // A route's bases by name, at least one; nothing after reporting.
+  std::optional<std::vector<world::BaseId>> bases(const JsonNode& array, bool allowSingle) {
+    std::vector<world::BaseId> out;
+    bool ok = true;
+    for (const auto& element : array.elements) {
+      if (element.kind != JsonNode::Kind::String) {
+        error(element.span, "a route lists base names, not {}", kindName(element.kind));
+        ok = false;
+      } else if (auto id = base(element)) {
+        out.push_back(*id);
+      } else {
+        ok = false;
+      }
+    }
+    if (ok && allowSingle && out.empty()) {
+      error(array.span, "a route names at least one base (one base: the empty route)");
+      ok = false;
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+
+  static ArgValue entityValue(world::EntityKind kind, std::uint32_t index) {
+    ArgValue v;
+    v.kind = ArgValue::Kind::Entity;
+    v.entity = kind;
+    v.number = index;
+    return v;
+  }
+
+  // What a JSON value of a call's argument must be for a parameter of `sort`, for messages.
+  static std::string expected(frontend::ast::Sort sort) {
+    using frontend::ast::BaseSort;
+    std::string what;
+    switch (sort.base) {
+      case BaseSort::Int: what = "an integer"; break;
+      case BaseSort::Bool: what = "`true` or `false`"; break;
+      case BaseSort::Path: what = "a route (an array of base names)"; break;
+      default: what = fmt::format("the name of {}", withArticle(frontend::ast::sortName({sort.base, false})));
+    }
+    return sort.optional ? what + " or `null`" : what;
+  }
+
+  // An argument of a parameter whose sort the outline gives.
+  std::optional<ArgValue> argumentOfSort(const JsonNode& node, const ActionParam& param, const std::string& action) {
+    using frontend::ast::BaseSort;
+    using Kind = JsonNode::Kind;
+    auto wrong = [&]() -> std::optional<ArgValue> {
+      error(node.span, "the argument `{}` of `{}` must be {}, not {}", param.key(), action, expected(param.sort),
+            kindName(node.kind));
+      return std::nullopt;
+    };
+    if (node.kind == Kind::Null) return param.sort.optional ? std::optional<ArgValue>(ArgValue{}) : wrong();
+    ArgValue v;
+    switch (param.sort.base) {
+      case BaseSort::Int:
+        if (node.kind == Kind::Unsigned) {
+          error(node.span, "the argument `{}` of `{}` does not fit in a 64-bit integer", param.key(), action);
+          return std::nullopt;
+        }
+        if (node.kind != Kind::Integer) return wrong();
+        v.kind = ArgValue::Kind::Int;
+        v.number = node.integer;
+        return v;
+      case BaseSort::Bool:
+        if (node.kind != Kind::Bool) return wrong();
+        v.kind = ArgValue::Kind::Bool;
+        v.number = node.integer;
+        return v;
+      case BaseSort::Path: {
+        if (node.kind != Kind::Array) return wrong();
+        auto route = bases(node, true);
+        if (!route) return std::nullopt;
+        v.kind = ArgValue::Kind::Route;
+        v.route = std::move(*route);
+        return v;
+      }
+      case BaseSort::Object:
+        if (node.kind != Kind::String) return wrong();
+        if (auto id = object(node)) return entityValue(world::EntityKind::Object, id->index);
+        return std::nullopt;
+      case BaseSort::Slot:
+        if (node.kind != Kind::String) return wrong();
+        if (auto id = slot(node)) return entityValue(world::EntityKind::Slot, id->index);
+        return std::nullopt;
+      case BaseSort::Base:
+        if (node.kind != Kind::String) return wrong();
+        if (auto id = base(node)) return entityValue(world::EntityKind::Base, id->index);
+        return std::nullopt;
+      case BaseSort::Region:
+        if (node.kind != Kind::String) return wrong();
+        if (auto id = region(node)) return entityValue(world::EntityKind::Region, id->index);
+        return std::nullopt;
+      case BaseSort::Area:
+        if (node.kind != Kind::String) return wrong();
+        if (auto id = resolve(node, "area", world_.domain.findArea(node.text))) return entityValue(world::EntityKind::Area, id->index);
+        return std::nullopt;
+      default: return wrong();
+    }
+  }
+
+  // An argument without a known sort: the JSON type decides, and a name is looked up among the
+  // entities of every kind (names are unique across kinds in a loaded world, so two hits mean a
+  // world built otherwise, and no guess is made).
+  std::optional<ArgValue> argumentBySearch(const JsonNode& node, const std::string& key, const std::string& action) {
+    using Kind = JsonNode::Kind;
+    ArgValue v;
+    switch (node.kind) {
+      case Kind::Null: return v;
+      case Kind::Bool:
+        v.kind = ArgValue::Kind::Bool;
+        v.number = node.integer;
+        return v;
+      case Kind::Integer:
+        v.kind = ArgValue::Kind::Int;
+        v.number = node.integer;
+        return v;
+      case Kind::Unsigned:
+        error(node.span, "the argument `{}` of `{}` does not fit in a 64-bit integer", shown(key), shown(action));
+        return std::nullopt;
+      case Kind::Array: {
+        auto route = bases(node, true);
+        if (!route) return std::nullopt;
+        v.kind = ArgValue::Kind::Route;
+        v.route = std::move(*route);
+        return v;
+      }
+      case Kind::String: break;
+      case Kind::Float:
+      case Kind::Object:
+        error(node.span, "the argument `{}` of `{}` must be a name, a route, an integer, a boolean or `null`, not {}",
+              shown(key), shown(action), kindName(node.kind));
+        return std::nullopt;
+    }
+    std::vector<world::EntityRef> found;
+    if (auto ref = world_.domain.findName(node.text)) found.push_back(*ref);
+    if (world_.scene)
+      if (auto id = world_.scene->findObject(node.text)) found.push_back({world::EntityKind::Object, id->index});
+    if (found.size() > 1) {
+      error(node.span, "`{}` is both {} and {}; the plan cannot say which the argument `{}` of `{}` is", shown(node.text),
+            withArticle(world::entityKindName(found[0].kind)), withArticle(world::entityKindName(found[1].kind)),
+            shown(key), shown(action));
+      return std::nullopt;
+    }
+    if (found.empty()) {
+      error(node.span, "`{}` names no entity of domain `{}`{}", shown(node.text), world_.domain.name(),
+            world_.scene ? fmt::format(" or scene `{}`", world_.scene->name()) : std::string());
+      return std::nullopt;
+    }
+    return entityValue(found[0].kind, found[0].index);
+  }
+
+  std::optional<Step> decodeCall(const JsonNode& node, const std::string& name, const std::string& where,
+                                 std::vector<Span>& argSpans) {
+    unknownFields(node, {"action", "args"}, where + " (a call)");
+    const JsonNode* args = field(node, "args", JsonNode::Kind::Object, where);
+    if (args == nullptr) return std::nullopt;
+    const ActionSignature* signature = nullptr;
+    if (actions_)
+      if (auto it = actions_->find(name); it != actions_->end()) signature = &it->second;
+    std::vector<std::pair<std::size_t, std::pair<CallArg, Span>>> decoded;  // (parameter index, argument)
+    bool ok = true;
+    for (std::size_t i = 0; i < args->members.size(); ++i) {
+      const auto& m = args->members[i];
+      const ActionParam* param = nullptr;
+      std::size_t order = SIZE_MAX;  // arguments the signature lacks keep their order, after the others
+      if (signature)
+        for (std::size_t p = 0; p < signature->params.size(); ++p)
+          if (signature->params[p].key() == m.key) {
+            param = &signature->params[p];
+            order = p;
+          }
+      auto value = param ? argumentOfSort(m.value, *param, name) : argumentBySearch(m.value, m.key, name);
+      if (!value) {
+        ok = false;
+        continue;
+      }
+      decoded.push_back({order, {CallArg{m.key, std::move(*value)}, m.value.span}});
+    }
+    if (!ok) return std::nullopt;
+    std::stable_sort(decoded.begin(), decoded.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    CallStep call{name, {}};
+    for (auto& [order, arg] : decoded) {
+      call.args.push_back(std::move(arg.first));
+      argSpans.push_back(arg.second);
+    }
+    return Step{std::move(call)};
+  }
+
+  std::optional<Step> decodeStep(const JsonNode& node, std::size_t number, int version, std::vector<Span>& argSpans) {
     std::string where = fmt::format("step {}", number);
     if (node.kind != JsonNode::Kind::Object) {
       error(node.span, "{} must be an object, not {}", where, kindName(node.kind));
@@ -399,26 +619,22 @@ class Decoder {
     const JsonNode* action = field(node, "action", JsonNode::Kind::String, where);
     if (action == nullptr) return std::nullopt;
     const std::string& name = action->text;
+    if (const JsonNode* args = node.member("args")) {
+      if (version < 2) {
+        error(args->span, "{} is a call of `{}` with `args`, which needs a plan of version {} (`\"version\": {}`)",
+              where, shown(name), kPlanJsonVersion, kPlanJsonVersion);
+        return std::nullopt;
+      }
+      return decodeCall(node, name, where, argSpans);
+    }
     if (name == "move") {
       unknownFields(node, {"action", "route", "length"}, where + " (a move)");
       const JsonNode* route = field(node, "route", JsonNode::Kind::Array, where);
       const JsonNode* length = field(node, "length", JsonNode::Kind::Integer, where);
       if (route == nullptr) return std::nullopt;
-      MoveStep move;
-      bool ok = length != nullptr;
-      for (const auto& element : route->elements) {
-        if (element.kind != JsonNode::Kind::String) {
-          error(element.span, "a route lists base names, not {}", kindName(element.kind));
-          ok = false;
-        } else if (auto id = base(element)) {
-          move.route.push_back(*id);
-        } else {
-          ok = false;
-        }
-      }
-      if (!ok) return std::nullopt;
-      move.length = length->integer;
-      return Step{move};
+      auto ids = bases(*route, false);
+      if (!ids || length == nullptr) return std::nullopt;
+      return Step{MoveStep{std::move(*ids), length->integer}};
     }
     if (name == "pickup" || name == "place") {
       unknownFields(node, {"action", "object", "slot"}, where + " (a " + name + ")");
@@ -427,8 +643,10 @@ class Decoder {
       auto o = objectNode ? object(*objectNode) : std::nullopt;
       auto s = slotNode ? slot(*slotNode) : std::nullopt;
       if (!o || !s) return std::nullopt;
-      if (name == "pickup") return Step{PickupStep{*o, *s}};
-      return Step{PlaceStep{*o, *s}};
+      world::ObjectId objectId = o.value();
+      world::SlotId slotId = s.value();
+      if (name == "pickup") return Step{PickupStep{objectId, slotId}};
+      return Step{PlaceStep{objectId, slotId}};
     }
     if (name == "run") {
       unknownFields(node, {"action", "region"}, where + " (a run)");
@@ -437,7 +655,13 @@ class Decoder {
       if (!r) return std::nullopt;
       return Step{RunStep{*r}};
     }
-    error(action->span, "unknown action `{}`; expected `move`, `pickup`, `place` or `run`", shown(name));
+    if (version < 2)
+      error(action->span, "unknown action `{}`; expected `move`, `pickup`, `place` or `run`", shown(name));
+    else
+      error(action->span,
+            "{} has no `args`, which only `move`, `pickup`, `place` and `run` may omit; a call of `{}` lists its "
+            "arguments in `args`",
+            where, shown(name));
     return std::nullopt;
   }
 
@@ -458,20 +682,22 @@ class Decoder {
 
   const world::World& world_;
   frontend::Diagnostics& diags_;
+  const ActionSignatures* actions_;
   bool failed_ = false;
 };
 
 }  // namespace
 
 std::optional<StoredPlan> readPlanJson(frontend::FileId file, const frontend::SourceManager& sources,
-                                       const world::World& world, frontend::Diagnostics& diags) {
+                                       const world::World& world, frontend::Diagnostics& diags,
+                                       const ActionSignatures* actions) {
   const std::string& text = sources.file(file).text();
   TreeBuilder builder(file, text, diags);
   CountingIterator first(text.data(), &builder.consumed);
   CountingIterator last(text.data() + text.size(), &builder.consumed);
   bool parsed = nlohmann::json::sax_parse(first, last, &builder);
   if (!parsed || !builder.root) return std::nullopt;
-  return Decoder(world, diags).decode(*builder.root);
+  return Decoder(world, diags, actions).decode(*builder.root);
 }
 
 }  // namespace tampc::runtime

@@ -29,11 +29,26 @@ class Names {
     return missing(id.index);
   }
 
-  std::vector<std::string> route(const MoveStep& move) const {
+  std::string operator()(world::AreaId id) const {
+    return id.index < domain().areas().size() ? domain().area(id).name : missing(id.index);
+  }
+  std::string operator()(world::EntityKind kind, std::uint32_t index) const {
+    switch (kind) {
+      case world::EntityKind::Region: return (*this)(world::RegionId{index});
+      case world::EntityKind::Area: return (*this)(world::AreaId{index});
+      case world::EntityKind::Base: return (*this)(world::BaseId{index});
+      case world::EntityKind::Slot: return (*this)(world::SlotId{index});
+      case world::EntityKind::Object: return (*this)(world::ObjectId{index});
+    }
+    return missing(index);
+  }
+
+  std::vector<std::string> route(const std::vector<world::BaseId>& bases) const {
     std::vector<std::string> names;
-    for (world::BaseId base : move.route) names.push_back((*this)(base));
+    for (world::BaseId base : bases) names.push_back((*this)(base));
     return names;
   }
+  std::vector<std::string> route(const MoveStep& move) const { return route(move.route); }
 
  private:
   const world::Domain& domain() const { return world_.domain; }
@@ -64,6 +79,43 @@ std::string plural(std::size_t n, const char* word) {
   return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s");
 }
 
+// A call's argument in the text form: an entity by name, `none`, `true`, a number, a route as
+// its bases joined by ` -> ` (one base for the empty route).
+std::string argText(const ArgValue& v, const Names& names) {
+  switch (v.kind) {
+    case ArgValue::Kind::None: return "none";
+    case ArgValue::Kind::Bool: return v.number != 0 ? "true" : "false";
+    case ArgValue::Kind::Int: return std::to_string(v.number);
+    case ArgValue::Kind::Entity: return names(v.entity, static_cast<std::uint32_t>(v.number));
+    case ArgValue::Kind::Route: return fmt::format("{}", fmt::join(names.route(v.route), " -> "));
+  }
+  return "?";
+}
+
+std::string argJson(const ArgValue& v, const Names& names) {
+  switch (v.kind) {
+    case ArgValue::Kind::None: return "null";
+    case ArgValue::Kind::Bool: return v.number != 0 ? "true" : "false";
+    case ArgValue::Kind::Int: return std::to_string(v.number);
+    case ArgValue::Kind::Entity: return jsonString(names(v.entity, static_cast<std::uint32_t>(v.number)));
+    case ArgValue::Kind::Route: {
+      std::vector<std::string> route;
+      for (const auto& name : names.route(v.route)) route.push_back(jsonString(name));
+      return fmt::format("[{}]", fmt::join(route, ", "));
+    }
+  }
+  return "null";
+}
+
+// `wash    m = washer`: the action's name in the column the stdlib's steps use, then its
+// arguments in parameter order.
+std::string callText(const CallStep& call, const Names& names) {
+  std::vector<std::string> args;
+  for (const auto& a : call.args) args.push_back(fmt::format("{} = {}", a.param, argText(a.value, names)));
+  if (args.empty()) return call.action;
+  return fmt::format("{:<7} {}", call.action, fmt::join(args, ", "));
+}
+
 }  // namespace
 
 std::string sourceLocation(frontend::Span span, const frontend::SourceManager& sources) {
@@ -81,7 +133,7 @@ std::string writePlanText(const Plan& plan, const world::World& world) {
   out += "\n";
 
   std::size_t width = digits(plan.steps.size());
-  std::size_t moves = 0, pickups = 0, places = 0, runs = 0;
+  std::size_t moves = 0, pickups = 0, places = 0, runs = 0, calls = 0;
   std::int64_t total = 0;
   for (std::size_t i = 0; i < plan.steps.size(); ++i) {
     std::string line = fmt::format("{:>{}}. ", i + 1, width);
@@ -99,18 +151,23 @@ std::string writePlanText(const Plan& plan, const world::World& world) {
     } else if (const auto* run = std::get_if<RunStep>(&plan.steps[i].action)) {
       ++runs;
       line += fmt::format("run     {}", names(run->region));
+    } else if (const auto* call = std::get_if<CallStep>(&plan.steps[i].action)) {
+      ++calls;
+      line += callText(*call, names);
     }
     out += "  " + line + "\n";
   }
-  out += fmt::format("{} ({}, {}, {}, {}), total length {}\n", plural(plan.steps.size(), "step"),
+  // The count of calls appears only when there are some, so a plan of the stdlib's steps reads
+  // as it always has.
+  out += fmt::format("{} ({}, {}, {}, {}{}), total length {}\n", plural(plan.steps.size(), "step"),
                      plural(moves, "move"), plural(pickups, "pickup"), plural(places, "place"),
-                     plural(runs, "run"), total);
+                     plural(runs, "run"), calls > 0 ? ", " + plural(calls, "call") : "", total);
   return out;
 }
 
 std::string writePlanJson(const Plan& plan, const world::World& world) {
   Names names(world);
-  std::string out = "{\n  \"status\": \"sat\",\n";
+  std::string out = fmt::format("{{\n  \"version\": {},\n  \"status\": \"sat\",\n", kPlanJsonVersion);
   out += fmt::format("  \"outline\": {},\n", jsonString(plan.outline));
   out += fmt::format("  \"total_length\": {},\n", plan.totalLength());
   if (plan.steps.empty()) return out + "  \"steps\": []\n}\n";
@@ -130,6 +187,10 @@ std::string writePlanJson(const Plan& plan, const world::World& world) {
                          jsonString(names(place->slot)));
     } else if (const auto* run = std::get_if<RunStep>(&plan.steps[i].action)) {
       step = fmt::format(R"({{"action": "run", "region": {}}})", jsonString(names(run->region)));
+    } else if (const auto* call = std::get_if<CallStep>(&plan.steps[i].action)) {
+      std::vector<std::string> args;
+      for (const auto& a : call->args) args.push_back(fmt::format("{}: {}", jsonString(a.param), argJson(a.value, names)));
+      step = fmt::format(R"({{"action": {}, "args": {{{}}}}})", jsonString(call->action), fmt::join(args, ", "));
     }
     out += "    " + step + (i + 1 < plan.steps.size() ? ",\n" : "\n");
   }

@@ -23,6 +23,10 @@ struct NoPlan {
   frontend::Span source;                   // where the requirement is written (may be invalid)
 };
 
+// The version the JSON form records in its first field (docs/plan-format.md): 2 since plans
+// hold calls of any action; a file without the field is version 1, the four stdlib steps only.
+inline constexpr int kPlanJsonVersion = 2;
+
 // The world names the domain and scene in the header; `plan.strategy` may be empty.
 std::string writePlanText(const Plan& plan, const world::World& world);
 std::string writePlanJson(const Plan& plan, const world::World& world);

@@ -9,6 +9,7 @@
 #include "runtime/execute.h"
 #include "runtime/explain.h"
 #include "runtime/preflight.h"
+#include "runtime/step_recorder.h"
 #include "runtime/stdlib_model.h"
 #include "runtime/travel.h"
 #include "wp/wp.h"
@@ -46,7 +47,7 @@ class Search {
          const frontend::SourceManager& sources)
       : program_(program), options_(options), sources_(sources), initial_(initial), solver_(options.solver),
         queries_(view, bindings), walker_(program, queries_, solver_, sources, options.whileLimit),
-        model_(initial, view), refuter_(queries_, solver_, model_.invariants(program, initial)),
+        model_(view), steps_(program.actions, initial, view), refuter_(queries_, solver_, model_.invariants(program, initial)),
         context_{program, sources, queries_, walker_, asserts_, labels_, refuter_},
         analysis_(refuter_, queries_, labels_, sources, options.nogoods), cursor_(walker_.start()), state_(initial),
         finalDone_(program.final.isTrue()), started_(std::chrono::steady_clock::now()) {
@@ -93,6 +94,7 @@ class Search {
   AssertCache asserts_;
   ProgramWalker walker_;
   StdlibModel model_;
+  StepRecorder steps_;
   Refuter refuter_;
   SearchContext context_;
   ConflictAnalysis analysis_;
@@ -304,7 +306,7 @@ void Search::commit(Node node) {
   GroundQuery q = queries_.make(state_);
   for (const auto& [name, value] : node.model) q.fixHole(name, value);
   state_ = node.state;
-  execute(node.segment.block, state_, q, plan_, model_);
+  execute(node.segment.block, state_, q, plan_, steps_);
   ++stats_.segments;
   stack_.push_back(std::move(node));
 }

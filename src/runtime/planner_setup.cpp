@@ -78,28 +78,59 @@ std::optional<Value> entityNamed(const std::string& text, ast::Sort sort, const 
   }
 }
 
-// The travel bound of a `require always traveled < X` (or `<=`) with X a parameter or literal.
+// An integer the outline fixes: a literal, or a parameter bound to an integer.
+std::optional<std::int64_t> fixedInt(const ast::Expr& e, const std::map<std::string, Value>& bindings) {
+  if (const auto* n = std::get_if<ast::NameRef>(&e.node)) {
+    auto it = bindings.find(n->name);
+    if (n->ref == ast::RefKind::Local && it != bindings.end() && it->second.tag == Value::Tag::Int) return it->second.v;
+  } else if (const auto* i = std::get_if<ast::IntLiteral>(&e.node)) {
+    return i->value;
+  }
+  return std::nullopt;
+}
+
+bool isTraveled(const ast::Expr& e) {
+  const auto* n = std::get_if<ast::NameRef>(&e.node);
+  return n && n->name == physicalSymbol(Physical::Traveled).name && n->ref == ast::RefKind::State;
+}
+
+// The travel bounds of a `require always` condition, in either order (`traveled < X`,
+// `X >= traveled`), also inside a conjunction: (X, whether the comparison is strict).
+void travelBounds(const ast::Expr& e, const std::map<std::string, Value>& bindings,
+                  std::vector<std::pair<std::int64_t, bool>>& out) {
+  const auto* b = std::get_if<ast::Binary>(&e.node);
+  if (!b) return;
+  if (b->op == ast::BinaryOp::And) {
+    travelBounds(*b->lhs, bindings, out);
+    travelBounds(*b->rhs, bindings, out);
+    return;
+  }
+  const ast::Expr* other = nullptr;
+  std::optional<bool> strict;
+  if (isTraveled(*b->lhs) && (b->op == ast::BinaryOp::Lt || b->op == ast::BinaryOp::Le)) {
+    other = b->rhs.get();
+    strict = b->op == ast::BinaryOp::Lt;
+  } else if (isTraveled(*b->rhs) && (b->op == ast::BinaryOp::Gt || b->op == ast::BinaryOp::Ge)) {
+    other = b->lhs.get();
+    strict = b->op == ast::BinaryOp::Gt;
+  }
+  if (!other) return;
+  if (auto value = fixedInt(*other, bindings)) out.emplace_back(*value, *strict);
+}
+
+// The travel bound the checker replays with: the tightest `require always` bound on `traveled`
+// with the outline's own comparison (`traveled < 40` is tighter than `traveled <= 40`). Any other
+// form of the requirement is still the planner's to keep; only the checker does not see it.
 void findBound(const ast::OutlineDecl& outline, const std::map<std::string, Value>& bindings,
                std::optional<std::int64_t>& bound, bool& strict) {
-  for (const auto& r : outline.requirements) {
-    if (r.kind != ast::RequireKind::Always) continue;
-    const auto* b = std::get_if<ast::Binary>(&r.condition->node);
-    if (!b || (b->op != ast::BinaryOp::Lt && b->op != ast::BinaryOp::Le)) continue;
-    const auto* lhs = std::get_if<ast::NameRef>(&b->lhs->node);
-    if (!lhs || lhs->name != physicalSymbol(Physical::Traveled).name || lhs->ref != ast::RefKind::State) continue;
-    std::optional<std::int64_t> value;
-    if (const auto* n = std::get_if<ast::NameRef>(&b->rhs->node)) {
-      auto it = bindings.find(n->name);
-      if (n->ref == ast::RefKind::Local && it != bindings.end() && it->second.tag == Value::Tag::Int)
-        value = it->second.v;
-    } else if (const auto* i = std::get_if<ast::IntLiteral>(&b->rhs->node)) {
-      value = i->value;
-    }
-    if (value && (!bound || *value < *bound)) {
+  std::vector<std::pair<std::int64_t, bool>> found;
+  for (const auto& r : outline.requirements)
+    if (r.kind == ast::RequireKind::Always) travelBounds(*r.condition, bindings, found);
+  for (const auto& [value, isStrict] : found)
+    if (!bound || value < *bound || (value == *bound && isStrict && !strict)) {
       bound = value;
-      strict = b->op == ast::BinaryOp::Lt;
+      strict = isStrict;
     }
-  }
 }
 
 // The areas every Path hole must not cross: top-level `!crosses(?p, A)` conjuncts of the
@@ -162,14 +193,20 @@ bool goalJudgeable(const PreparedOutline& prepared, frontend::Diagnostics& diags
   return ok;
 }
 
-}  // namespace
-
-std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
-                                              const PlanRequest& request, frontend::Diagnostics& diags) {
+// Every parameter's value (planner_setup.h, "Binding rules"), or nothing after reporting why.
+std::optional<std::map<std::string, Value>> bindParameters(const ast::Decl& outline, const world::World& world,
+                                                           const PlanRequest& request, frontend::Diagnostics& diags) {
   const auto& decl = std::get<ast::OutlineDecl>(outline.node);
-  std::map<std::string, std::string> given;
+  std::map<std::string, std::string> given;  // parameter -> its value's text
+  std::map<std::string, std::string> givenBy;  // parameter -> the option that gave it, as written
   bool ok = true;
-  for (const auto& bind : request.binds) {
+  // `--max-length N` is `--bind max_length=N` under another spelling: one parameter, one value.
+  std::vector<std::pair<std::string, std::string>> options;  // NAME=VALUE, the option as written
+  for (const auto& bind : request.binds) options.emplace_back(bind, fmt::format("`--bind {}`", bind));
+  if (request.maxLength)
+    options.emplace_back(fmt::format("max_length={}", *request.maxLength),
+                         fmt::format("`--max-length {}`", *request.maxLength));
+  for (const auto& [bind, spelled] : options) {
     auto eq = bind.find('=');
     if (eq == std::string::npos || eq == 0) {
       diags.error(DiagKind::PlanBadBinding, {}, "`--bind {}` is not of the form NAME=VALUE", bind);
@@ -177,8 +214,19 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
       continue;
     }
     std::string name = bind.substr(0, eq);
+    // Wrong whatever the outline says, as any option given twice is: a usage error, not E0502.
+    if (auto earlier = givenBy.find(name); earlier != givenBy.end()) {
+      diags.error(DiagKind::UsageError, {}, "{} and {} both bind `{}`; give it one value", earlier->second, spelled,
+                  name);
+      ok = false;
+      continue;
+    }
+    givenBy[name] = spelled;
     if (std::none_of(decl.params.begin(), decl.params.end(), [&](const ast::Param& p) { return p.name == name; })) {
-      diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `{}` to bind", outline.name, name);
+      diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `{}` to bind{}", outline.name, name,
+                  request.maxLength && spelled.starts_with("`--max-length")
+                      ? ", so `--max-length` has no bound to set; the outline states its own, if any"
+                      : "");
       ok = false;
       continue;
     }
@@ -188,13 +236,8 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   for (const auto& p : decl.params) {
     ast::Sort sort = p.sort.sort;
     std::string text;
-    std::string how;
     if (auto it = given.find(p.name); it != given.end()) {
       text = it->second;
-      how = fmt::format("`--bind {}={}`", p.name, text);
-    } else if (p.name == "max_length" && sort.base == ast::BaseSort::Int && request.maxLength) {
-      bindings[p.name] = Value::integer(*request.maxLength);
-      continue;
     } else if (entityNamed(p.name, sort, world)) {
       text = p.name;
     } else if (auto fallback = thesisRegionName(p.name); fallback && entityNamed(std::string(*fallback), sort, world)) {
@@ -209,12 +252,22 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
     if (auto v = entityNamed(text, sort, world)) {
       bindings[p.name] = *v;
     } else {
-      diags.error(DiagKind::PlanBadBinding, p.span, "{} names no {} of the world", how,
+      diags.error(DiagKind::PlanBadBinding, p.span, "{} names no {} of the world", givenBy[p.name],
                   sort.base == ast::BaseSort::Int ? std::string("integer") : fmt::format("`{}`", ast::sortName(sort)));
       ok = false;
     }
   }
   if (!ok) return std::nullopt;
+  return bindings;
+}
+
+}  // namespace
+
+std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::Decl& outline, const world::World& world,
+                                              const PlanRequest& request, frontend::Diagnostics& diags) {
+  const auto& decl = std::get<ast::OutlineDecl>(outline.node);
+  auto bindings = bindParameters(outline, world, request, diags);
+  if (!bindings) return std::nullopt;
 
   // lowerUnit lowers the whole root module; the program is built from this outline's IR alone.
   wp::LoweredUnit lowered = wp::lowerUnit(unit, diags);
@@ -224,7 +277,7 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   if (ir == lowered.outlines.end()) throw std::logic_error("an outline of the unit that lowering left out");
   OutlineProgram program = buildProgram(std::move(*ir));
   PreparedOutline prepared;
-  prepared.bindings = std::move(bindings);
+  prepared.bindings = std::move(*bindings);
   for (const auto& piece : program.lowered.pieces) scanPathAsserts(piece.body, prepared.bindings, prepared.avoided);
   prepared.routes = std::make_unique<world::Routes>(world::Routes::compute(
       world.domain, prepared.avoided.empty() ? world::EdgeFilter{} : world::avoidingAreas(prepared.avoided)));
@@ -238,6 +291,7 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   prepared.initial = std::move(*initial);
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
   prepared.program = std::move(program);
+  prepared.program.actions = actionSignatures(unit);
   if (!goalJudgeable(prepared, diags)) return std::nullopt;
   return prepared;
 }

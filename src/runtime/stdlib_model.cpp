@@ -60,25 +60,9 @@ bool movesAlongRoutes(const gcl::Block& block, const std::string& name, std::vec
   return true;
 }
 
-// Whether a block updates `name` (at one argument or at all of them).
-bool updates(const gcl::Block& block, const std::string& name) {
-  for (const auto& c : block) {
-    if (const auto* u = std::get_if<gcl::ForallUpdate>(&c.node); u && u->target.name() == name) return true;
-    if (const auto* a = std::get_if<gcl::Assign>(&c.node))
-      for (const auto& t : a->targets)
-        if (t.name() == name) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
-StdlibModel::StdlibModel(const State& state, const smt::WorldView& view) : view_(view) {
-  robot_ = find(state, Physical::Robot);
-  holding_ = find(state, Physical::Holding);
-  loc_ = find(state, Physical::Loc);
-  processed_ = find(state, Physical::Processed);
-}
+StdlibModel::StdlibModel(const smt::WorldView& view) : view_(view) {}
 
 std::optional<std::size_t> StdlibModel::find(const State& state, Physical which) {
   auto id = state.symbolId(std::string(physicalSymbol(which).name));
@@ -86,39 +70,6 @@ std::optional<std::size_t> StdlibModel::find(const State& state, Physical which)
   const StateSymbol& sym = state.symbols()[*id];
   if (physicalSymbol(sym.name, sym.args, sym.result) != which) return std::nullopt;
   return id;
-}
-
-void StdlibModel::stepsOf(const gcl::Call& call, const State& before, const State& after, smt::GroundQuery& q,
-                          Plan& plan) const {
-  auto read = [](const State& s, std::optional<std::size_t> id, std::span<const Value> args = {}) -> std::optional<Value> {
-    if (!id) return std::nullopt;
-    return s.read(*id, args);
-  };
-  auto r0 = read(before, robot_), r1 = read(after, robot_);
-  if (r0 && r1 && *r0 != *r1 && r0->tag == Value::Tag::Entity && r1->tag == Value::Tag::Entity) {
-    auto route = view_.routes().route(world::BaseId{r0->index()}, world::BaseId{r1->index()});
-    if (!route) throw std::logic_error("the robot moved between unconnected bases");
-    plan.steps.push_back(Step{MoveStep{route->bases, route->length}});
-  }
-  auto h0 = read(before, holding_), h1 = read(after, holding_);
-  if (h0 && h1 && *h0 != *h1) {
-    if (h0->tag == Value::Tag::Entity) {  // put down
-      auto slot = read(after, loc_, std::span<const Value>(&*h0, 1));
-      if (slot && slot->tag == Value::Tag::Entity)
-        plan.steps.push_back(Step{PlaceStep{world::ObjectId{h0->index()}, world::SlotId{slot->index()}}});
-    }
-    if (h1->tag == Value::Tag::Entity) {  // taken
-      auto slot = read(before, loc_, std::span<const Value>(&*h1, 1));
-      if (slot && slot->tag == Value::Tag::Entity)
-        plan.steps.push_back(Step{PickupStep{world::ObjectId{h1->index()}, world::SlotId{slot->index()}}});
-    }
-  }
-  if (processed_ && updates(call.body, before.symbols()[*processed_].name))
-    for (const auto& a : call.args)
-      if (a.sort().base == wp::BaseSort::Region) {
-        plan.steps.push_back(Step{RunStep{world::RegionId{q.evaluate(a).index()}}});
-        break;
-      }
 }
 
 void StdlibModel::preferLeastBlockingSlots(smt::GroundQuery& q, const std::vector<wp::NameSort>& holes,

@@ -3,25 +3,21 @@
 // stdlib_symbols.h): the one place where the search gives meaning to particular state symbols,
 // instead of treating every `state` declaration alike.
 //
-//   robot      a change is a drive along the shortest route
-//   holding    a change is a pickup and/or a place
-//   loc        read for a pickup's or a place's slot
-//   processed  a call that updates it, with a Region argument, is a `run` of that region
 //   blocking   the slot preference of the thesis (a value order, never a requirement)
 //   routes     a Base variable that only moves along routes stays in its part of the graph
+// (Which calls become which plan steps is step_recorder.h's business.)
 //
 // Expects: the state of a prepared outline (state.h), its symbols already declared. Guarantees:
 // each symbol is resolved once, by name *and* signature; a symbol of that name with another
 // sort is not the stdlib's and is never read as such (so a user's `state loc: Object -> Int`
 // cannot be misread as a slot). An outline without them plans all the same, with no physical
-// steps from them. Everything here is a consequence of the physics or a preference; none of it
+// difference. Everything here is a consequence of the physics or a preference; none of it
 // decides whether a plan exists.
 #include <cstddef>
 #include <map>
 #include <optional>
 #include <vector>
 
-#include "runtime/plan.h"
 #include "runtime/state.h"
 #include "runtime/stdlib_symbols.h"
 #include "runtime/unroll.h"
@@ -32,12 +28,7 @@ namespace tampc::runtime {
 
 class StdlibModel {
  public:
-  StdlibModel(const State& state, const smt::WorldView& view);
-
-  // The physical steps of one executed call, read off the state before and after it. `q` has
-  // the call's holes fixed (for the region of a `run`).
-  void stepsOf(const wp::gcl::Call& call, const State& before, const State& after, smt::GroundQuery& q,
-               Plan& plan) const;
+  explicit StdlibModel(const smt::WorldView& view);
 
   // A value order for the Slot holes among `holes` (a heuristic only; the search stays complete):
   // first the slots that block the fewest slots nobody stands on. This is the thesis's slot rule
@@ -50,11 +41,12 @@ class StdlibModel {
   // Base variable that only moves along routes stays among the bases reachable from its start.
   std::map<std::size_t, std::vector<smt::Value>> invariants(const OutlineProgram& program, const State& initial) const;
 
- private:
+  // The id of the stdlib's symbol `which` in `state`, when the state has it under the stdlib's
+  // name and signature.
   static std::optional<std::size_t> find(const State& state, Physical which);
 
+ private:
   const smt::WorldView& view_;
-  std::optional<std::size_t> robot_, holding_, loc_, processed_;
 };
 
 }  // namespace tampc::runtime

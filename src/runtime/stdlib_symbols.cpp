@@ -30,6 +30,27 @@ std::optional<Physical> physicalSymbol(std::string_view name, std::span<const So
   return std::nullopt;
 }
 
+std::optional<StdlibAction> stdlibAction(const ActionSignature& signature) {
+  struct Shape {
+    StdlibAction which;
+    std::string_view name;
+    std::vector<std::pair<BaseSort, bool>> params;  // sort (never optional) and `out`
+  };
+  static const std::vector<Shape> shapes = {
+      {StdlibAction::Pickup, "pickup", {{BaseSort::Object, false}, {BaseSort::Path, true}}},
+      {StdlibAction::Place, "place", {{BaseSort::Object, false}, {BaseSort::Slot, false}, {BaseSort::Path, true}}},
+      {StdlibAction::Run, "run", {{BaseSort::Region, false}}},
+  };
+  auto same = [](const ActionParam& p, const std::pair<BaseSort, bool>& shape) {
+    return p.sort == Sort{shape.first, false} && p.out == shape.second;
+  };
+  for (const auto& shape : shapes)
+    if (shape.name == signature.name &&
+        std::equal(signature.params.begin(), signature.params.end(), shape.params.begin(), shape.params.end(), same))
+      return shape.which;
+  return std::nullopt;
+}
+
 std::optional<std::string_view> thesisRegionName(std::string_view param) {
   if (param == "machine") return "masina_za_obradu";
   if (param == "storage") return "skladiste";

@@ -5,14 +5,19 @@
 // (planner_setup.h) read, so that a name has one meaning everywhere.
 //
 // A symbol is physical only by name *and* signature: an outline's own `state loc: Object -> Int`
-// is not the stdlib's `loc` and is never read as a slot. This header depends on nothing but the
-// AST's sorts, so the checker can use it and stay independent of the planner's code.
+// is not the stdlib's `loc` and is never read as a slot. The same holds for the three actions
+// whose plan steps have readable forms (plan.h): an action is the stdlib's `pickup`, `place` or
+// `run` when its name and its parameters' sorts and `out` marks are the stdlib's, whatever its
+// body (a library may redefine them with extra effects, such as a battery). This header depends
+// on nothing but the AST's sorts, so the checker can use it and stay independent of the
+// planner's code.
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
 #include "frontend/ast.h"
+#include "runtime/action_signature.h"
 
 namespace tampc::runtime {
 
@@ -36,6 +41,11 @@ const PhysicalSymbol& physicalSymbol(Physical which);
 // Which physical symbol a declaration is; nothing for any other name or signature.
 std::optional<Physical> physicalSymbol(std::string_view name, std::span<const frontend::ast::Sort> args,
                                        frontend::ast::Sort result);
+
+// The stdlib's actions with readable plan steps: pickup(o: Object, out ?p: Path),
+// place(o: Object, s: Slot, out ?p: Path), run(m: Region). Parameter names do not matter.
+enum class StdlibAction { Pickup, Place, Run };
+std::optional<StdlibAction> stdlibAction(const ActionSignature& signature);
 
 // The region the thesis's files give a parameter named `machine` or `storage`
 // (`masina_za_obradu`, `skladiste`; thesis-configs/README.md), or nothing.

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "frontend/source.h"
+#include "runtime/action_signature.h"
 #include "runtime/state.h"
 #include "wp/gcl.h"
 #include "wp/outline.h"
@@ -94,6 +95,10 @@ struct OutlineProgram {
   // By piece index: the holes the piece chooses that later segments read, with their carriers
   // (every hole of a piece that handlers cut; holes of earlier pieces that later ones use).
   std::map<std::size_t, std::map<std::string, std::string>> carriers;
+  // The declared parameters of every action of the unit, which the IR's calls do not carry; the
+  // planner names a CallStep's arguments with them (step_recorder.h). buildProgram leaves it
+  // empty; prepareOutline (planner_setup.h) fills it from the checked unit.
+  ActionSignatures actions;
 };
 
 // Builds the program of one lowered outline (wp::lowerUnit ran without errors). It cannot fail:

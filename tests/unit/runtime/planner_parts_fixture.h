@@ -5,6 +5,7 @@
 // search built as planner.cpp's Search builds them.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -48,7 +49,10 @@ struct Prepared {
     auto* decl = runtime::findOutline(unit, diags);
     if (decl && world && !diags.hasErrors()) {
       runtime::PlanRequest request;
-      request.maxLength = maxLength;
+      // `--max-length` binds the outline's `max_length`, which not every test outline has.
+      const auto& params = std::get<frontend::ast::OutlineDecl>(decl->node).params;
+      if (std::any_of(params.begin(), params.end(), [](const auto& p) { return p.name == "max_length"; }))
+        request.maxLength = maxLength;
       prepared = runtime::prepareOutline(unit, *decl, *world, request, diags);
     }
     diags.flush();
@@ -73,7 +77,7 @@ struct Parts {
       : solver(smt::SolverOptions{}),
         queries(*p.prepared->view, p.prepared->bindings),
         walker(p.program(), queries, solver, p.sources, whileLimit),
-        model(p.initial(), *p.prepared->view),
+        model(*p.prepared->view),
         refuter(queries, solver, model.invariants(p.program(), p.initial())),
         context{p.program(), p.sources, queries, walker, asserts, labels, refuter} {}
 };

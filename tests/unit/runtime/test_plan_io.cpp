@@ -43,7 +43,7 @@ std::string firstError(const std::string& text, const world::World& world) {
   return result->messages.front();
 }
 
-TEST_CASE("the JSON form is exactly DESIGN.md §6") {
+TEST_CASE("the JSON form is exactly docs/plan-format.md's, version 2 first") {
   auto world = checkerWorld();
   Steps s(world);
   Plan plan;
@@ -52,6 +52,7 @@ TEST_CASE("the JSON form is exactly DESIGN.md §6") {
                 s.run("masina_za_obradu")};
   CHECK(writePlanJson(plan, world) ==
         "{\n"
+        "  \"version\": 2,\n"
         "  \"status\": \"sat\",\n"
         "  \"outline\": \"demo\",\n"
         "  \"total_length\": 11,\n"
@@ -65,7 +66,7 @@ TEST_CASE("the JSON form is exactly DESIGN.md §6") {
         "}\n");
   plan.steps.clear();
   CHECK(writePlanJson(plan, world) ==
-        "{\n  \"status\": \"sat\",\n  \"outline\": \"demo\",\n  \"total_length\": 0,\n  \"steps\": []\n}\n");
+        "{\n  \"version\": 2,\n  \"status\": \"sat\",\n  \"outline\": \"demo\",\n  \"total_length\": 0,\n  \"steps\": []\n}\n");
 }
 
 TEST_CASE("the text form numbers steps and keeps a running total") {
@@ -108,7 +109,7 @@ TEST_CASE("write, read, write gives the same plan and the same bytes") {
   REQUIRE(result->stored->stepSpans.size() == plan.steps.size());
   // Each step's span is its object on its own line.
   const auto& file = result->sources.file(result->stored->stepSpans[1].file);
-  CHECK(file.lineCol(result->stored->stepSpans[1].begin).line == 7);
+  CHECK(file.lineCol(result->stored->stepSpans[1].begin).line == 8);
   CHECK(file.lineCol(result->stored->stepSpans[1].begin).column == 5);
   CHECK(json.substr(result->stored->stepSpans[1].begin,
                     result->stored->stepSpans[1].end - result->stored->stepSpans[1].begin) ==
@@ -150,7 +151,7 @@ TEST_CASE("missing fields, unknown fields and wrong types") {
   CHECK(!result->stored);
   REQUIRE(result->messages.size() == 4);
   CHECK(result->messages[0] ==
-        "plan.json:1:46: error: unknown field `extra` in the plan; expected `status`, `outline`, `total_length`, `steps` [E0504]");
+        "plan.json:1:46: error: unknown field `extra` in the plan; expected `version`, `status`, `outline`, `total_length`, `steps` [E0504]");
   CHECK(result->messages[1] == "plan.json:1:30: error: `outline` must be a string, not an integer [E0504]");
   CHECK(result->messages[2] == "plan.json:1:1: error: the plan has no `total_length` field [E0504]");
   CHECK(result->messages[3] == "plan.json:1:42: error: `steps` must be an array, not an object [E0504]");
