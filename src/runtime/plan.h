@@ -27,17 +27,21 @@ namespace tampc::runtime {
 struct MoveStep {
   std::vector<world::BaseId> route;  // from the robot's base to the target, at least two bases
   std::int64_t length = 0;
+  bool operator==(const MoveStep&) const = default;
 };
 struct PickupStep {
   world::ObjectId object;
   world::SlotId slot;
+  bool operator==(const PickupStep&) const = default;
 };
 struct PlaceStep {
   world::ObjectId object;
   world::SlotId slot;
+  bool operator==(const PlaceStep&) const = default;
 };
 struct RunStep {
   world::RegionId region;
+  bool operator==(const RunStep&) const = default;
 };
 
 // The value of one argument of a CallStep. Entities are dense world indices of their kind; a
@@ -54,16 +58,19 @@ struct ArgValue {
 struct CallArg {
   std::string param;  // as declared; an out-hole with its `?` (`?slot`)
   ArgValue value;
+  bool operator==(const CallArg&) const = default;
 };
 
 // A call of an action that is not one of the stdlib's readable forms.
 struct CallStep {
   std::string action;
   std::vector<CallArg> args;  // in parameter order, out-holes included
+  bool operator==(const CallStep&) const = default;
 };
 
 struct Step {
   std::variant<MoveStep, PickupStep, PlaceStep, RunStep, CallStep> action;
+  bool operator==(const Step&) const = default;
 };
 
 struct Plan {

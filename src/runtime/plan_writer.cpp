@@ -213,7 +213,7 @@ std::string writeNoPlanText(const NoPlan& noPlan, const frontend::SourceManager&
 
 std::string writeNoPlanJson(const NoPlan& noPlan, const frontend::SourceManager& sources) {
   std::string at = sourceLocation(noPlan.source, sources);
-  std::string out = "{\n";
+  std::string out = fmt::format("{{\n  \"version\": {},\n", kPlanJsonVersion);
   out += fmt::format("  \"status\": \"{}\",\n", noPlan.kind == NoPlan::Kind::Unsat ? "unsat" : "unknown");
   out += fmt::format("  \"reason\": {},\n", jsonString(noPlan.reason));
   out += fmt::format("  \"iteration\": {},\n", noPlan.iteration ? std::to_string(*noPlan.iteration) : "null");

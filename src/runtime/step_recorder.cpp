@@ -40,6 +40,14 @@ bool isEntity(const ArgValue& v, world::EntityKind kind) {
 }
 std::uint32_t indexOf(const ArgValue& v) { return static_cast<std::uint32_t>(v.number); }
 
+// Appends in place: a `Step{T{...}}` temporary makes GCC 12 warn, falsely, that the variant's
+// other alternatives may be read uninitialised (-Wmaybe-uninitialized).
+template <typename T>
+void append(Plan& plan, T action) {
+  plan.steps.emplace_back();
+  plan.steps.back().action.emplace<T>(std::move(action));
+}
+
 }  // namespace
 
 StepRecorder::StepRecorder(const ActionSignatures& actions, const State& state, const smt::WorldView& view)
@@ -112,7 +120,7 @@ void StepRecorder::record(const gcl::Call& call, const State& before, const Stat
         }
       if (!route) route = view_.routes().route(from, to);
       if (!route) throw std::logic_error(fmt::format("`{}` moved the robot between unconnected bases", call.action));
-      plan.steps.push_back(Step{MoveStep{route->bases, route->length}});
+      append(plan, MoveStep{route->bases, route->length});
     }
   }
 
@@ -126,27 +134,26 @@ void StepRecorder::record(const gcl::Call& call, const State& before, const Stat
           Value object = Value::entity(wp::BaseSort::Object, indexOf(args[0].value));
           Value slot = before.read(*loc_, std::span<const Value>(&object, 1));
           if (slot.tag == Value::Tag::Entity) {
-            plan.steps.push_back(Step{PickupStep{world::ObjectId{indexOf(args[0].value)}, world::SlotId{slot.index()}}});
+            append(plan, PickupStep{world::ObjectId{indexOf(args[0].value)}, world::SlotId{slot.index()}});
             return;
           }
         }
         break;
       case StdlibAction::Place:
         if (isEntity(args[0].value, world::EntityKind::Object) && isEntity(args[1].value, world::EntityKind::Slot)) {
-          plan.steps.push_back(
-              Step{PlaceStep{world::ObjectId{indexOf(args[0].value)}, world::SlotId{indexOf(args[1].value)}}});
+          append(plan, PlaceStep{world::ObjectId{indexOf(args[0].value)}, world::SlotId{indexOf(args[1].value)}});
           return;
         }
         break;
       case StdlibAction::Run:
         if (isEntity(args[0].value, world::EntityKind::Region)) {
-          plan.steps.push_back(Step{RunStep{world::RegionId{indexOf(args[0].value)}}});
+          append(plan, RunStep{world::RegionId{indexOf(args[0].value)}});
           return;
         }
         break;
     }
   }
-  plan.steps.push_back(Step{std::move(step)});
+  append(plan, std::move(step));
 }
 
 }  // namespace tampc::runtime

@@ -216,6 +216,7 @@ TEST_CASE("the unsat form") {
   noPlan.source = frontend::Span{file, 16, 36};
   CHECK(writeNoPlanJson(noPlan, sources) ==
         "{\n"
+        "  \"version\": 2,\n"
         "  \"status\": \"unsat\",\n"
         "  \"reason\": \"no free slot of \\\"skladiste\\\" for o19\",\n"
         "  \"iteration\": 20,\n"
@@ -230,7 +231,7 @@ TEST_CASE("the unsat form") {
   unknown.outline = "x";
   unknown.reason = "timeout";
   CHECK(writeNoPlanJson(unknown, sources) ==
-        "{\n  \"status\": \"unknown\",\n  \"reason\": \"timeout\",\n  \"iteration\": null,\n"
+        "{\n  \"version\": 2,\n  \"status\": \"unknown\",\n  \"reason\": \"timeout\",\n  \"iteration\": null,\n"
         "  \"requirement\": null,\n  \"source\": null\n}\n");
   CHECK(writeNoPlanText(unknown, sources) == "unknown: the search for a plan for outline x gave up: timeout\n");
 }
