@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
@@ -459,7 +460,11 @@ class Decoder {
       case BaseSort::Int: what = "an integer"; break;
       case BaseSort::Bool: what = "`true` or `false`"; break;
       case BaseSort::Path: what = "a route (an array of base names)"; break;
-      default: what = fmt::format("the name of {}", withArticle(frontend::ast::sortName({sort.base, false})));
+      default: {
+        std::string noun = frontend::ast::sortName({sort.base, false});  // `Slot` -> "a slot"
+        noun[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(noun[0])));
+        what = fmt::format("the name of {}", withArticle(noun));
+      }
     }
     return sort.optional ? what + " or `null`" : what;
   }

@@ -15,6 +15,7 @@ namespace {
 using test::checkerWorld;
 using test::Steps;
 using test::validPlan;
+using frontend::Span;
 
 struct Read {
   frontend::SourceManager sources;
@@ -23,11 +24,12 @@ struct Read {
   std::vector<std::string> messages;  // rendered first lines: "plan.json:L:C: error: ... [E0504]"
 };
 
-std::unique_ptr<Read> read(const std::string& text, const world::World& world) {
+std::unique_ptr<Read> read(const std::string& text, const world::World& world,
+                           const ActionSignatures* actions = nullptr) {
   auto result = std::make_unique<Read>();
   frontend::FileId file = result->sources.add("plan.json", text);
   frontend::Diagnostics diags(result->sources, result->err);
-  result->stored = readPlanJson(file, result->sources, world, diags);
+  result->stored = readPlanJson(file, result->sources, world, diags, actions);
   for (const auto& d : diags.reported()) {
     std::string rendered = diags.render(d);
     result->messages.push_back(rendered.substr(0, rendered.find('\n')));
@@ -36,8 +38,8 @@ std::unique_ptr<Read> read(const std::string& text, const world::World& world) {
 }
 
 // The first diagnostic for `text`, which must fail to read.
-std::string firstError(const std::string& text, const world::World& world) {
-  auto result = read(text, world);
+std::string firstError(const std::string& text, const world::World& world, const ActionSignatures* actions = nullptr) {
+  auto result = read(text, world, actions);
   CHECK(!result->stored);
   REQUIRE(!result->messages.empty());
   return result->messages.front();
@@ -234,6 +236,221 @@ TEST_CASE("the unsat form") {
         "{\n  \"version\": 2,\n  \"status\": \"unknown\",\n  \"reason\": \"timeout\",\n  \"iteration\": null,\n"
         "  \"requirement\": null,\n  \"source\": null\n}\n");
   CHECK(writeNoPlanText(unknown, sources) == "unknown: the search for a plan for outline x gave up: timeout\n");
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Call steps (plan.h's CallStep) and the two format versions.
+
+ArgValue entityArg(world::EntityKind kind, std::uint32_t index) {
+  ArgValue v;
+  v.kind = ArgValue::Kind::Entity;
+  v.entity = kind;
+  v.number = index;
+  return v;
+}
+ArgValue scalarArg(ArgValue::Kind kind, std::int64_t number) {
+  ArgValue v;
+  v.kind = kind;
+  v.number = number;
+  return v;
+}
+ArgValue routeArg(const world::World& world, std::initializer_list<const char*> bases) {
+  ArgValue v;
+  v.kind = ArgValue::Kind::Route;
+  for (const char* b : bases) v.route.push_back(*world.domain.findBase(b));
+  return v;
+}
+
+using frontend::ast::BaseSort;
+using frontend::ast::Sort;
+
+// `visit(o: Object, s: Slot?, b: Base, r: Region, a: Area, n: Int, fast: Bool, out ?p: Path)`
+ActionSignatures visitSignature() {
+  ActionSignatures actions;
+  actions["visit"] = ActionSignature{"visit",
+                                     {{"o", {BaseSort::Object, false}, false},
+                                      {"s", {BaseSort::Slot, true}, false},
+                                      {"b", {BaseSort::Base, false}, false},
+                                      {"r", {BaseSort::Region, false}, false},
+                                      {"a", {BaseSort::Area, false}, false},
+                                      {"n", {BaseSort::Int, false}, false},
+                                      {"fast", {BaseSort::Bool, false}, false},
+                                      {"p", {BaseSort::Path, false}, true}}};
+  return actions;
+}
+
+// A plan with every kind of step and every kind of argument value.
+Plan everyStepKind(const world::World& world) {
+  Steps s(world);
+  Plan plan;
+  plan.outline = "every";
+  CallStep visit{"visit",
+                 {{"o", entityArg(world::EntityKind::Object, 2)},
+                  {"s", ArgValue{}},
+                  {"b", entityArg(world::EntityKind::Base, 1)},
+                  {"r", entityArg(world::EntityKind::Region, 2)},
+                  {"a", entityArg(world::EntityKind::Area, 0)},
+                  {"n", scalarArg(ArgValue::Kind::Int, -7)},
+                  {"fast", scalarArg(ArgValue::Kind::Bool, 1)},
+                  {"?p", routeArg(world, {"b0", "b1", "b2"})}}};
+  CallStep stay{"visit",
+                {{"o", entityArg(world::EntityKind::Object, 0)},
+                 {"s", entityArg(world::EntityKind::Slot, 4)},
+                 {"b", entityArg(world::EntityKind::Base, 3)},
+                 {"r", entityArg(world::EntityKind::Region, 0)},
+                 {"a", entityArg(world::EntityKind::Area, 0)},
+                 {"n", scalarArg(ArgValue::Kind::Int, INT64_MAX)},
+                 {"fast", scalarArg(ArgValue::Kind::Bool, 0)},
+                 {"?p", routeArg(world, {"b2"})}}};
+  plan.steps = {s.move({"b0", "b1", "b2"}, 7), Step{visit}, s.pickup("o1", "s5"), s.place("o1", "s2"),
+                s.run("masina_za_obradu"), Step{stay}, Step{CallStep{"tick", {}}}};
+  return plan;
+}
+
+TEST_CASE("a call step in the JSON and text forms") {
+  auto world = checkerWorld();
+  Plan plan = everyStepKind(world);
+  std::string json = writePlanJson(plan, world);
+  CHECK(json.find(
+            "    {\"action\": \"visit\", \"args\": {\"o\": \"o2\", \"s\": null, \"b\": \"b1\", \"r\": \"skladiste\", "
+            "\"a\": \"food\", \"n\": -7, \"fast\": true, \"?p\": [\"b0\", \"b1\", \"b2\"]}},\n") != std::string::npos);
+  CHECK(json.find("\"n\": 9223372036854775807, \"fast\": false, \"?p\": [\"b2\"]}},\n") != std::string::npos);
+  CHECK(json.find("    {\"action\": \"tick\", \"args\": {}}\n") != std::string::npos);
+  CHECK(json.rfind("{\n  \"version\": 2,\n  \"status\": \"sat\",\n", 0) == 0);
+  CHECK(writePlanText(plan, world) ==
+        "plan for outline every on domain little, scene three\n"
+        "  1. move    b0 -> b1 -> b2  length 7, total 7\n"
+        "  2. visit   o = o2, s = none, b = b1, r = skladiste, a = food, n = -7, fast = true, ?p = b0 -> b1 -> b2\n"
+        "  3. pickup  o1 from s5\n"
+        "  4. place   o1 on s2\n"
+        "  5. run     masina_za_obradu\n"
+        "  6. visit   o = o0, s = s4, b = b3, r = table, a = food, n = 9223372036854775807, fast = false, ?p = b2\n"
+        "  7. tick\n"
+        "7 steps (1 move, 1 pickup, 1 place, 1 run, 3 calls), total length 7\n");
+}
+
+TEST_CASE("write, read, equal: every step kind, with and without the signatures") {
+  auto world = checkerWorld();
+  Plan plan = everyStepKind(world);
+  std::string json = writePlanJson(plan, world);
+  const ActionSignatures actions = visitSignature();
+  for (const ActionSignatures* given : {static_cast<const ActionSignatures*>(nullptr), &actions}) {
+    auto result = read(json, world, given);
+    INFO(result->err.str());
+    REQUIRE(result->stored);
+    CHECK(result->stored->version == 2);
+    CHECK(result->stored->plan.steps == plan.steps);
+    CHECK(writePlanJson(result->stored->plan, world) == json);
+    // One span per argument of a call, none for the other steps.
+    REQUIRE(result->stored->argSpans.size() == plan.steps.size());
+    CHECK(result->stored->argSpans[0].empty());
+    REQUIRE(result->stored->argSpans[1].size() == 8);
+    const Span& n = result->stored->argSpans[1][5];
+    CHECK(json.substr(n.begin, n.end - n.begin) == "-7");
+  }
+  // The stdlib's plans read back equal too (version 1 files: no `version` field).
+  Plan valid = validPlan(world);
+  std::string v2 = writePlanJson(valid, world);
+  std::string v1 = v2;
+  v1.erase(v1.find("  \"version\": 2,\n"), std::string("  \"version\": 2,\n").size());
+  for (const auto& text : {v1, v2}) {
+    auto result = read(text, world);
+    REQUIRE(result->stored);
+    CHECK(result->stored->plan.steps == valid.steps);
+  }
+  CHECK(read(v1, world)->stored->version == 1);
+}
+
+TEST_CASE("with the signatures, a call's arguments resolve by sort and come out in parameter order") {
+  auto world = checkerWorld();
+  ActionSignatures actions = visitSignature();
+  std::string head = R"({"version": 2, "status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  auto result = read(head + R"({"action": "visit", "args": {"?p": ["b0"], "fast": false, "n": 1, "a": "food",
+      "r": "table", "b": "b0", "s": "s0", "o": "o0"}}]})",
+                     world, &actions);
+  INFO(result->err.str());
+  REQUIRE(result->stored);
+  const auto& call = std::get<CallStep>(result->stored->plan.steps[0].action);
+  std::vector<std::string> keys;
+  for (const auto& a : call.args) keys.push_back(a.param);
+  CHECK(keys == std::vector<std::string>{"o", "s", "b", "r", "a", "n", "fast", "?p"});
+  // Spans follow the arguments into their new order.
+  const Span& o = result->stored->argSpans[0][0];
+  CHECK(result->sources.file(o.file).text().substr(o.begin, o.end - o.begin) == "\"o0\"");
+
+  // A name of another kind than the parameter's sort, and JSON values of the wrong type.
+  CHECK(firstError(head + R"({"action": "visit", "args": {"r": "o0"}}]})", world, &actions) ==
+        "plan.json:1:112: error: `o0` is an object, not a region [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"o": null}}]})", world, &actions) ==
+        "plan.json:1:112: error: the argument `o` of `visit` must be the name of an object, not `null` [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"s": 3}}]})", world, &actions) ==
+        "plan.json:1:112: error: the argument `s` of `visit` must be the name of a slot or `null`, not an integer [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"?p": "b0"}}]})", world, &actions) ==
+        "plan.json:1:113: error: the argument `?p` of `visit` must be a route (an array of base names), not a string [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"?p": []}}]})", world, &actions) ==
+        "plan.json:1:113: error: a route names at least one base (one base: the empty route) [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"n": true}}]})", world, &actions) ==
+        "plan.json:1:112: error: the argument `n` of `visit` must be an integer, not a boolean [E0504]");
+  CHECK(firstError(head + R"({"action": "visit", "args": {"fast": 1}}]})", world, &actions) ==
+        "plan.json:1:115: error: the argument `fast` of `visit` must be `true` or `false`, not an integer [E0504]");
+  // An action or a parameter the signatures lack resolves as without them; the checker judges it.
+  auto other = read(head + R"({"action": "wash", "args": {"m": "table", "o": "o1"}}]})", world, &actions);
+  REQUIRE(other->stored);
+  const auto& wash = std::get<CallStep>(other->stored->plan.steps[0].action);
+  CHECK(wash.args[0] == CallArg{"m", entityArg(world::EntityKind::Region, 0)});
+  CHECK(wash.args[1] == CallArg{"o", entityArg(world::EntityKind::Object, 1)});
+}
+
+TEST_CASE("without the signatures, names are searched among every kind; an ambiguous one is refused") {
+  auto world = checkerWorld();
+  std::string head = R"({"version": 2, "status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  CHECK(firstError(head + R"({"action": "wash", "args": {"m": "nowhere"}}]})", world) ==
+        "plan.json:1:111: error: `nowhere` names no entity of domain `little` or scene `three` [E0504]");
+  CHECK(firstError(head + R"({"action": "wash", "args": {"m": 1.5}}]})", world) ==
+        "plan.json:1:111: error: the argument `m` of `wash` must be a name, a route, an integer, a boolean or "
+        "`null`, not a number with a fraction or exponent [E0504]");
+  CHECK(firstError(head + R"({"action": "wash", "args": {"m": 18446744073709551616}}]})", world) ==
+        "plan.json:1:111: error: the argument `m` of `wash` does not fit in a 64-bit integer [E0504]");
+  CHECK(firstError(head + R"({"action": "wash", "args": ["washer"]}]})", world) ==
+        "plan.json:1:105: error: `args` must be an object, not an array [E0504]");
+  CHECK(firstError(head + R"({"action": "wash", "args": {}, "m": 1}]})", world) ==
+        "plan.json:1:109: error: unknown field `m` in step 1 (a call); expected `action`, `args` [E0504]");
+  // A world built by hand may give an object a slot's name; the loaders never do.
+  world::World clash = checkerWorld();
+  clash.scene->addObject({"s4", std::nullopt, 1, false, {}, {}});
+  CHECK(firstError(head + R"({"action": "wash", "args": {"m": "s4"}}]})", clash) ==
+        "plan.json:1:111: error: `s4` is both a slot and an object; the plan cannot say which the argument `m` of "
+        "`wash` is [E0504]");
+}
+
+TEST_CASE("versions: 1 has no calls, 2 needs `args` for any other action, others are unknown") {
+  auto world = checkerWorld();
+  std::string v1 = R"({"status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  CHECK(firstError(v1 + R"({"action": "wash", "args": {"m": "table"}}]})", world) ==
+        "plan.json:1:91: error: step 1 is a call of `wash` with `args`, which needs a plan of version 2 "
+        "(`\"version\": 2`) [E0504]");
+  std::string v2 = R"({"version": 2, "status": "sat", "outline": "x", "total_length": 0, "steps": [)";
+  CHECK(firstError(v2 + R"({"action": "fly"}]})", world) ==
+        "plan.json:1:89: error: step 1 has no `args`, which only `move`, `pickup`, `place` and `run` may omit; a "
+        "call of `fly` lists its arguments in `args` [E0504]");
+  // A user action may be called `move`: with `args` it is a call.
+  auto move = read(v2 + R"({"action": "move", "args": {"to": "b1"}}]})", world);
+  REQUIRE(move->stored);
+  CHECK(std::holds_alternative<CallStep>(move->stored->plan.steps[0].action));
+  // `"version": 1` is version 1 written out.
+  auto one = read(R"({"version": 1, "status": "sat", "outline": "x", "total_length": 0, "steps": []})", world);
+  REQUIRE(one->stored);
+  CHECK(one->stored->version == 1);
+  auto three = read(R"({"version": 3, "status": "sat", "outline": "x", "total_length": 0, "steps": [], "new": 1})",
+                    world);
+  CHECK(!three->stored);
+  REQUIRE(three->messages.size() == 1);  // the rest of an unknown version is not judged
+  CHECK(three->messages[0] ==
+        "plan.json:1:13: error: unknown plan format version 3; this tampc reads version 2 and version 1 (written "
+        "without a `version` field) [E0504]");
+  CHECK(firstError(R"({"version": "2", "status": "sat", "outline": "x", "total_length": 0, "steps": []})", world) ==
+        "plan.json:1:13: error: `version` must be an integer, not a string [E0504]");
 }
 
 }  // namespace
