@@ -1,8 +1,9 @@
 #pragma once
-// A concrete plan: the physical steps the robot performs, in order. The planner (planner.h)
-// produces it from an outline's actions; the checker (checker.h) replays it against the world
-// rules independently of how it was found; writers (plan_writer.h) print it as text or JSON
-// (docs/plan-format.md) and the JSON reader turns a stored plan back into this form.
+// A concrete plan: the action calls the outline executes, in order, with the robot's moves. The
+// planner (planner.h, step_recorder.h) produces it from an outline's actions; the checker
+// (checker.h) replays it against the world rules independently of how it was found; writers
+// (plan_writer.h) print it as text or JSON (docs/plan-format.md) and the JSON reader turns a
+// stored plan back into this form.
 //
 // Every executed action call with an effect is a step (docs/plan-format.md, "Steps"):
 //   - a call that drives the robot (assigns the stdlib's `robot` along a route) is preceded by a
@@ -14,7 +15,9 @@
 //     it, so the outline-aware checker can replay the outline's own definition of the action;
 //   - any other action with an effect is a CallStep naming the action and all its arguments,
 //     out-holes included;
-//   - a call that assigns nothing (`findPlace`) gives no step.
+//   - a call that assigns nothing (`findPlace`: no `:=` or `forall` update in its effects) gives
+//     no step.
+// All step types compare by value (`==`), so a written and re-read plan can be compared whole.
 #include <cstdint>
 #include <string>
 #include <variant>

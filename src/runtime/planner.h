@@ -5,7 +5,7 @@
 // action's `requires`, the call's `where`, `require path` per Path hole, `require always` after
 // every step, the foreach element's membership, and `require final` in the last segment),
 // grounded on the concrete state and decided by smt::Solver. The model fills the holes; the
-// planner executes the segment's effects on the state and records the physical steps.
+// planner executes the segment's effects on the state and records the plan steps (step_recorder.h).
 //
 // Search: depth-first over segments. When a segment has no solution, its unsat core becomes a
 // *nogood* over the segment's start state: the state cells the core reads, generalised by
