@@ -1,8 +1,8 @@
 // `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
 //        [--max-backtracks N] [--emit text|json] [-o FILE] [--timeout SEC]`:
-// plan with the incremental strategy (src/runtime/planner.h), replay the plan through the
-// checker, and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout, 4 the checker
-// rejected the plan (a bug in tampc, never printed as a plan).
+// plan with the incremental strategy (src/runtime/planner.h), check the plan (replay.h),
+// and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout or a plan no checker can
+// replay yet, 4 the checker rejected the plan (a bug in tampc, never printed as a plan).
 #include <algorithm>
 #include <charconv>
 #include <type_traits>
@@ -11,7 +11,7 @@
 #include "cli/commands.h"
 #include "cli/html.h"
 #include "frontend/frontend.h"
-#include "runtime/checker.h"
+#include "runtime/replay.h"
 #include "runtime/plan_writer.h"
 #include "runtime/replay.h"
 #include "runtime/planner_setup.h"

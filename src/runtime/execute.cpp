@@ -13,7 +13,7 @@ namespace gcl = wp::gcl;
 using smt::Value;
 using wp::Term;
 
-void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StdlibModel& model) {
+void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StepRecorder& steps) {
   for (const auto& c : block) {
     std::visit(
         [&](const auto& n) {
@@ -50,8 +50,8 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
               throw std::logic_error(fmt::format("the chosen values violate {} ({})", n.origin, wp::print(n.condition)));
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
             State before = state;
-            execute(n.body, state, q, plan, model);
-            model.stepsOf(n, before, state, q, plan);
+            execute(n.body, state, q, plan, steps);
+            steps.record(n, before, state, q, plan);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             // An outline's `if` is the solver's choice: its guards carry the selectors of the
             // choice holes (gcl.h), so the model enables exactly the branch the solver chose.
@@ -64,7 +64,7 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
               chosen = &b;
             }
             if (chosen == nullptr) throw std::logic_error("no guard of an `if` holds");
-            execute(chosen->body, state, q, plan, model);
+            execute(chosen->body, state, q, plan, steps);
           } else if constexpr (std::is_same_v<T, gcl::Abort>) {
             throw std::logic_error("`abort` reached");
           } else if constexpr (std::is_same_v<T, gcl::Do>) {

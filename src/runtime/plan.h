@@ -1,8 +1,9 @@
 #pragma once
-// A concrete plan: the physical steps the robot performs, in order. The planner (planner.h)
-// produces it from an outline's actions; the checker (checker.h) replays it against the world
-// rules independently of how it was found; writers (plan_writer.h) print it as text or JSON
-// (docs/plan-format.md) and the JSON reader turns a stored plan back into this form.
+// A concrete plan: the action calls the outline executes, in order, with the robot's moves. The
+// planner (planner.h, step_recorder.h) produces it from an outline's actions; the checker
+// (checker.h) replays it against the world rules independently of how it was found; writers
+// (plan_writer.h) print it as text or JSON (docs/plan-format.md) and the JSON reader turns a
+// stored plan back into this form.
 //
 // Every executed action call with an effect is a step (docs/plan-format.md, "Steps"):
 //   - a call that drives the robot (assigns the stdlib's `robot` along a route) is preceded by a
@@ -14,7 +15,9 @@
 //     it, so the outline-aware checker can replay the outline's own definition of the action;
 //   - any other action with an effect is a CallStep naming the action and all its arguments,
 //     out-holes included;
-//   - a call that assigns nothing (`findPlace`) gives no step.
+//   - a call that assigns nothing (`findPlace`: no `:=` or `forall` update in its effects) gives
+//     no step.
+// All step types compare by value (`==`), so a written and re-read plan can be compared whole.
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -27,17 +30,21 @@ namespace tampc::runtime {
 struct MoveStep {
   std::vector<world::BaseId> route;  // from the robot's base to the target, at least two bases
   std::int64_t length = 0;
+  bool operator==(const MoveStep&) const = default;
 };
 struct PickupStep {
   world::ObjectId object;
   world::SlotId slot;
+  bool operator==(const PickupStep&) const = default;
 };
 struct PlaceStep {
   world::ObjectId object;
   world::SlotId slot;
+  bool operator==(const PlaceStep&) const = default;
 };
 struct RunStep {
   world::RegionId region;
+  bool operator==(const RunStep&) const = default;
 };
 
 // The value of one argument of a CallStep. Entities are dense world indices of their kind; a
@@ -54,16 +61,19 @@ struct ArgValue {
 struct CallArg {
   std::string param;  // as declared; an out-hole with its `?` (`?slot`)
   ArgValue value;
+  bool operator==(const CallArg&) const = default;
 };
 
 // A call of an action that is not one of the stdlib's readable forms.
 struct CallStep {
   std::string action;
   std::vector<CallArg> args;  // in parameter order, out-holes included
+  bool operator==(const CallStep&) const = default;
 };
 
 struct Step {
   std::variant<MoveStep, PickupStep, PlaceStep, RunStep, CallStep> action;
+  bool operator==(const Step&) const = default;
 };
 
 struct Plan {

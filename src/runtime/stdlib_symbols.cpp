@@ -67,6 +67,17 @@ std::string_view stdlibActionSignature(StdlibAction which) {
   return actionShapes()[static_cast<std::size_t>(which)].signature;
 }
 
+std::optional<StdlibAction> stdlibAction(const ActionSignature& signature) {
+  auto same = [](const ActionParam& p, const std::pair<BaseSort, bool>& shape) {
+    return p.sort == Sort{shape.first, false} && p.out == shape.second;
+  };
+  for (const auto& shape : actionShapes())
+    if (shape.name == signature.name &&
+        std::equal(signature.params.begin(), signature.params.end(), shape.params.begin(), shape.params.end(), same))
+      return shape.which;
+  return std::nullopt;
+}
+
 std::optional<std::string_view> thesisRegionName(std::string_view param) {
   if (param == "machine") return "masina_za_obradu";
   if (param == "storage") return "skladiste";

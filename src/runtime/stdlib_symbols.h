@@ -5,14 +5,19 @@
 // (planner_setup.h) read, so that a name has one meaning everywhere.
 //
 // A symbol is physical only by name *and* signature: an outline's own `state loc: Object -> Int`
-// is not the stdlib's `loc` and is never read as a slot. This header depends on nothing but the
-// AST's sorts, so the checker can use it and stay independent of the planner's code.
+// is not the stdlib's `loc` and is never read as a slot. The same holds for the three actions
+// whose plan steps have readable forms (plan.h): an action is the stdlib's `pickup`, `place` or
+// `run` when its name and its parameters' sorts and `out` marks are the stdlib's, whatever its
+// body (a library may redefine them with extra effects, such as a battery). This header depends
+// on nothing but the AST's sorts, so the checker can use it and stay independent of the
+// planner's code.
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
 #include "frontend/ast.h"
+#include "runtime/action_signature.h"
 
 namespace tampc::runtime {
 
@@ -45,6 +50,8 @@ enum class StdlibAction { Pickup, Place, Run };
 std::optional<StdlibAction> stdlibAction(std::string_view name, const std::vector<frontend::ast::Param>& params);
 // "pickup(o: Object, out ?p: Path)", for messages.
 std::string_view stdlibActionSignature(StdlibAction which);
+// The same, for a signature of the planner's table (action_signature.h).
+std::optional<StdlibAction> stdlibAction(const ActionSignature& signature);
 
 // The region the thesis's files give a parameter named `machine` or `storage`
 // (`masina_za_obradu`, `skladiste`; thesis-configs/README.md), or nothing.
