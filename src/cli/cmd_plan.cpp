@@ -14,6 +14,7 @@
 #include "runtime/plan_writer.h"
 #include "runtime/planner_setup.h"
 #include "world/loader.h"
+#include "wp/limits.h"
 
 namespace tampc::cli {
 namespace {
@@ -89,6 +90,10 @@ int runPlan(const Args& args) {
     if (!prepared) return kExitBadInput;
     outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                        options, sources);
+  } catch (const wp::TermTooDeep& e) {
+    wp::reportTooDeep(e, diags);
+    diags.flush();
+    return kExitBadInput;
   } catch (const smt::GroundError& e) {
     // prepareOutline refuses what the grounder cannot evaluate (runtime/supported.h), so a
     // GroundError here is a construct that check let through: a bug in tampc, not in the input.

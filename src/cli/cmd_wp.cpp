@@ -9,7 +9,9 @@
 #include "cli/commands.h"
 #include "frontend/frontend.h"
 #include "smt/validity.h"
+#include "wp/limits.h"
 #include "wp/lower.h"
+#include "wp/obligations.h"
 #include "wp/report.h"
 #include "wp/smt2.h"
 
@@ -74,8 +76,9 @@ struct Tally {
 class Driver {
  public:
   Driver(wp::Format format, bool steps, std::optional<unsigned> timeoutMs, const frontend::SourceManager& sources,
-         const std::vector<wp::Term>& axioms)
-      : format_(format), steps_(steps), report_(format, steps, sources), axioms_(axioms) {
+         const std::vector<wp::Term>& axioms, wp::WpForm form, bool smt2, frontend::Diagnostics& diags)
+      : format_(format), steps_(steps), report_(format, steps, sources), axioms_(axioms), form_(form), smt2_(smt2),
+        diags_(diags) {
     if (timeoutMs) {
       checker_.emplace(*timeoutMs);
       for (const auto& a : axioms) checker_->addAxiom(a);
@@ -95,7 +98,9 @@ class Driver {
     for (const auto& p : unit.programs) {
       report_.heading("program", p.signature);
       std::string prefix = unit.programs.size() > 1 ? p.name + "." : "";
-      for (const auto& o : wp::programObligations(p.spec, steps_, format_)) obligation(prefix, o);
+      auto obligations = wp::programObligations(p.spec, steps_, format_, form_);
+      if (!printable(p, obligations)) continue;
+      for (const auto& o : obligations) obligation(prefix, o);
     }
     finish();
   }
@@ -105,7 +110,16 @@ class Driver {
     std::vector<wp::Step> steps;
     std::vector<wp::Obligation> loops;
     wp::WpContext ctx{steps_ ? &steps : nullptr, &loops, true, format_};
-    wp::Term result = wp::wp(p.spec.body, p.spec.post, ctx);
+    ctx.sizeBudget = wp::kMaxPrintedNodes;
+    wp::Term result;
+    try {
+      result = wp::wp(p.spec.body, p.spec.post, ctx);
+    } catch (const wp::ExpandedTooLarge&) {
+      diags_.error(frontend::DiagKind::WpTooLargeToPrint, p.spec.span,
+                   "the weakest precondition of these statements has more than {} nodes; it is not printed",
+                   wp::kMaxPrintedNodes);
+      return;
+    }
     report_.bare(result, steps);
     formulas_.push_back({"wp", result, wp::Smt2Mode::Satisfiable});
     for (const auto& o : loops) obligation("", o);
@@ -114,9 +128,22 @@ class Driver {
 
   std::string report() const { return report_.text(); }
   std::string smt2(const std::string& comment) const { return wp::smt2Script(axioms_, formulas_, comment); }
-  int exitCode() const { return tally_.exitCode(); }
+  int exitCode() const { return diags_.hasErrors() ? kExitBadInput : tally_.exitCode(); }
 
  private:
+  // Obligations in passive form because the expanded one is too large are for checking: the
+  // readable report without `--check` refuses them (E0404) rather than print fresh names.
+  bool printable(const wp::LoweredProgram& p, const std::vector<wp::Obligation>& obligations) {
+    if (checker_ || smt2_ || form_ != wp::WpForm::Auto) return true;
+    if (std::none_of(obligations.begin(), obligations.end(), [](const wp::Obligation& o) { return o.passive; }))
+      return true;
+    diags_.error(frontend::DiagKind::WpTooLargeToPrint, p.spec.span,
+                 "the expanded proof obligations of `{}` have more than {} nodes; `tampc wp --check` decides them in "
+                 "passive form, `--format smt2` prints that form",
+                 p.name, wp::kMaxExpandedNodes);
+    return false;
+  }
+
   void plain(const std::string& title, const std::string& name, const wp::gcl::Block& body, const wp::Term& post) {
     std::vector<wp::Step> steps;
     wp::WpContext ctx{steps_ ? &steps : nullptr, nullptr, true, format_};
@@ -150,6 +177,9 @@ class Driver {
   std::optional<smt::ValidityChecker> checker_;
   std::vector<wp::NamedFormula> formulas_;
   Tally tally_;
+  wp::WpForm form_;
+  bool smt2_;
+  frontend::Diagnostics& diags_;
 };
 
 }  // namespace
@@ -197,9 +227,20 @@ int runWp(const Args& args) {
   diags.flush();
   if (diags.hasErrors()) return kExitBadInput;
 
-  Driver driver(format, args.has("steps"), timeoutMs, sources, lowered.axioms);
-  if (statementMode) driver.statement(lowered.programs.front());
-  else driver.file(lowered);
+  std::string formName = args.value("form").value_or("auto");
+  wp::WpForm form = wp::WpForm::Auto;
+  if (formName == "expanded") form = wp::WpForm::Expanded;
+  else if (formName == "passive") form = wp::WpForm::Passive;
+  else if (formName != "auto") return usage("`--form " + formName + "` is not known; use auto, expanded or passive");
+  Driver driver(format, args.has("steps"), timeoutMs, sources, lowered.axioms, form, smt2, diags);
+  try {
+    if (statementMode) driver.statement(lowered.programs.front());
+    else driver.file(lowered);
+  } catch (const wp::TermTooDeep& e) {
+    wp::reportTooDeep(e, diags);
+  }
+  diags.flush();
+  if (diags.hasErrors()) return kExitBadInput;
   std::string text = smt2 ? driver.smt2("tampc wp " + origin) : driver.report();
 
   if (!writeResult(args, text)) return kExitBadInput;

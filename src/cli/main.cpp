@@ -1,4 +1,6 @@
 // tampc: argument handling only. Each subcommand's work lives in cmd_<name>.cpp.
+#include <pthread.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <exception>
@@ -8,6 +10,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "wp/limits.h"
 
 namespace tampc::cli {
 namespace {
@@ -52,7 +55,8 @@ const std::vector<Command>& commands() {
         {"stmt", true, false, "statements to transform instead of a file", "", "STMTS"},
         {"post", true, false, "the postcondition for --stmt", "", "EXPR"},
         {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", "", "DECLS"},
-        {"timeout", true, false, "solver timeout in seconds", "", "SEC"}},
+        {"timeout", true, false, "solver timeout in seconds", "", "SEC"},
+        {"form", true, false, "programs' obligations: auto (default), expanded or passive", ""}},
        runWp},
       {"check", "tampc check PLAN.json --domain D --scene S [--max-length N] [--machine R] [--storage R]",
        {kDomain, kScene,
@@ -131,18 +135,45 @@ std::string bundledRoot() {
 
 }  // namespace tampc::cli
 
-int main(int argc, char** argv) {
-  // Past a file-size limit a write fails with EFBIG instead of killing the process, so the
-  // command can say what it could not write (output.cpp keeps the earlier file).
-  std::signal(SIGXFSZ, SIG_IGN);
+namespace {
+
+struct Invocation {
+  int argc;
+  char** argv;
+  int exitCode = tampc::cli::kExitInternal;
+};
+
+void* runCommand(void* data) {
+  auto& call = *static_cast<Invocation*>(data);
   // Any exception escaping a phase is a bug in tampc, not in the input: say so and exit 4
   // rather than letting the runtime abort.
   try {
-    return tampc::cli::run(std::vector<std::string>(argv, argv + argc));
+    call.exitCode = tampc::cli::run(std::vector<std::string>(call.argv, call.argv + call.argc));
   } catch (const std::bad_alloc&) {
     std::cerr << "tampc: internal error: out of memory\n";
   } catch (const std::exception& e) {
     std::cerr << "tampc: internal error: " << e.what() << "\n";
   }
-  return tampc::cli::kExitInternal;
+  return nullptr;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Past a file-size limit a write fails with EFBIG instead of killing the process, so the
+  // command can say what it could not write (output.cpp keeps the earlier file).
+  std::signal(SIGXFSZ, SIG_IGN);
+  // The passes over terms recurse on their depth, which wp bounds by kMaxTermDepth; the stack
+  // that bound needs (wp/limits.h) is more than a main thread's 8 MB, so the command runs on a
+  // thread of its own. The pages are only touched as deep as a run really goes.
+  Invocation call{argc, argv};
+  pthread_attr_t attr;
+  pthread_t thread;
+  if (pthread_attr_init(&attr) == 0 && pthread_attr_setstacksize(&attr, tampc::wp::kStackBytes) == 0 &&
+      pthread_create(&thread, &attr, runCommand, &call) == 0) {
+    pthread_join(thread, nullptr);
+  } else {
+    runCommand(&call);  // no thread (an address-space limit): the depth limit still holds, with less margin
+  }
+  return call.exitCode;
 }

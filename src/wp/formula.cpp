@@ -37,8 +37,16 @@ Term makeTerm(TermNode node) {
   h = mix(h, std::hash<std::int64_t>{}(node.value));
   h = mix(h, std::hash<std::string>{}(node.name));
   for (const auto& b : node.binders) h = mix(mix(h, std::hash<std::string>{}(b.name)), sortHash(b.sort));
-  for (const auto& a : node.args) h = mix(h, a.hash());
+  std::uint32_t depth = 0;
+  std::uint64_t size = 1;
+  for (const auto& a : node.args) {
+    h = mix(h, a.hash());
+    depth = std::max(depth, a.depth());
+    size = std::min<std::uint64_t>(size + a.treeSize(), UINT64_MAX / 2);  // saturates, never wraps
+  }
   node.hash = h;
+  node.depth = depth + 1;
+  node.treeSize = size;
   return Term(std::make_shared<const TermNode>(std::move(node)));
 }
 

@@ -80,6 +80,11 @@ class Term {
   const Term& body() const { return arg(0); }  // Forall, Exists
 
   std::size_t hash() const;
+  // The longest path to a leaf (a leaf is 1) and the node count of the tree with shared nodes
+  // counted again (saturating), both kept by every node: the limits of wp/limits.h are checked
+  // against them in O(1), where a walk would be as deep as the term.
+  std::uint32_t depth() const;
+  std::uint64_t treeSize() const;
   bool operator==(const Term& other) const;
   bool operator!=(const Term& other) const { return !(*this == other); }
   bool operator<(const Term& other) const;  // a total structural order, for canonical output
@@ -104,6 +109,8 @@ struct TermNode {
   std::vector<Binder> binders;
   std::vector<Term> args;
   std::size_t hash = 0;
+  std::uint32_t depth = 1;
+  std::uint64_t treeSize = 1;
 
   static const std::vector<Term> kNoArgs;  // what the null term has
   static const std::vector<Binder> kNoBinders;
@@ -120,6 +127,8 @@ inline SymbolKind Term::symbol() const { return node_->symbol; }
 inline int Term::builtin() const { return node_->builtin; }
 inline const std::vector<Binder>& Term::binders() const { return node_ ? node_->binders : TermNode::kNoBinders; }
 inline std::size_t Term::hash() const { return node_ ? node_->hash : 0; }
+inline std::uint32_t Term::depth() const { return node_ ? node_->depth : 0; }
+inline std::uint64_t Term::treeSize() const { return node_ ? node_->treeSize : 0; }
 
 struct TermHash {
   std::size_t operator()(const Term& t) const { return t.hash(); }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "wp/limits.h"
+#include "wp/passive.h"
 #include "wp/simplify.h"
 #include "wp/subst.h"
 
@@ -28,7 +30,9 @@ class Builder {
   Obligation make(std::string name, std::string equation, std::string description, const Term& hypothesis,
                   const gcl::Block& block, const Term& post, Span span) {
     Obligation o{std::move(name), std::move(equation), std::move(description), Term{}, span, {}, 0};
-    WpContext ctx{parent_.steps != nullptr ? &o.steps : nullptr, &nested_, parent_.simplify, parent_.format};
+    WpContext ctx = parent_;  // the same form and limits
+    ctx.steps = parent_.steps != nullptr ? &o.steps : nullptr;
+    ctx.obligations = &nested_;
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
     return o;
@@ -124,23 +128,56 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   markLoop(out, first, loop.index);
 }
 
-std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps, Format format) {
+namespace {
+
+std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx) {
   std::vector<Obligation> loops;
   std::vector<Step> steps;
-  WpContext ctx{recordSteps ? &steps : nullptr, &loops, true, format};
+  if (ctx.steps != nullptr) ctx.steps = &steps;
+  ctx.obligations = &loops;
   Term entry = wp(program.body, program.post, ctx);
   bool hasLoop = !loops.empty();
   Obligation first{hasLoop ? "init" : "post", hasLoop ? "2.52" : "2.5",
                    hasLoop ? "the precondition establishes the first loop's invariant"
                            : "the precondition guarantees the postcondition",
-                   claimOf(program.pre, entry), program.preSpan.valid() ? program.preSpan : program.span,
-                   std::move(steps), 0};
+                   ctx.simplify ? claimOf(program.pre, entry) : implies(program.pre, entry),
+                   program.preSpan.valid() ? program.preSpan : program.span, std::move(steps), 0};
   std::vector<Obligation> out{std::move(first)};
   // Loops are met last-first by the backward computation; list them in source order, keeping
   // each loop's own order (exit, preserve, bound, decrease).
   std::stable_sort(loops.begin(), loops.end(), [](const Obligation& a, const Obligation& b) { return a.loop < b.loop; });
   for (auto& o : loops) out.push_back(std::move(o));
+  for (auto& o : out) o.passive = ctx.passive != nullptr;
   return out;
+}
+
+}  // namespace
+
+std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps, Format format, WpForm form) {
+  std::vector<Step> unused;
+  WpContext expanded{recordSteps ? &unused : nullptr, nullptr, true, format};
+  if (form == WpForm::Auto) {
+    expanded.sizeBudget = kMaxExpandedNodes;
+    try {
+      return obligationsIn(program, expanded);
+    } catch (const ExpandedTooLarge&) {
+      expanded.sizeBudget = 0;  // too large: passive, or expanded without a budget if it must be
+    }
+  }
+  if (form != WpForm::Expanded) {
+    // Fresh names avoid every name of the program, so they capture nothing and mean nothing else.
+    PassiveNames names({});
+    names.take(program.body);
+    names.take(program.pre);
+    names.take(program.post);
+    WpContext passive{nullptr, nullptr, false, format};
+    passive.passive = &names;
+    try {
+      return obligationsIn(program, passive);
+    } catch (const PassiveUnsupported&) {
+    }
+  }
+  return obligationsIn(program, expanded);
 }
 
 }  // namespace tampc::wp

@@ -32,9 +32,16 @@ struct ProgramSpec {
   Span postSpan;  // its first `ensures`, or the program
 };
 
+// Which wp the obligations use (docs/wp.md): the expanded one (readable, can be exponential),
+// the passive one (linear size, with fresh names for intermediate states; passive.h), or Auto:
+// expanded while every rule's result stays within kMaxExpandedNodes (limits.h), else passive.
+// Passive falls back to expanded for what it does not take (function updates, nested loops).
+enum class WpForm { Auto, Expanded, Passive };
+
 // All obligations of a program, in the thesis's order: init (or post), then per loop in source
-// order exit, preserve..., bound, decrease.
+// order exit, preserve..., bound, decrease. The same names in either form; Obligation::passive
+// says which one each uses (passive obligations have no steps).
 std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps,
-                                           Format format = Format::Text);
+                                           Format format = Format::Text, WpForm form = WpForm::Auto);
 
 }  // namespace tampc::wp

@@ -1,5 +1,7 @@
 #include "wp/report.h"
 
+#include "wp/limits.h"
+
 namespace tampc::wp {
 
 Report::Report(Format format, bool steps, const frontend::SourceManager& sources)
@@ -83,7 +85,11 @@ void Report::formula(const std::string& title, const Term& wp, const std::vector
 void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
   std::string where = place(o.span);
   std::string about = o.equation.empty() ? where : where.empty() ? o.equation : o.equation + ", " + where;
-  std::string title = o.name + (about.empty() ? "" : " (" + about + ")") + ": " + o.description;
+  std::string title = o.name + (about.empty() ? "" : " (" + about + ")") + ": " + o.description +
+                      (o.passive ? " (passive form)" : "");
+  // A formula above the printing limit is summarised: its text could be megabytes.
+  bool shown = o.formula.treeSize() <= kMaxPrintedNodes;
+  std::string omitted = "(a formula of " + std::to_string(o.formula.treeSize()) + " nodes, not shown)";
   std::string verdict;
   if (outcome != nullptr) {
     verdict = outcome->verdict;
@@ -96,13 +102,13 @@ void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
   }
   if (format_ == Format::Latex) {
     out_ += "\\noindent\\texttt{" + words(o.name) + "}" + words(title.substr(o.name.size())) + "\n";
-    out_ += display("", o.formula);
+    out_ += shown ? display("", o.formula) : "\\noindent " + words(omitted) + "\\par\n";
     if (!verdict.empty()) out_ += "\\noindent\\textit{" + words(verdict) + "}\\par\n";
     if (steps_) derivation(o.steps, "");
     return;
   }
   out_ += "  " + title + "\n";
-  out_ += "    " + lines(o.formula, 4) + "\n";
+  out_ += "    " + (shown ? lines(o.formula, 4) : omitted) + "\n";
   if (!verdict.empty()) out_ += "    " + verdict + "\n";
   if (steps_) derivation(o.steps, "    ");
 }

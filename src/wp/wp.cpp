@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "wp/limits.h"
 #include "wp/obligations.h"
+#include "wp/passive.h"
 #include "wp/print.h"
 #include "wp/simplify.h"
 #include "wp/subst.h"
@@ -52,9 +54,12 @@ std::size_t gcl::BlockHash::operator()(const Block& block) const {
 
 namespace {
 
-// Records one rule application and returns its (optionally simplified) result.
+// Records one rule application and returns its (optionally simplified) result. The limits are
+// checked on the raw result, before the simplifier (which recurses on it) sees it.
 Term finish(WpContext& ctx, int depth, std::string rule, const char* equation, std::string command,
-            const Term& post, const Term& raw) {
+            const Term& post, const Term& raw, Span span) {
+  if (raw.depth() > kMaxTermDepth) throw TermTooDeep(span, raw.depth());
+  if (ctx.sizeBudget != 0 && raw.treeSize() > ctx.sizeBudget) throw ExpandedTooLarge();
   Term result = ctx.simplify ? simplify(raw) : raw;
   if (ctx.steps != nullptr)
     ctx.steps->push_back(Step{std::move(rule), equation, std::move(command), post, raw, result, depth});
@@ -77,6 +82,7 @@ class Transformer {
   explicit Transformer(WpContext& ctx) : ctx_(ctx) {}
 
   Term block(const gcl::Block& b, const Term& post, int depth) {
+    if (ctx_.passive != nullptr) return passiveBlock(b, post, depth);
     if (b.size() <= 1) return b.empty() ? post : command(b.front(), post, depth);
     // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence.
     if (ctx_.steps != nullptr)
@@ -86,17 +92,32 @@ class Transformer {
     return r;
   }
 
+  // The passive form (passive.h) for each stretch between the loops at this level; a loop
+  // stands for its invariant and gets its obligations for the passive wp of what follows it.
+  Term passiveBlock(const gcl::Block& b, const Term& post, int depth) {
+    Term r = post;
+    auto end = b.end();
+    for (auto it = b.end(); it != b.begin();) {
+      --it;
+      if (!std::holds_alternative<gcl::Do>(it->node)) continue;
+      if (it + 1 != end) r = passiveWp(gcl::Block(it + 1, end), r, *ctx_.passive);
+      r = command(*it, r, depth + 1);
+      end = it;
+    }
+    return b.begin() == end ? r : passiveWp(gcl::Block(b.begin(), end), r, *ctx_.passive);
+  }
+
   Term command(const gcl::Command& c, const Term& post, int depth) {
     return std::visit([&](const auto& node) { return rule(node, c, post, depth); }, c.node);
   }
 
  private:
   Term rule(const gcl::Skip&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "skip", "2.17", print(c, ctx_.format), post, post);
+    return finish(ctx_, depth, "skip", "2.17", print(c, ctx_.format), post, post, c.span);
   }
 
   Term rule(const gcl::Abort&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "abort", "2.18", print(c, ctx_.format), post, falseTerm());
+    return finish(ctx_, depth, "abort", "2.18", print(c, ctx_.format), post, falseTerm(), c.span);
   }
 
   Term rule(const gcl::Assign& a, const gcl::Command& c, const Term& post, int depth) {
@@ -107,39 +128,45 @@ class Transformer {
       function = function || a.targets[i].arity() > 0;
     }
     return finish(ctx_, depth, function ? "function update" : "assignment", function ? "" : "2.20", print(c, ctx_.format), post,
-                  s.apply(post));
+                  s.apply(post), c.span);
   }
 
   Term rule(const gcl::ForallUpdate& u, const gcl::Command& c, const Term& post, int depth) {
     Substitution s;
     s.update(StateUpdate{u.target.name(), u.binders, u.target.args(), u.guard, u.value});
-    return finish(ctx_, depth, "forall update", "", print(c, ctx_.format), post, s.apply(post));
+    return finish(ctx_, depth, "forall update", "", print(c, ctx_.format), post, s.apply(post), c.span);
   }
 
   Term rule(const gcl::Assert& a, const gcl::Command& c, const Term& post, int depth) {
     return finish(ctx_, depth, a.origin.empty() ? "assert" : a.origin, "", print(c, ctx_.format), post,
-                  mkAnd(a.condition, post));
+                  mkAnd(a.condition, post), c.span);
   }
 
   Term rule(const gcl::HoleIntro&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "hole", "", print(c, ctx_.format), post, post);
+    return finish(ctx_, depth, "hole", "", print(c, ctx_.format), post, post, c.span);
   }
 
   Term rule(const gcl::Call& call, const gcl::Command& c, const Term& post, int depth) {
-    Term inner = block(call.body, post, depth + 1);
-    return finish(ctx_, depth, "call", "", print(c, ctx_.format), post, inner);
+    Term inner;
+    try {
+      inner = block(call.body, post, depth + 1);
+    } catch (TermTooDeep& e) {
+      if (!e.call.valid()) e.call = c.span;  // the innermost call: where the action is used
+      throw;
+    }
+    return finish(ctx_, depth, "call", "", print(c, ctx_.format), post, inner, c.span);
   }
 
   Term rule(const gcl::If& i, const gcl::Command& c, const Term& post, int depth) {
     std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
     for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
-    return finish(ctx_, depth, "if", "2.26", print(c, ctx_.format), post, mkAnd(std::move(parts)));
+    return finish(ctx_, depth, "if", "2.26", print(c, ctx_.format), post, mkAnd(std::move(parts)), c.span);
   }
 
   Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
     if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
     if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
-    return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant);
+    return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant, c.span);
   }
 
   WpContext& ctx_;

@@ -13,7 +13,10 @@
 //   wp(do ... od, R) = P, the loop's invariant, and the loop's obligations (obligations.h) are
 //   generated for R.
 // Each result is simplified (simplify.h) before it is used, so formulas stay readable; the
-// simplifier is sound, so this never changes the meaning.
+// simplifier is sound, so this never changes the meaning. Every rule's result is checked
+// against kMaxTermDepth (limits.h): a deeper one throws TermTooDeep naming the statement, so
+// no later pass recurses deeper than that.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,13 +47,23 @@ struct Obligation {
   Span span;                // the source it is about (a loop, its invariant, its bound, ...)
   std::vector<Step> steps;  // the derivation of its wp parts, when asked for
   int loop = 0;             // the loop (gcl::Do::index) it belongs to; 0 for init/post
+  bool passive = false;     // in passive form (passive.h): fresh names, not simplified
 };
+
+class PassiveNames;
 
 struct WpContext {
   std::vector<Step>* steps = nullptr;              // record the derivation when set
   std::vector<Obligation>* obligations = nullptr;  // where loops put their obligations
   bool simplify = true;                            // simplify each intermediate result
   Format format = Format::Text;                    // how steps print their statements
+  // Above this many tree nodes a rule's result throws ExpandedTooLarge (0: no budget).
+  std::uint64_t sizeBudget = 0;
+  // When set, loop-free stretches of a block are computed in passive form (wp/passive.h), with
+  // fresh names from here; the result then has free variables that stand for intermediate
+  // states and are implicitly universally quantified (sound for validity, which is all a
+  // program's obligations are used for).
+  PassiveNames* passive = nullptr;
 };
 
 Term wp(const gcl::Block& block, const Term& post, WpContext& context);
