@@ -53,6 +53,16 @@ add_test(NAME differential/wp-smt2-agrees-with-check
                  --tampc $<TARGET_FILE:tampc> --z3 ${Z3_EXECUTABLE} ${wp_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Property: the passive and the expanded wp give the same verdicts, on the same programs and on
+# random small ones (tests/differential/wp_forms_agreement.py). Without the two programs that
+# are there because their expanded form is too large (a minute and 900 MB for the `if`s).
+set(form_programs ${wp_programs})
+list(FILTER form_programs EXCLUDE REGEX "/golden/wp/(sequential_ifs|long_sequence)\\.tp$")
+add_test(NAME differential/wp-passive-agrees-with-expanded
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_forms_agreement.py
+                 --tampc $<TARGET_FILE:tampc> --random 120 ${form_programs}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
 add_test(NAME cli/failed-write-keeps-file
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/failed_write_keeps_file.py $<TARGET_FILE:tampc>

@@ -19,7 +19,8 @@
 // Size. The expanded wp of `k` sequential `if`s repeats the postcondition 2^k times. Programs'
 // obligations are computed in expanded form only while every rule's result stays within
 // kMaxExpandedNodes tree nodes; beyond that they switch to the passive form (wp/passive.h), whose
-// size is linear in the program. Printing a formula above kMaxPrintedNodes is refused
+// size is linear in the program (so do programs of more than kMaxExpandedStatements statements).
+// Printing a formula above kMaxPrintedNodes is refused
 // (E0404), pointing to `--check`.
 #include <cstdint>
 #include <stdexcept>
@@ -33,7 +34,11 @@ namespace tampc::wp {
 inline constexpr std::uint32_t kMaxTermDepth = 8192;
 inline constexpr std::size_t kStackBytes = std::size_t{256} << 20;
 inline constexpr std::uint64_t kMaxExpandedNodes = 20000;
-inline constexpr std::uint64_t kMaxPrintedNodes = 20000;
+// A program with more statements than this goes to the passive form without trying the expanded
+// one: trying costs up to statements x kMaxExpandedNodes, which is what makes a long sequence
+// quadratic.
+inline constexpr std::size_t kMaxExpandedStatements = 400;
+inline constexpr std::uint64_t kMaxPrintedNodes = 5000;
 
 // A wp rule's result deeper than kMaxTermDepth: `span` is the statement whose rule built it,
 // `call` the innermost action call it was reached through (invalid when none).

@@ -151,12 +151,28 @@ std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx)
   return out;
 }
 
+std::size_t statementCount(const gcl::Block& block) {
+  std::size_t n = 0;
+  for (const auto& c : block) {
+    ++n;
+    std::visit(
+        [&](const auto& node) {
+          using T = std::decay_t<decltype(node)>;
+          if constexpr (std::is_same_v<T, gcl::Call>) n += statementCount(node.body);
+          if constexpr (std::is_same_v<T, gcl::If> || std::is_same_v<T, gcl::Do>)
+            for (const auto& b : node.branches) n += statementCount(b.body);
+        },
+        c.node);
+  }
+  return n;
+}
+
 }  // namespace
 
 std::vector<Obligation> programObligations(const ProgramSpec& program, bool recordSteps, Format format, WpForm form) {
   std::vector<Step> unused;
   WpContext expanded{recordSteps ? &unused : nullptr, nullptr, true, format};
-  if (form == WpForm::Auto) {
+  if (form == WpForm::Auto && statementCount(program.body) <= kMaxExpandedStatements) {
     expanded.sizeBudget = kMaxExpandedNodes;
     try {
       return obligationsIn(program, expanded);
