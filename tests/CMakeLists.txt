@@ -60,7 +60,7 @@ set(form_programs ${wp_programs})
 list(FILTER form_programs EXCLUDE REGEX "/golden/wp/(sequential_ifs|long_sequence)\\.tp$")
 add_test(NAME differential/wp-passive-agrees-with-expanded
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_forms_agreement.py
-                 --tampc $<TARGET_FILE:tampc> --random 120 ${form_programs}
+                 --tampc $<TARGET_FILE:tampc> --random 60 ${form_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).

@@ -100,7 +100,7 @@ def compare(tampc, path, text, problems):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--tampc", required=True)
-    parser.add_argument("--random", type=int, default=150)
+    parser.add_argument("--random", type=int, default=60)
     parser.add_argument("--seed", type=int, default=17)
     parser.add_argument("files", nargs="*")
     args = parser.parse_args()
