@@ -100,7 +100,10 @@ TEST_CASE("the passive wp of sequential ifs is linear where the expanded one dou
   Term post = compare(Kind::Ge, x(), intConst(-16));
   PassiveNames names({"x"});
   Term p = passiveWp(ifs(16), post, names);
-  CHECK(p.treeSize() < 16 * 40);
+  PassiveNames more({"x"});
+  Term twice = passiveWp(ifs(32), post, more);
+  CHECK(p.treeSize() < 16 * 60);  // about 48 nodes per `if`
+  CHECK(twice.treeSize() < 2 * p.treeSize() + 60);  // linear: twice the ifs, twice the size
   WpContext ctx;
   ctx.simplify = false;
   ctx.sizeBudget = 20000;
