@@ -16,6 +16,7 @@
 #include "runtime/replay.h"
 #include "runtime/planner_setup.h"
 #include "world/loader.h"
+#include "wp/limits.h"
 
 namespace tampc::cli {
 namespace {
@@ -91,6 +92,10 @@ int runPlan(const Args& args) {
     if (!prepared) return kExitBadInput;
     outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                        options, sources);
+  } catch (const wp::TermTooDeep& e) {
+    wp::reportTooDeep(e, diags);
+    diags.flush();
+    return kExitBadInput;
   } catch (const smt::GroundError& e) {
     // prepareOutline refuses what the grounder cannot evaluate (runtime/supported.h), so a
     // GroundError here is a construct that check let through: a bug in tampc, not in the input.
