@@ -1,5 +1,5 @@
 // `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
-//        [--max-backtracks N] [--emit text|json] [-o FILE] [--timeout SEC]`:
+//        [--max-backtracks N] [--emit text|json] [-o FILE] [--timeout SEC] [--ground-memory MB]`:
 // plan with the incremental strategy (src/runtime/planner.h), replay the plan through the
 // checker, and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout, 4 the checker
 // rejected the plan (a bug in tampc, never printed as a plan).
@@ -61,6 +61,12 @@ int runPlan(const Args& args) {
   if (!numberOption(args, "max-length", maxLength) || !numberOption(args, "max-backtracks", maxBacktracks))
     return kExitBadInput;
   if (!secondsOption(args, "timeout", timeout, timeoutError)) return usage(timeoutError), kExitBadInput;
+  std::optional<std::size_t> groundMemory;
+  if (!numberOption(args, "ground-memory", groundMemory)) return kExitBadInput;
+  // In MB; shifted into bytes, so bounded well below the overflow (4 TB).
+  if (groundMemory && (*groundMemory == 0 || *groundMemory > (std::size_t{1} << 22)))
+    return usage(fmt::format("`--ground-memory {}` is not a number of megabytes from 1 to 4194304", *groundMemory)),
+           kExitBadInput;
   request.maxLength = maxLength;
 
   frontend::SourceManager sources;
@@ -81,6 +87,7 @@ int runPlan(const Args& args) {
   runtime::PlanOptions options;
   options.maxBacktracks = maxBacktracks;
   options.timeoutSeconds = timeout;
+  if (groundMemory) options.solver.groundMemoryMB = *groundMemory;
   // Below kNoTimeLimit seconds, so the milliseconds fit; at least 1, since 0 means none.
   if (timeout) options.solver.timeoutMs = std::max(1u, static_cast<unsigned>(*timeout * 1000));
   try {

@@ -35,6 +35,7 @@ const std::vector<Command>& commands() {
         {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", "", "N"},
         {"emit", true, false, "text (default) or json", ""},
         {"timeout", true, false, "solver timeout in seconds", "", "SEC"},
+        {"ground-memory", true, false, "memory budget of one query's grounded formula in MB (default 1024)", "", "MB"},
         {"stats", false, false, "print search statistics (queries, backtracks, nogoods, time) to stderr", ""}},
        runPlan},
       {"parse", "tampc parse FILE... [--dump-ast]",

@@ -55,9 +55,15 @@ class Search {
     if (options.timeoutSeconds)
       deadline_ = started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(*options.timeoutSeconds));
+    budget_ = smt::Budget(deadline_, options.solver.groundMemoryMB << 20);
+    queries_.setBudget(&budget_);
   }
 
   PlanOutcome run();
+  // The answer when a query ran out of time or memory inside grounding or deciding (budget.h).
+  PlanOutcome gaveUp(const smt::LimitReached& limit) {
+    return finish(unknown(limit.what(), limit.label ? std::vector<std::size_t>{*limit.label} : std::vector<std::size_t>{}));
+  }
 
  private:
   struct Ending {  // an answer that ends the search
@@ -112,6 +118,7 @@ class Search {
   PlanStats stats_;
   std::chrono::steady_clock::time_point started_;
   std::optional<std::chrono::steady_clock::time_point> deadline_;
+  smt::Budget budget_;  // deadline_ and the memory budget, for every query queries_ makes
 };
 
 // Depth-first over segments: prepare the next segment, solve it; on a conflict analyse it,
@@ -323,7 +330,12 @@ void Search::requireTravelFits(const Node& node) {
 PlanOutcome planIncremental(const OutlineProgram& program, const smt::WorldView& view, const State& initial,
                             const std::map<std::string, Value>& bindings, const PlanOptions& options,
                             const frontend::SourceManager& sources) {
-  return Search(program, view, initial, bindings, options, sources).run();
+  Search search(program, view, initial, bindings, options, sources);
+  try {
+    return search.run();
+  } catch (const smt::LimitReached& limit) {
+    return search.gaveUp(limit);
+  }
 }
 
 }  // namespace tampc::runtime

@@ -13,6 +13,7 @@ using smt::Value;
 
 GroundQuery QueryBuilder::make(const smt::StateView& state) const {
   GroundQuery q(view_, state);
+  q.setBudget(budget_);
   for (const auto& [name, value] : bindings_) q.bindVar(name, value);
   for (const auto& [name, value] : entities_) q.bindVar(name, value);
   return q;

@@ -25,7 +25,9 @@ class QueryBuilder {
   const smt::WorldView& view() const { return view_; }
   const std::map<std::string, smt::Value>& bindings() const { return bindings_; }
 
+  // Every query made draws on `budget` (smt/budget.h) when one is set; it must outlive them.
   smt::GroundQuery make(const smt::StateView& state) const;
+  void setBudget(smt::Budget* budget) { budget_ = budget; }
   // Declares the holes of `own` and then of `reqs` that `q` does not have yet (`own` first, in
   // order, so a segment's holes are numbered as it introduces them). Holes whose domains a
   // caller narrows (open cells, slot preferences) are declared before the requirements are
@@ -41,6 +43,7 @@ class QueryBuilder {
   const smt::WorldView& view_;
   const std::map<std::string, smt::Value>& bindings_;
   std::map<std::string, smt::Value> entities_;
+  smt::Budget* budget_ = nullptr;
 };
 
 // Evaluates a closed requirement (such as `require final`) on a state.

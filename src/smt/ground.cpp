@@ -221,7 +221,9 @@ const GroundQuery::OpenCell* GroundQuery::openCell(std::size_t symbol, std::span
 
 void GroundQuery::addConjunct(const wp::Term& formula, std::size_t label) {
   Env env;
+  grounding_ = label;
   conjuncts_.push_back(Conjunct{ground(formula, env), label});
+  grounding_.reset();
 }
 
 Value GroundQuery::evaluate(const wp::Term& t) {
@@ -321,6 +323,7 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
   Value result = Value::boolean(isForall);
   // Like ground(), the instance that decides is the value.
   forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+    if (budget_) budget_->tick();
     env.bound.resize(mark);
     for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
     Value v = valueOf(t.body(), env);
@@ -344,19 +347,17 @@ GId GroundQuery::constant(Value value) {
       GNode n;
       n.kind = GKind::Const;
       n.value = value;
-      slot = static_cast<GId>(nodes_.size());
-      nodes_.push_back(n);
+      slot = pushNode(n);
     }
     return slot;
   }
-  auto [it, added] = constants_.emplace(value, static_cast<GId>(nodes_.size()));
-  if (added) {
-    GNode n;
-    n.kind = GKind::Const;
-    n.value = value;
-    nodes_.push_back(n);
-  }
-  return it->second;
+  if (auto it = constants_.find(value); it != constants_.end()) return it->second;
+  GNode n;
+  n.kind = GKind::Const;
+  n.value = value;
+  GId id = pushNode(n);
+  constants_.emplace(value, id);
+  return id;
 }
 
 GId GroundQuery::holeRef(std::uint32_t hole) {
@@ -366,9 +367,9 @@ GId GroundQuery::holeRef(std::uint32_t hole) {
   GNode n;
   n.kind = GKind::Hole;
   n.a = hole;
+  charge(sizeof(std::uint32_t));
   n.holes = holeArena_.copy(std::span<const std::uint32_t>(&hole, 1));
-  nodes_.push_back(n);
-  return holeRefs_[hole] = static_cast<GId>(nodes_.size() - 1);
+  return holeRefs_[hole] = pushNode(n);
 }
 
 GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
@@ -407,10 +408,32 @@ GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
   n.a = a;
   n.args = args;  // only read while folding; copied into the arena below
   if (holeScratch_.empty()) return constant(evalNode(n, {}).value_or(Value::undefined()));  // everything known: fold
+  charge(args.size() * sizeof(GId) + holeScratch_.size() * sizeof(std::uint32_t));
   n.args = argArena_.copy(args);
   n.holes = holeArena_.copy(holeScratch_);
+  return pushNode(n);
+}
+
+GId GroundQuery::pushNode(const GNode& n) {
+  charge(sizeof(GNode));
   nodes_.push_back(n);
   return static_cast<GId>(nodes_.size() - 1);
+}
+
+// Counts the bytes a new node or list takes, and stops before the formula outgrows the budget.
+// Called before the allocation, so the budget's limit is never passed.
+void GroundQuery::charge(std::size_t bytes) {
+  bytes_ += bytes;
+  if (!budget_) return;
+  budget_->tick();
+  if (bytes_ <= budget_->memoryBytes()) return;
+  const std::size_t mb = budget_->memoryBytes() >> 20;
+  throw LimitReached(LimitReached::Kind::Memory,
+                     grounding_ ? fmt::format("grounding a requirement needs more than {} MB of nodes "
+                                              "(`--ground-memory` sets the budget)", mb)
+                                : fmt::format("deciding a query needs more than {} MB of nodes "
+                                              "(`--ground-memory` sets the budget)", mb),
+                     grounding_);
 }
 
 std::uint32_t GroundQuery::lookupTable(bool state, std::size_t symbol) {
@@ -624,6 +647,7 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
   // domain there is none, and the empty And/Or below is true/false.
   std::optional<GId> decided;
   forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+    if (budget_) budget_->tick();  // instances that fold to constants make no node, but take time
     env.bound.resize(mark);
     for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
     GId g = ground(t.body(), env);
@@ -651,6 +675,9 @@ std::optional<Value> GroundQuery::eval(GId id, const std::vector<std::optional<V
 }
 
 std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const {
+  // Evaluation walks a root's whole DAG (no memo), once per partial assignment the search
+  // tries: on a large formula this is where a query's time goes, so it is what the clock counts.
+  if (budget_) budget_->tick();
   switch (n.kind) {
     case GKind::Const: return n.value;
     case GKind::Hole:

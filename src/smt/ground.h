@@ -26,6 +26,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "smt/budget.h"
 #include "wp/formula.h"
 #include "world/routes.h"
 #include "world/world.h"
@@ -134,6 +135,7 @@ struct GNode {
 template <typename T>
 class SpanArena {
  public:
+  // The items stay valid while the arena lives.
   std::span<const T> copy(std::span<const T> items) {
     if (items.empty()) return {};
     if (chunks_.empty() || used_ + items.size() > capacity_) {
@@ -176,6 +178,13 @@ class GroundQuery {
   ~GroundQuery();
 
   const WorldView& world() const { return world_; }
+
+  // The search's time and memory budget (budget.h); without one nothing is limited. Making and
+  // evaluating nodes then may throw LimitReached, after which the query must not be used.
+  void setBudget(Budget* budget) { budget_ = budget; }
+  Budget* budget() const { return budget_; }
+  // The bytes the query's nodes and their lists take (what the memory budget bounds).
+  std::size_t formulaBytes() const { return bytes_; }
 
   // Declares a hole (by its name in the terms to ground); its domain is its sort's entities.
   std::uint32_t addHole(const std::string& name, Sort sort);
@@ -246,11 +255,16 @@ class GroundQuery {
   Value quantifierValue(const wp::Term& t, Env& env);
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
+  GId pushNode(const GNode& n);
+  void charge(std::size_t bytes);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;
   std::uint32_t lookupTable(bool state, std::size_t symbol);
 
   const WorldView& world_;
   const StateView& state_;
+  Budget* budget_ = nullptr;
+  std::size_t bytes_ = 0;                      // formulaBytes()
+  std::optional<std::size_t> grounding_;       // the label addConjunct is grounding, for messages
   std::vector<GNode> nodes_;
   SpanArena<GId> argArena_;
   SpanArena<std::uint32_t> holeArena_;

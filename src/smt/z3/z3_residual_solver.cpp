@@ -398,6 +398,13 @@ class Z3Session final : public Z3ResidualSolver {
         solver.set(p);
       }
     } limit(ctx, solver, resourceLimit);
+    // No query may outlast the search's deadline: the per-query timeout shrinks to what is left.
+    if (const Budget* budget = query.budget())
+      if (auto left = budget->remainingMs()) {
+        z3::params p(ctx);
+        p.set("timeout", options_.timeoutMs > 0 ? std::min(options_.timeoutMs, *left) : *left);
+        solver.set(p);
+      }
     switch (solver.check(assumptions)) {
       case z3::sat: {
         result.status = Status::Sat;
@@ -428,6 +435,7 @@ class Z3Session final : public Z3ResidualSolver {
       case z3::unknown:
         result.status = Status::Unknown;
         result.reason = solver.reason_unknown();
+        if (query.budget() && query.budget()->expired()) result.reason = "the time limit ran out";
         break;
     }
     return result;
