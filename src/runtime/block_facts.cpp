@@ -19,8 +19,9 @@ namespace {
 // the block's wp is exactly the conjunction of these).
 // An `if` counts as one command whose inner asserts stay inside its wp.
 void collectAsserts(const gcl::Block& block, gcl::Block& prefix, std::vector<AssertSite>& out,
-                    const std::string& action) {
+                    const std::string& action, smt::Budget* budget) {
   for (const auto& c : block) {
+    if (budget) budget->checkClock();  // a wp over the prefix costs far more than the clock
     if (const auto* a = std::get_if<gcl::Assert>(&c.node)) {
       wp::WpContext ctx;
       std::string origin = a->origin;
@@ -30,7 +31,7 @@ void collectAsserts(const gcl::Block& block, gcl::Block& prefix, std::vector<Ass
       out.push_back({wp::wp(prefix, a->condition, ctx), c.span, a->kind, origin});
       continue;  // its own conjunct: later ones need not repeat it
     } else if (const auto* call = std::get_if<gcl::Call>(&c.node)) {
-      collectAsserts(call->body, prefix, out, call->action);
+      collectAsserts(call->body, prefix, out, call->action, budget);
       continue;
     } else if (std::holds_alternative<gcl::If>(c.node)) {
       wp::WpContext ctx;
@@ -267,7 +268,7 @@ std::vector<AssertSite> AssertCache::of(const gcl::Block& block) {
   auto [shape, added] = byShape_.try_emplace(rename(block, byPosition));
   if (added) {
     gcl::Block prefix;
-    collectAsserts(shape->first, prefix, shape->second, "");
+    collectAsserts(shape->first, prefix, shape->second, "", budget_);
   }
   std::vector<AssertSite> sites = shape->second;
   wp::Substitution named = substitutionOf(back);

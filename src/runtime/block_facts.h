@@ -16,6 +16,7 @@
 #include "frontend/source.h"
 #include "runtime/labels.h"
 #include "runtime/unroll.h"
+#include "smt/budget.h"
 #include "wp/formula.h"
 #include "wp/gcl.h"
 
@@ -38,10 +39,15 @@ struct AssertSite {
 // renamed for each use.
 class AssertCache {
  public:
+  // A block's wp is computed assert by assert, each over the commands before it, so a segment of
+  // thousands of calls takes seconds here before any query: with a budget (smt/budget.h) the
+  // clock is read per assert, and LimitReached ends the search (the cache is then not used again).
+  void setBudget(smt::Budget* budget) { budget_ = budget; }
   std::vector<AssertSite> of(const wp::gcl::Block& block);
 
  private:
   std::unordered_map<wp::gcl::Block, std::vector<AssertSite>, wp::gcl::BlockHash> byShape_;
+  smt::Budget* budget_ = nullptr;
 };
 
 // The block's effects alone: regressing a later requirement through a segment must not repeat

@@ -57,6 +57,7 @@ class Search {
                                  std::chrono::duration<double>(*options.timeoutSeconds));
     budget_ = smt::Budget(deadline_, options.solver.groundMemoryMB << 20);
     queries_.setBudget(&budget_);
+    asserts_.setBudget(&budget_);
   }
 
   PlanOutcome run();
