@@ -36,6 +36,11 @@ std::optional<ast::Unit> statementUnit(const Args& args, frontend::SourceManager
   else decls.emplace();
   if (!body || !post || !decls || diags.hasErrors()) return std::nullopt;
 
+  // `--decl` declares state names; a hole is chosen by a planner, never declared.
+  for (const auto& b : *decls)
+    if (b.isHole) diags.error(frontend::DiagKind::HoleNotAllowed, b.span, "`--decl` declares names, not holes; write `{}: ...`", b.name);
+  if (diags.hasErrors()) return std::nullopt;
+
   ast::Module module;
   for (auto& b : *decls) {
     auto decl = std::make_unique<ast::Decl>();

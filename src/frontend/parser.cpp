@@ -17,9 +17,17 @@ using tampc_generated::TampParser;
 
 namespace {
 
-// Every open bracket and every operator of one expression counts one level: both make the parse
-// tree (and our AST) one deeper. 256 levels is far beyond any hand-written outline.
+// Real nesting (brackets, blocks, prefix operators, quantifiers, the right-nested `==>`) counts
+// levels: each is one more recursive call of ANTLR's descent and one more level of our passes.
+// 256 levels is far beyond any hand-written outline.
 constexpr std::size_t kMaxNesting = 256;
+// A flat chain of left-associative operators (`a && b && c`, `1 + 2 + 3`) is a loop in ANTLR's
+// descent, not a recursion, but it still makes a left-deep parse tree, AST and term, one level
+// per operator, which the AST builder, the checker and wp's passes walk recursively. So chains
+// have their own, larger limit: the operators of one expression (summed over the brackets open
+// around it). tests/unit/frontend/test_nesting.cpp checks that a chain at the limit parses,
+// checks, prints and plans (docs/language.md, "Limits").
+constexpr std::size_t kMaxChain = 20000;
 
 class TokenKinds {
  public:
@@ -40,45 +48,103 @@ const TokenKinds& tokenKinds(const antlr4::dfa::Vocabulary& vocabulary) {
   return kinds;
 }
 
-// Step 3: an upper bound of the parse-tree depth from the token stream alone.
+// Step 3: upper bounds of the parse tree's real nesting and of its flat chains, from the token
+// stream alone. Per open bracket it keeps what the expression inside has opened so far: prefix
+// operators (ending at the next binary operator: they bind tightest), quantifiers and `==>`
+// (running to the end of the expression), and left-associative operators (the chain). A
+// separator (`;`, `,`, `:=`, ...) ends the expression; the `,` between a quantifier's binders
+// does not.
 class NestingScanner {
  public:
+  enum class Verdict { Fine, TooDeep, ChainTooLong };
+
   explicit NestingScanner(const TokenKinds& kinds) {
     for (const char* t : {"(", "{", "if", "do"}) opens_.insert(kinds.type(t));
     for (const char* t : {")", "}", "fi", "od"}) closes_.insert(kinds.type(t));
     for (const char* t : {";", ",", "->", "[]", ":=", "where", "requires", "ensures", "invariant",
                           "decreases"})
       separators_.insert(kinds.type(t));
-    for (const char* t : {"!", "-", "*", "+", "==", "!=", "<", "<=", ">", ">=", "&&", "||", "==>",
-                          "<==>", "forall", "exists"})
-      operators_.insert(kinds.type(t));
+    for (const char* t : {"*", "+", "-", "==", "!=", "<", "<=", ">", ">=", "&&", "||", "<==>"})
+      leftAssociative_.insert(kinds.type(t));
+    for (const char* t : {"(", "{", "if", "do", "!", "-", "*", "+", "==", "!=", "<", "<=", ">", ">=", "&&",
+                          "||", "==>", "<==>", "forall", "exists", "."})
+      operandNext_.insert(kinds.type(t));
+    operandNext_.insert(separators_.begin(), separators_.end());
+    minus_ = kinds.type("-");
+    brace_ = kinds.type("{");
+    not_ = kinds.type("!");
+    implies_ = kinds.type("==>");
+    dot_ = kinds.type(".");
+    comma_ = kinds.type(",");
+    quantifiers_ = {kinds.type("forall"), kinds.type("exists")};
   }
 
-  // Feeds the next token; true when it nests too deeply.
-  bool tooDeep(const antlr4::Token& token) {
-    std::size_t type = token.getType();
+  // Feeds the next token.
+  Verdict feed(const antlr4::Token& token) {
+    const std::size_t type = token.getType();
+    // `-` after an operand is binary, anywhere else (`- x`, `(-x`, `:= -1`) a prefix operator.
+    const bool prefix = type == not_ || (type == minus_ && expectOperand_);
+    Level& level = levels_.back();
     if (opens_.count(type)) {
-      operatorsAtLevel_.push_back(0);
+      if (type == brace_) end(level);  // a block follows its statement's expression
+      levels_.push_back(Level{});
       ++depth_;
     } else if (closes_.count(type)) {
-      if (operatorsAtLevel_.size() > 1) {
-        depth_ -= operatorsAtLevel_.back() + 1;
-        operatorsAtLevel_.pop_back();
+      if (levels_.size() > 1) {
+        end(levels_.back());
+        levels_.pop_back();
+        --depth_;
       }
-    } else if (separators_.count(type)) {
-      depth_ -= operatorsAtLevel_.back();
-      operatorsAtLevel_.back() = 0;
-    } else if (operators_.count(type)) {
-      ++operatorsAtLevel_.back();
+    } else if (separators_.count(type) && !(type == comma_ && level.inBinders)) {
+      end(level);
+    } else if (prefix) {
+      ++level.prefix;
       ++depth_;
+    } else if (quantifiers_.count(type)) {
+      ++level.open;
+      ++depth_;
+      level.inBinders = true;
+    } else if (type == dot_) {
+      level.inBinders = false;
+    } else if (type == implies_) {
+      endOperand(level);
+      ++level.open;
+      ++depth_;
+    } else if (leftAssociative_.count(type)) {
+      endOperand(level);
+      ++level.chain;
+      ++chain_;
     }
-    return depth_ > kMaxNesting;
+    expectOperand_ = operandNext_.count(type) > 0;
+    if (depth_ > kMaxNesting) return Verdict::TooDeep;
+    if (chain_ > kMaxChain) return Verdict::ChainTooLong;
+    return Verdict::Fine;
   }
 
  private:
-  std::set<std::size_t> opens_, closes_, separators_, operators_;
-  std::vector<std::size_t> operatorsAtLevel_{0};
-  std::size_t depth_ = 0;  // open brackets + operators at every open level
+  struct Level {
+    std::size_t prefix = 0;  // prefix operators applying to the operand being read
+    std::size_t open = 0;    // quantifiers and `==>` running to the expression's end
+    std::size_t chain = 0;   // left-associative operators
+    bool inBinders = false;  // between `forall` and its `.`
+  };
+  void endOperand(Level& level) {
+    depth_ -= level.prefix;
+    level.prefix = 0;
+  }
+  void end(Level& level) {
+    endOperand(level);
+    depth_ -= level.open;
+    chain_ -= level.chain;
+    level = Level{};
+  }
+
+  std::set<std::size_t> opens_, closes_, separators_, leftAssociative_, operandNext_, quantifiers_;
+  std::size_t minus_ = 0, brace_ = 0, not_ = 0, implies_ = 0, dot_ = 0, comma_ = 0;
+  std::vector<Level> levels_{Level{}};
+  bool expectOperand_ = true;
+  std::size_t depth_ = 0;  // open brackets + prefix operators, quantifiers and `==>` at every level
+  std::size_t chain_ = 0;  // left-associative operators at every open level
 };
 
 bool startsStatement(const antlr4::atn::ATN& atn, std::size_t tokenType) {
@@ -106,8 +172,12 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
     expectSeparatorOnly(expectedSet, *parser, offending);
     std::string expected = describeExpected(expectedSet, parser->getVocabulary());
     std::string found = describeToken(offending);
-    std::string message = expected.empty() ? fmt::format("unexpected {}", found)
-                                           : fmt::format("expected {} before {}", expected, found);
+    const bool eof = offending->getType() == antlr4::Token::EOF;
+    std::string message = !expected.empty() ? fmt::format("expected {} before {}", expected, found)
+                          : eof             ? std::string("unexpected end of the file")
+                                            : fmt::format("unexpected {}", found);
+    // `--` is one token (it joins two bases in a world's `path`), so `--1` is no double negation.
+    if (offending->getText() == "--") message += "; for a double negation write `- -` with a space";
     std::uint32_t begin = offsets_.byteOffset(offending->getStartIndex());
     std::uint32_t end = offending->getType() == antlr4::Token::EOF
                             ? begin
@@ -303,11 +373,18 @@ class ParseSession {
           clean = false;
           break;
         default:
-          if (clean && nesting.tooDeep(*token)) {
-            diags_.error(DiagKind::NestingTooDeep, where,
-                         "brackets and operators nest more than {} levels deep here; split the expression",
-                         kMaxNesting);
-            return false;
+          if (!clean) break;
+          switch (nesting.feed(*token)) {
+            case NestingScanner::Verdict::Fine: break;
+            case NestingScanner::Verdict::TooDeep:
+              diags_.error(DiagKind::NestingTooDeep, where,
+                           "brackets and operators nest more than {} levels deep here; split the expression",
+                           kMaxNesting);
+              return false;
+            case NestingScanner::Verdict::ChainTooLong:
+              diags_.error(DiagKind::NestingTooDeep, where,
+                           "an expression chains more than {} operators here; split it into named parts", kMaxChain);
+              return false;
           }
       }
     }
