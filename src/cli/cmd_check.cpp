@@ -73,7 +73,7 @@ int runCheck(const Args& args) {
 
   frontend::SourceManager sources;
   frontend::Diagnostics diags(sources, std::cerr);
-  auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath}, sources, diags);
+  auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath, frontend::LoadOptions{{}, bundledRoot()}}, sources, diags);
   diags.flush();
   if (!world) return kExitBadInput;
   auto machine = regionOption(args, "machine", "machine", world->domain);

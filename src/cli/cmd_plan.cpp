@@ -75,7 +75,7 @@ int runPlan(const Args& args) {
   auto unit = frontend::loadUnit(args.positional.front(), sources, diags, loadOptions);
   diags.flush();
   if (!unit || diags.hasErrors()) return kExitBadInput;
-  auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath}, sources, diags);
+  auto world = world::loadWorld(world::WorldFiles{*domainPath, scenePath, loadOptions}, sources, diags);
   diags.flush();
   if (!world) return kExitBadInput;
   frontend::ast::Decl* outline = runtime::findOutline(*unit, diags);

@@ -26,7 +26,7 @@ int runWorld(const Args& args) {
 
   frontend::SourceManager sources;
   frontend::Diagnostics diags(sources, std::cerr);
-  auto world = world::loadWorld(world::WorldFiles{*domain, args.value("scene")}, sources, diags);
+  auto world = world::loadWorld(world::WorldFiles{*domain, args.value("scene"), frontend::LoadOptions{{}, bundledRoot()}}, sources, diags);
   diags.flush();
   if (!world) return kExitBadInput;
 

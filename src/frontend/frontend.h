@@ -44,6 +44,11 @@ std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, 
 std::optional<ast::Unit> loadUnit(const std::string& path, SourceManager& sources, Diagnostics& diags,
                                   const LoadOptions& options);
 
+// Steps 1-3 from a file already read: it and every file it imports (by the same search path,
+// cycle and error rules), parsed, imports before their importers, the root last; names are not
+// checked. The world loader reads world files so.
+ast::Unit parseWithImports(FileId root, SourceManager& sources, Diagnostics& diags, const LoadOptions& options);
+
 // Step 4 alone (for units assembled by hand in tests).
 void checkUnit(ast::Unit& unit, Diagnostics& diags);
 

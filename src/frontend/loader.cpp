@@ -135,11 +135,17 @@ std::optional<ast::Unit> loadUnit(const std::string& path, SourceManager& source
   std::size_t errorsBefore = diags.errorCount();
   std::optional<FileId> root = readSource(path, sources, diags);
   if (!root) return std::nullopt;
+  ast::Unit unit = parseWithImports(*root, sources, diags, options);
+  // Names cannot be checked meaningfully after a file or syntax error: they would only cascade.
+  if (diags.errorCount() == errorsBefore) checkUnit(unit, diags);
+  return unit;
+}
 
+ast::Unit parseWithImports(FileId root, SourceManager& sources, Diagnostics& diags, const LoadOptions& options) {
   ast::Unit unit;
   std::set<std::string> finished;  // loaded, or failed to load: never tried again
   std::vector<Frame> stack;
-  stack.push_back(Frame{fileKey(path), parseModule(*root, sources, diags), 0, {}});
+  stack.push_back(Frame{fileKey(sources.file(root).path()), parseModule(root, sources, diags), 0, {}});
   while (!stack.empty()) {
     Frame& top = stack.back();
     if (top.nextDecl == top.module.decls.size()) {
@@ -185,9 +191,6 @@ std::optional<ast::Unit> loadUnit(const std::string& path, SourceManager& source
     ast::Module module = parseModule(*file, sources, diags);
     stack.push_back(Frame{std::move(key), std::move(module), 0, {}});  // invalidates `top`
   }
-
-  // Names cannot be checked meaningfully after a file or syntax error: they would only cascade.
-  if (diags.errorCount() == errorsBefore) checkUnit(unit, diags);
   return unit;
 }
 

@@ -48,10 +48,11 @@ Span fileStart(FileId file) { return Span{file, 0, 0}; }
 struct Input {
   FileId file;
   Format format;
-  std::optional<ast::Module> module;  // our syntax only
+  std::optional<ast::Unit> modules;  // our syntax only: the file and what it imports
 };
 
-std::optional<Input> openInput(FileId file, const SourceManager& sources, Diagnostics& diags) {
+std::optional<Input> openInput(FileId file, SourceManager& sources, Diagnostics& diags,
+                               const frontend::LoadOptions& imports) {
   const auto& source = sources.file(file);
   auto format = detectFormat(source.text());
   if (!format) {
@@ -64,17 +65,19 @@ std::optional<Input> openInput(FileId file, const SourceManager& sources, Diagno
   Input input{file, *format, std::nullopt};
   if (*format == Format::Native) {
     const std::size_t errorsBefore = diags.errorCount();
-    input.module = frontend::parseModule(file, sources, diags);
+    input.modules = frontend::parseWithImports(file, sources, diags, imports);
     if (diags.errorCount() != errorsBefore) return std::nullopt;
   }
   return input;
 }
 
+// The file's own declarations first (the root module is the unit's last), then the imports'.
 template <typename Node>
-std::vector<const ast::Decl*> declsOf(const ast::Module& module) {
+std::vector<const ast::Decl*> declsOf(const ast::Unit& unit) {
   std::vector<const ast::Decl*> found;
-  for (const auto& decl : module.decls)
-    if (std::holds_alternative<Node>(decl->node)) found.push_back(decl.get());
+  for (auto module = unit.modules.rbegin(); module != unit.modules.rend(); ++module)
+    for (const auto& decl : module->decls)
+      if (std::holds_alternative<Node>(decl->node)) found.push_back(decl.get());
   return found;
 }
 
@@ -101,10 +104,10 @@ std::optional<Domain> loadDomain(const Input& input, const SourceManager& source
     }
     return thesis::loadDomain(input.file, sources, diags);
   }
-  auto domains = declsOf<ast::DomainDecl>(*input.module);
+  auto domains = declsOf<ast::DomainDecl>(*input.modules);
   if (domains.empty()) {
     diags.error(DiagKind::WorldWrongFileKind, fileStart(input.file), "`{}` declares no `domain`{}", source.path(),
-                declsOf<ast::SceneDecl>(*input.module).empty() ? "" : "; a file with only a scene goes with `--scene`");
+                declsOf<ast::SceneDecl>(*input.modules).empty() ? "" : "; a file with only a scene goes with `--scene`");
     return std::nullopt;
   }
   const ast::Decl* decl = single(domains, "domain", diags);
@@ -129,7 +132,7 @@ std::optional<Scene> loadScene(const Input& input, const Domain& domain, bool re
     failed = !scene;
     return scene;
   }
-  auto scenes = declsOf<ast::SceneDecl>(*input.module);
+  auto scenes = declsOf<ast::SceneDecl>(*input.modules);
   if (scenes.empty()) {
     if (!required) {
       failed = false;
@@ -165,9 +168,9 @@ void warnAboutWorld(const World& world, Diagnostics& diags) {
 
 }  // namespace
 
-std::optional<World> loadWorld(FileId domainFile, std::optional<FileId> sceneFile, const SourceManager& sources,
-                               Diagnostics& diags) {
-  auto domainInput = openInput(domainFile, sources, diags);
+std::optional<World> loadWorld(FileId domainFile, std::optional<FileId> sceneFile, SourceManager& sources,
+                               Diagnostics& diags, const frontend::LoadOptions& imports) {
+  auto domainInput = openInput(domainFile, sources, diags, imports);
   if (!domainInput) return std::nullopt;
   auto domain = loadDomain(*domainInput, sources, diags);
   if (!domain) return std::nullopt;
@@ -181,7 +184,7 @@ std::optional<World> loadWorld(FileId domainFile, std::optional<FileId> sceneFil
     else if (sceneFile)
       world.scene = loadScene(*domainInput, world.domain, true, failed, sources, diags);
   } else {
-    auto sceneInput = openInput(*sceneFile, sources, diags);
+    auto sceneInput = openInput(*sceneFile, sources, diags, imports);
     if (!sceneInput) return std::nullopt;
     world.scene = loadScene(*sceneInput, world.domain, true, failed, sources, diags);
   }
@@ -203,7 +206,7 @@ std::optional<World> loadWorld(const WorldFiles& files, SourceManager& sources, 
       if (!sceneFile) return std::nullopt;
     }
   }
-  return loadWorld(*domainFile, sceneFile, sources, diags);
+  return loadWorld(*domainFile, sceneFile, sources, diags, files.imports);
 }
 
 }  // namespace tampc::world

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "frontend/diagnostics.h"
+#include "frontend/frontend.h"
 #include "world/world.h"
 
 namespace tampc::world {
@@ -23,14 +24,18 @@ std::optional<Format> detectFormat(std::string_view text);
 struct WorldFiles {
   std::string domain;
   std::optional<std::string> scene;
+  frontend::LoadOptions imports{};  // where a world file's `import` looks, after the importing file's folder
 };
 
-// Reads the files and loads the world. Returns nothing after reporting errors.
+// Reads the files and loads the world. Returns nothing after reporting errors. A file in our
+// syntax may `import` others, as outlines do (the same search path, cycle and error rules,
+// frontend.h): its domain or scene may stand in an imported file, so scenes can share a domain.
 std::optional<World> loadWorld(const WorldFiles& files, frontend::SourceManager& sources,
                                frontend::Diagnostics& diags);
 
 // The same for files already registered in `sources` (the scene may be the domain's file).
 std::optional<World> loadWorld(frontend::FileId domainFile, std::optional<frontend::FileId> sceneFile,
-                               const frontend::SourceManager& sources, frontend::Diagnostics& diags);
+                               frontend::SourceManager& sources, frontend::Diagnostics& diags,
+                               const frontend::LoadOptions& imports = {});
 
 }  // namespace tampc::world
