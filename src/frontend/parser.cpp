@@ -27,7 +27,7 @@ constexpr std::size_t kMaxNesting = 256;
 // have their own, larger limit: the operators of one expression (summed over the brackets open
 // around it). tests/unit/frontend/test_nesting.cpp checks that a chain at the limit parses,
 // checks, prints and plans (docs/language.md, "Limits").
-constexpr std::size_t kMaxChain = 20000;
+constexpr std::size_t kMaxChain = 4096;
 
 class TokenKinds {
  public:
