@@ -25,8 +25,8 @@ constexpr std::size_t kMaxNesting = 256;
 // descent, not a recursion, but it still makes a left-deep parse tree, AST and term, one level
 // per operator, which the AST builder, the checker and wp's passes walk recursively. So chains
 // have their own, larger limit: the operators of one expression (summed over the brackets open
-// around it). tests/unit/frontend/test_nesting.cpp checks that a chain at the limit parses,
-// checks, prints and plans (docs/language.md, "Limits").
+// around it), kept well below the 20,000-term sum that crashes a later pass (docs/language.md,
+// lexical structure; tests/golden/plan/flat_300_conjuncts.tp plans a 300-term chain).
 constexpr std::size_t kMaxChain = 4096;
 
 class TokenKinds {
