@@ -14,6 +14,9 @@ add_custom_command(
 # The generated code is not ours: compile it on its own, without our warning flags.
 add_library(tampc_grammar STATIC ${TAMPC_GENERATED_DIR}/TampLexer.cpp ${TAMPC_GENERATED_DIR}/TampParser.cpp)
 target_include_directories(tampc_grammar SYSTEM PUBLIC ${TAMPC_GENERATED_DIR} ${ANTLR4_INCLUDE_DIR})
+# antlr4_compat/ holds an antlr4-runtime.h that lets clang read the 4.9 runtime's headers (the
+# file says why); it must be searched before the runtime's own folder.
+target_include_directories(tampc_grammar SYSTEM BEFORE PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/antlr4_compat)
 target_link_libraries(tampc_grammar PUBLIC antlr4_static)
 target_compile_options(tampc_grammar PRIVATE -w)
 # antlr4 4.7.2 writes its token names as u8"..." literals, which are char8_t (not char) in C++20;

@@ -63,6 +63,7 @@ std::vector<wp::Term> relevantAxioms(const std::vector<wp::Term>& axioms, const 
 }  // namespace
 
 struct ValidityChecker::Impl {
+  explicit Impl(unsigned timeout) : timeoutMs(timeout) {}  // clang 14 lacks C++20's Impl(timeoutMs) aggregate init
   unsigned timeoutMs;
   std::vector<wp::Term> axioms;
   // Made for the first claim, so that a file without obligations never loads Z3.
