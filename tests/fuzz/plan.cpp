@@ -4,7 +4,8 @@
 // second: a 1 s deadline, 10 backtracks, 200 ms per Z3 query, a tenth of the finite search's
 // default effort and 100 rounds of a `while exists`.
 //
-// Input: a world as the `world_*` targets take it (domain, then optionally `%%` and the scene).
+// Input: a world as the `world_*` targets take it (domain, then optionally `%%` and the scene;
+// without a scene part the domain's file must hold the scene too).
 // The outline's `machine` and `storage` bind as on the command line (an entity of that name, or
 // the thesis's region names); a world with neither gets its first and last region, so that any
 // world with regions is planned on. Expected: a plan that the checker accepts, "no plan", or
@@ -50,8 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto unit = frontend::loadUnit(kOutline, sources, diags, frontend::LoadOptions{{}, TAMPC_SOURCE_ROOT});
   if (!unit || diags.hasErrors()) std::abort();
   frontend::FileId domainFile = sources.add("domain", parts[0]);
-  std::optional<frontend::FileId> sceneFile;
-  if (parts.size() > 1) sceneFile = sources.add("scene", parts[1]);
+  // Planning needs a scene (the CLI requires `--scene`): with no scene part, the domain's file is
+  // given as the scene too, as `--domain F --scene F` does.
+  frontend::FileId sceneFile = parts.size() > 1 ? sources.add("scene", parts[1]) : domainFile;
   auto world = world::loadWorld(domainFile, sceneFile, sources, diags);
   diags.flush();
   if (!world) return 0;
