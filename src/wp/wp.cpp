@@ -161,7 +161,7 @@ class Transformer {
     if (i.angelic) {
       std::vector<Term> choices;
       for (const auto& branch : i.branches) choices.push_back(mkAnd(branch.guard, block(branch.body, post, depth + 1)));
-      return finish(ctx_, depth, "choice", "", print(c, ctx_.format), post, mkOr(std::move(choices)));
+      return finish(ctx_, depth, "choice", "", print(c, ctx_.format), post, mkOr(std::move(choices)), c.span);
     }
     std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
     for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
@@ -171,7 +171,7 @@ class Transformer {
   Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
     if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
     if (ctx_.frameLoops)
-      return finish(ctx_, depth, "loop invariant and frame", "", print(c, ctx_.format), post, framedLoop(d, post));
+      return finish(ctx_, depth, "loop invariant and frame", "", print(c, ctx_.format), post, framedLoop(d, post), c.span);
     if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
     return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant, c.span);
   }
