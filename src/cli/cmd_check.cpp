@@ -83,7 +83,7 @@ int checkWithOutline(const Args& args, const world::World& world, std::optional<
   frontend::ast::Decl* outline = runtime::findOutline(*unit, diags);
   diags.flush();
   if (!outline) return kExitBadInput;
-  runtime::PlanRequest request{args.values("bind"), maxLength, true};
+  runtime::PlanRequest request{args.values("bind"), maxLength};
   auto bindings = runtime::bindParameters(*outline, world, request, diags);
   diags.flush();
   if (!bindings) return kExitBadInput;

@@ -2,8 +2,6 @@
 // outline's lowered IR alone (unroll.h); the parameters are bound from the outline's AST.
 #include "runtime/planner_setup.h"
 
-#include "runtime/replay_eval.h"
-
 #include "runtime/stdlib_symbols.h"
 
 #include <fmt/format.h>
@@ -185,20 +183,6 @@ void scanPathAsserts(const wp::gcl::Block& block, const std::map<std::string, Va
   }
 }
 
-// Every plan is replayed by the outline-aware checker before it is printed (replay.h), so a
-// requirement it cannot judge (a function without a body, a quantifier over Int) would end any
-// search in an internal error: it is refused before the search, at the requirement, instead.
-bool requirementsJudgeable(const ast::OutlineDecl& outline, frontend::Diagnostics& diags) {
-  bool ok = true;
-  for (const auto& r : outline.requirements)
-    for (const auto& reason : unjudgeable(*r.condition)) {
-      diags.error(DiagKind::PlanUnjudgedGoal, r.condition->span,
-                  "the plan checker cannot judge this requirement: {}; tampc prints only plans it has checked", reason);
-      ok = false;
-    }
-  return ok;
-}
-
 }  // namespace
 
 // Every parameter's value (planner_setup.h, "Binding rules"), or nothing after reporting why.
@@ -239,15 +223,6 @@ std::optional<std::map<std::string, Value>> bindParameters(const ast::Decl& outl
       continue;
     }
     given[name] = bind.substr(eq + 1);
-  }
-  // `--max-length N` is `--bind max_length=N` for an Int parameter of that name; silently
-  // ignoring it would answer a question the user did not ask.
-  if (request.maxLength && request.maxLengthNeedsParameter && std::none_of(decl.params.begin(), decl.params.end(), [](const ast::Param& p) {
-        return p.name == "max_length" && p.sort.sort == ast::Sort{ast::BaseSort::Int, false};
-      })) {
-    diags.error(DiagKind::PlanBadBinding, {}, "outline `{}` has no parameter `max_length: Int` for `--max-length` to bind",
-                outline.name);
-    ok = false;
   }
   std::map<std::string, Value> bindings;
   for (const auto& p : decl.params) {
@@ -307,7 +282,6 @@ std::optional<PreparedOutline> prepareOutline(const ast::Unit& unit, const ast::
   findBound(decl, prepared.bindings, prepared.bound, prepared.strictBound);
   prepared.program = std::move(program);
   prepared.program.actions = actionSignatures(unit);
-  if (!requirementsJudgeable(decl, diags)) return std::nullopt;
   return prepared;
 }
 

@@ -24,11 +24,7 @@ namespace tampc::runtime {
 
 struct PlanRequest {
   std::vector<std::string> binds;          // `name=value`
-  std::optional<std::int64_t> maxLength;
-  // `--max-length` given to an outline without an Int parameter `max_length` is E0502 (issue
-  // 18). `tampc check PLAN OUTLINE` sets it; `tampc OUTLINE.tp` still ignores such a bound until
-  // its goldens, which pass `--max-length` to every outline, are updated with it.
-  bool maxLengthNeedsParameter = false;
+  std::optional<std::int64_t> maxLength;  // `--max-length N`: the binding `max_length=N`
 };
 
 struct PreparedOutline {

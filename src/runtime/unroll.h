@@ -24,7 +24,7 @@
 //     through wp like everything else, so a later segment's conflict is learned by the segment
 //     that made the choice.
 //   - An outline `if` stays inside its piece, so it is solved in one segment with its choice
-//     holes (`?ifK.j`, wp/lower.h), which introducedHoles finds like any other; the frontend
+//     holes (`?ifK_j`, wp/lower.h), which introducedHoles finds like any other; the frontend
 //     keeps loops and handled calls out of its branches (E0230, E0231), so no cut falls inside.
 // Every segment instance renames its holes `?h` to `?h#k` (k unique per instance), so holes of
 // different iterations never meet when the planner regresses one segment's failure into another.

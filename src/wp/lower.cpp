@@ -356,8 +356,8 @@ class Lowerer {
   }
 
   // A program's `if` is Dijkstra's. An outline's is the solver's choice (gcl.h): n-1 hidden Bool
-  // holes `?ifK.1`, ..., `?ifK.(n-1)` (K numbers the outline's `if`s in source order, handlers
-  // included), where branch j < n is selected when `?ifK.j` holds and no earlier hole does, and
+  // holes `?ifK_1`, ..., `?ifK_(n-1)` (K numbers the outline's `if`s in source order, handlers
+  // included), where branch j < n is selected when `?ifK_j` holds and no earlier hole does, and
   // the last when none does; each guard is conjoined with its selector, so one value of the holes
   // enables at most one branch, and the model names the branch execution must take.
   void lowerStmt(const ast::Stmt& s, const ast::If& i, gcl::Block& out) {
@@ -374,7 +374,7 @@ class Lowerer {
     for (std::size_t j = 0; j < choice.branches.size(); ++j) {
       std::vector<Term> selector = notEarlier;
       if (j + 1 < choice.branches.size()) {
-        holes.push_back({name + "." + std::to_string(j + 1), Sort{BaseSort::Bool, false}});
+        holes.push_back({name + "_" + std::to_string(j + 1), Sort{BaseSort::Bool, false}});
         Term pick = hole(holes.back().name, holes.back().sort);
         selector.push_back(pick);
         notEarlier.push_back(mkNot(pick));

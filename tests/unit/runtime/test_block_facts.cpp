@@ -52,7 +52,7 @@ scene line of line {
 
 // pack_process_store walked on the initial state: 3 packing iterations, run, 3 storing.
 struct Pack {
-  Prepared p{"outlines/pack_process_store.tp", kWorld, 100, true};
+  Prepared p{"tests/unit/runtime/pack_process_store_plain.tp", kWorld, 100, true};
   Parts parts{p};
   std::vector<runtime::Segment> segments;
   Pack() {

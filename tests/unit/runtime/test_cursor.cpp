@@ -170,7 +170,7 @@ TEST_CASE("cursor: positions are distinct per segment and equal across one loop'
 }
 
 TEST_CASE("cursor: two loops of pack_process_store have different positions, even without iterations") {
-  Prepared p("outlines/pack_process_store.tp", kWorld, 100, true);
+  Prepared p("tests/unit/runtime/pack_process_store_plain.tp", kWorld, 100, true);
   Parts parts(p);
   auto walk = walkAll(parts.walker, p.initial());
   CHECK(walk.end == Kind::End);

@@ -53,7 +53,7 @@ scene line of line {
 }
 )";
 
-const char* kPack = "outlines/pack_process_store.tp";
+const char* kPack = "tests/unit/runtime/pack_process_store_plain.tp";
 
 smt::Value entity(const Prepared& p, wp::BaseSort sort, const std::string& name) {
   for (const auto& v : p.prepared->view->entities(sort))
