@@ -47,6 +47,13 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # `tampc serve`
 
 # Our own code must build without warnings; generated code is exempted where it is compiled.
 set(TAMPC_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor)
+# GCC 12 reports -Wmaybe-uninitialized inside libstdc++ when a std::variant with a std::string
+# or std::vector alternative (plan steps, outline statements) is moved: a known false positive
+# of its flow analysis (GCC PR 105593, PR 80635), not a read of an unset member. Clang, which
+# the fuzz build uses, has no such warning, and UBSan/ASan check the real thing.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND TAMPC_WARNINGS -Wno-maybe-uninitialized)
+endif()
 
 # One static library per src/ folder, made of every .cpp in it (so adding a file needs no edit
 # here). A folder without sources yet is an interface library, so the dependency graph stays whole.

@@ -153,6 +153,10 @@ struct Invocation {
 
 void* runCommand(void* data) {
   auto& call = *static_cast<Invocation*>(data);
+  sigset_t stop;  // main() blocked them while it created this thread
+  sigemptyset(&stop);
+  for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&stop, s);
+  pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);
   // Any exception escaping a phase is a bug in tampc, not in the input: say so and exit 4
   // rather than letting the runtime abort.
   try {
@@ -177,10 +181,18 @@ int main(int argc, char** argv) {
   Invocation call{argc, argv};
   pthread_attr_t attr;
   pthread_t thread;
+  // The main thread only waits, so it never takes a stop signal: with them blocked here, SIGINT
+  // and SIGTERM reach the command's thread (the default: the process ends) or, for `tampc
+  // serve`, the thread it waits for them on (cmd_serve.cpp).
+  sigset_t stop, previous;
+  sigemptyset(&stop);
+  for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&stop, s);
+  pthread_sigmask(SIG_BLOCK, &stop, &previous);
   if (pthread_attr_init(&attr) == 0 && pthread_attr_setstacksize(&attr, tampc::wp::kStackBytes) == 0 &&
       pthread_create(&thread, &attr, runCommand, &call) == 0) {
     pthread_join(thread, nullptr);
   } else {
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
     runCommand(&call);  // no thread (an address-space limit): the depth limit still holds, with less margin
   }
   return call.exitCode;

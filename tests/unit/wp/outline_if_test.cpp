@@ -72,20 +72,20 @@ TEST_CASE("an outline `if` is lowered with choice holes that select exactly one 
   const auto& pieces = l.unit.outlines.front().pieces;
   REQUIRE(!pieces.empty());
   const wp::gcl::Block& body = pieces.front().body;
-  // pickup(o, ?p1); hole ?if1.1: Bool; if ?if1.1 -> ... [] !?if1.1 -> ... fi
+  // pickup(o, ?p1); hole ?if1_1: Bool; if ?if1_1 -> ... [] !?if1_1 -> ... fi
   REQUIRE(body.size() == 3);
   const auto* intro = std::get_if<wp::gcl::HoleIntro>(&body[1].node);
   REQUIRE(intro != nullptr);
   REQUIRE(intro->holes.size() == 1);
-  CHECK(intro->holes[0].name == "if1.1");
+  CHECK(intro->holes[0].name == "if1_1");
   CHECK(intro->holes[0].sort.base == wp::BaseSort::Bool);
   const auto* choice = std::get_if<wp::gcl::If>(&body[2].node);
   REQUIRE(choice != nullptr);
   CHECK(choice->angelic);
   REQUIRE(choice->branches.size() == 2);
   // Both source guards are `true`: what is left is the selector, one value of the hole each.
-  CHECK(wp::print(choice->branches[0].guard) == "?if1.1");
-  CHECK(wp::print(choice->branches[1].guard) == "!?if1.1");
+  CHECK(wp::print(choice->branches[0].guard) == "?if1_1");
+  CHECK(wp::print(choice->branches[1].guard) == "!?if1_1");
   // wp(if, true) is the disjunction over the branches of guard && wp(branch).
   Term w = wpOf({body[2]}, wp::trueTerm());
   CHECK(w.kind() == Kind::Or);
@@ -104,12 +104,12 @@ TEST_CASE("three branches: n-1 holes, selectors that exclude each other") {
         for (const auto& ns : h->holes) holes.push_back(ns.name);
       if (const auto* i = std::get_if<wp::gcl::If>(&c.node); i && i->branches.size() == 3) inner = i;
     }
-  CHECK(holes == std::vector<std::string>{"if1.1", "if2.1", "if2.2"});
+  CHECK(holes == std::vector<std::string>{"if1_1", "if2_1", "if2_2"});
   REQUIRE(inner != nullptr);
-  CHECK(wp::print(inner->branches[0].guard).rfind("?if2.1 && ", 0) == 0);
+  CHECK(wp::print(inner->branches[0].guard).rfind("?if2_1 && ", 0) == 0);
   // The other two guards are `true` in the source: only their selectors are left.
-  CHECK(wp::print(inner->branches[1].guard) == "!?if2.1 && ?if2.2");
-  CHECK(wp::print(inner->branches[2].guard) == "!?if2.1 && !?if2.2");
+  CHECK(wp::print(inner->branches[1].guard) == "!?if2_1 && ?if2_2");
+  CHECK(wp::print(inner->branches[2].guard) == "!?if2_1 && !?if2_2");
 }
 
 TEST_CASE("initial(f) is a constant of the run: assignments to f do not reach it") {
