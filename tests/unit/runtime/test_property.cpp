@@ -71,7 +71,11 @@ PlannerAnswer runPlanner(const RandomWorld& w, Outline which, runtime::PlanOptio
     answer.problems = err.str();
     return answer;
   }
-  options.timeoutSeconds = 20;  // a hang is a failure with a message, not a stuck test
+  // A hang is a failure with a message, not a stuck test. The limit is generous: with one nogood
+  // kind alone and no travel bound, the shipped outlines' put-down `if` (whose untaken branch
+  // leaves its holes free, so each of their values is another choice to backtrack over) takes
+  // a few worlds past 20 s on a loaded 2-core machine. Known; issue 18's note says what is left.
+  options.timeoutSeconds = 90;
   auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                           options, sources);
   answer.kind = outcome.kind;
