@@ -71,26 +71,33 @@ bool Term::operator==(const Term& other) const {
          a.args == b.args;
 }
 
-bool Term::operator<(const Term& other) const {
-  if (node_ == other.node_) return false;
-  if (!node_ || !other.node_) return !node_;
-  const TermNode& a = *node_;
-  const TermNode& b = *other.node_;
+namespace {
+
+// The structural order as a three-way comparison, so that each pair of subterms is visited once:
+// `a != b ? a < b` at every level made comparing two deep terms quadratic in their depth.
+int compareNodes(const TermNode* a, const TermNode* b) {
+  if (a == b) return 0;
+  if (a == nullptr || b == nullptr) return a == nullptr ? -1 : 1;
   auto key = [](const TermNode& n) {
     return std::make_tuple(n.kind, n.sort.base, n.sort.optional, n.symbol, n.builtin, n.value, std::cref(n.name),
                            n.args.size(), n.binders.size());
   };
-  if (key(a) != key(b)) return key(a) < key(b);
-  for (std::size_t i = 0; i < a.binders.size(); ++i) {
-    if (a.binders[i].name != b.binders[i].name) return a.binders[i].name < b.binders[i].name;
-    if (!(a.binders[i].sort == b.binders[i].sort))
-      return std::make_pair(a.binders[i].sort.base, a.binders[i].sort.optional) <
-             std::make_pair(b.binders[i].sort.base, b.binders[i].sort.optional);
+  if (key(*a) != key(*b)) return key(*a) < key(*b) ? -1 : 1;
+  for (std::size_t i = 0; i < a->binders.size(); ++i) {
+    const Binder& x = a->binders[i];
+    const Binder& y = b->binders[i];
+    if (x.name != y.name) return x.name < y.name ? -1 : 1;
+    auto sx = std::make_pair(x.sort.base, x.sort.optional), sy = std::make_pair(y.sort.base, y.sort.optional);
+    if (sx != sy) return sx < sy ? -1 : 1;
   }
-  for (std::size_t i = 0; i < a.args.size(); ++i)
-    if (a.args[i] != b.args[i]) return a.args[i] < b.args[i];
-  return false;
+  for (std::size_t i = 0; i < a->args.size(); ++i)
+    if (int c = compareNodes(a->args[i].node(), b->args[i].node()); c != 0) return c;
+  return 0;
 }
+
+}  // namespace
+
+bool Term::operator<(const Term& other) const { return compareNodes(node_.get(), other.node_.get()) < 0; }
 
 // ---------------------------------------------------------------------------------------------
 

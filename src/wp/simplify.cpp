@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <unordered_map>
 
 #include "wp/arith.h"
 #include "wp/defined.h"
@@ -15,22 +16,30 @@ Kind negatedComparison(Kind k);
 bool isComparison(const Term& t) { return t.kind() >= Kind::Eq && t.kind() <= Kind::Ge; }
 
 // One spelling per comparison, so that `0 < x` and `x > 0`, `a == b` and `b == a` are seen as
-// the same atom: > and >= become < and <= with the sides swapped, = and ≠ get ordered sides.
-Term canonical(const Term& t) {
-  if (!isComparison(t)) return t;
-  const Term& a = t.arg(0);
-  const Term& b = t.arg(1);
+// the same atom: > and >= are < and <= with the sides swapped, = and ≠ have unordered sides.
+// Compared side by side (equality looks at the hashes first), never by ordering the sides: the
+// structural order walks common prefixes, which made deep comparisons quadratic.
+struct Spelling {
+  Kind kind;
+  const Term* left;
+  const Term* right;
+};
+
+Spelling spelling(const Term& t) {
   switch (t.kind()) {
-    case Kind::Gt: return compare(Kind::Lt, b, a);
-    case Kind::Ge: return compare(Kind::Le, b, a);
-    case Kind::Eq:
-    case Kind::Ne: return b < a ? compare(t.kind(), b, a) : t;
-    default: return t;
+    case Kind::Gt: return {Kind::Lt, &t.arg(1), &t.arg(0)};
+    case Kind::Ge: return {Kind::Le, &t.arg(1), &t.arg(0)};
+    default: return {t.kind(), &t.arg(0), &t.arg(1)};
   }
 }
 
 bool sameAtom(const Term& a, const Term& b) {
-  return a == b || (isComparison(a) && isComparison(b) && canonical(a) == canonical(b));
+  if (a == b) return true;
+  if (!isComparison(a) || !isComparison(b)) return false;
+  Spelling x = spelling(a), y = spelling(b);
+  if (x.kind != y.kind) return false;
+  if (*x.left == *y.left && *x.right == *y.right) return true;
+  return (x.kind == Kind::Eq || x.kind == Kind::Ne) && *x.left == *y.right && *x.right == *y.left;
 }
 
 bool sidesDefined(const Term& comparison) {
@@ -184,7 +193,11 @@ std::optional<bool> compareLiterals(Kind k, const Term& a, const Term& b) {
 
 Term simplifyNode(const Term& t, std::vector<Term> args);
 
+// The context pass below is quadratic in the conjuncts and walks each one: it is skipped for
+// wide conjunctions (grounded ones) and for large ones (deeply inlined effects, where it made
+// wp of 40 calls take 15 s); both only lose simplifications, never change the meaning.
 constexpr std::size_t kContextLimit = 48;
+constexpr std::uint64_t kContextNodes = 20000;
 
 // `known` holds in the context of `t` (it is a conjunct of an antecedent or of an earlier
 // conjunct): its occurrences in t become true, occurrences of its negation false. Not under a
@@ -229,13 +242,16 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       // downwards from c_n' when the result holds, upwards from c_1' when the input holds.)
       // The pass is quadratic, so very wide conjunctions (grounded ones) skip it.
       Term flat = simplifyJunction(true, args);
-      if (flat.kind() != Kind::And || flat.arity() > kContextLimit) return flat;
+      if (flat.kind() != Kind::And || flat.arity() > kContextLimit || flat.treeSize() > kContextNodes) return flat;
       std::vector<Term> out = flat.args();
+      std::vector<std::vector<NameSort>> vars;
+      vars.reserve(out.size());
+      for (const auto& c : out) vars.push_back(freeVars(c));
       bool changed = false;
       for (std::size_t i = 0; i < out.size(); ++i) {
         Term c = out[i];
         for (std::size_t j = 0; j < out.size(); ++j)
-          if (j != i && out[j].kind() != Kind::BoolConst) c = assume(c, out[j], freeVars(out[j]));
+          if (j != i && out[j].kind() != Kind::BoolConst) c = assume(c, out[j], vars[j]);
         changed = changed || c != out[i];
         out[i] = c;
       }
@@ -323,14 +339,25 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
   }
 }
 
+// Substitution shares subterms (x := e puts the one node e at every x), so a term is a DAG
+// whose tree can be exponentially larger: each shared node is simplified once, by address.
+Term simplifyShared(const Term& t, std::unordered_map<const TermNode*, Term>& done) {
+  if (t.args().empty()) return t;
+  auto it = done.find(t.node());
+  if (it != done.end()) return it->second;
+  std::vector<Term> args;
+  args.reserve(t.arity());
+  for (const auto& a : t.args()) args.push_back(simplifyShared(a, done));
+  Term result = simplifyNode(t, std::move(args));
+  done.emplace(t.node(), result);
+  return result;
+}
+
 }  // namespace
 
 Term simplify(const Term& t) {
-  if (t.args().empty()) return t;
-  std::vector<Term> args;
-  args.reserve(t.arity());
-  for (const auto& a : t.args()) args.push_back(simplify(a));
-  return simplifyNode(t, std::move(args));
+  std::unordered_map<const TermNode*, Term> done;
+  return simplifyShared(t, done);
 }
 
 }  // namespace tampc::wp
