@@ -8,7 +8,14 @@ function(tampc_unit_tests phase)
   target_compile_options(unit_${phase} PRIVATE ${TAMPC_WARNINGS})
   target_link_libraries(unit_${phase} PRIVATE ${ARGN} doctest::doctest)
   target_compile_definitions(unit_${phase} PRIVATE TAMPC_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
-  add_test(NAME unit/${phase} COMMAND unit_${phase} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # One CTest test per source file (doctest's --source-file filter), so that `ctest -j` runs the
+  # slow property tests beside the rest instead of one after another in a single process.
+  foreach(source ${sources})
+    get_filename_component(stem ${source} NAME_WE)
+    get_filename_component(file ${source} NAME)
+    add_test(NAME unit/${phase}/${stem} COMMAND unit_${phase} --source-file=*/${file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
 endfunction()
 
 tampc_unit_tests(frontend tampc_frontend)
@@ -56,11 +63,17 @@ add_test(NAME differential/wp-smt2-agrees-with-check
 # Property: the passive and the expanded wp give the same verdicts, on the same programs and on
 # random small ones (tests/differential/wp_forms_agreement.py). Without the two programs that
 # are there because their expanded form is too large (a minute and 900 MB for the `if`s).
+# The sanitizer builds check a fifth of the random programs, as the property tests do
+# (tests/unit/runtime/test_rng.h): memory errors show on a sample, the normal build runs them all.
+set(form_random 60)
+if(TAMPC_SANITIZE OR TAMPC_FUZZ)
+  set(form_random 12)
+endif()
 set(form_programs ${wp_programs})
 list(FILTER form_programs EXCLUDE REGEX "/golden/wp/(sequential_ifs|long_sequence)\\.tp$")
 add_test(NAME differential/wp-passive-agrees-with-expanded
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_forms_agreement.py
-                 --tampc $<TARGET_FILE:tampc> --random 60 ${form_programs}
+                 --tampc $<TARGET_FILE:tampc> --random ${form_random} ${form_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
@@ -71,7 +84,7 @@ add_test(NAME cli/failed-write-keeps-file
 # The HTML viewer in a real browser (tests/browser/README.md): Debian's chromium, headless, driven
 # by puppeteer-core, which scripts/install-deps installs into tests/browser/node_modules. The page
 # is the same in every build, so the sanitizer build leaves it out.
-if(NOT TAMPC_SANITIZE)
+if(NOT TAMPC_SANITIZE AND NOT TAMPC_FUZZ)
   find_program(NODE_EXECUTABLE node)
   add_test(NAME browser/viewer
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.js --tampc $<TARGET_FILE:tampc>

@@ -13,7 +13,8 @@ namespace gcl = wp::gcl;
 using smt::Value;
 using wp::Term;
 
-void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StepRecorder& steps) {
+void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& plan, const StepRecorder& steps,
+             TakenBranches* taken) {
   for (const auto& c : block) {
     std::visit(
         [&](const auto& n) {
@@ -50,7 +51,7 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
               throw std::logic_error(fmt::format("the chosen values violate {} ({})", n.origin, wp::print(n.condition)));
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
             State before = state;
-            execute(n.body, state, q, plan, steps);
+            execute(n.body, state, q, plan, steps, taken);
             steps.record(n, before, state, q, plan);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             // An outline's `if` is the solver's choice: its guards carry the selectors of the
@@ -64,7 +65,8 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
               chosen = &b;
             }
             if (chosen == nullptr) throw std::logic_error("no guard of an `if` holds");
-            execute(chosen->body, state, q, plan, steps);
+            if (taken != nullptr) taken->insert(chosen);
+            execute(chosen->body, state, q, plan, steps, taken);
           } else if constexpr (std::is_same_v<T, gcl::Abort>) {
             throw std::logic_error("`abort` reached");
           } else if constexpr (std::is_same_v<T, gcl::Do>) {
@@ -73,6 +75,55 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
         },
         c.node);
   }
+}
+
+namespace {
+
+void addHoles(const Term& t, std::set<std::string>& out) {
+  if (t.isNull()) return;
+  for (const auto& h : wp::holes(t)) out.insert(h.name);
+}
+
+void collectRead(const gcl::Block& block, const TakenBranches& taken, std::set<std::string>& out) {
+  for (const auto& c : block) {
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, gcl::Assign>) {
+            for (const auto& t : n.targets) addHoles(t, out);
+            for (const auto& v : n.values) addHoles(v, out);
+          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
+            addHoles(n.guard, out);
+            addHoles(n.target, out);
+            addHoles(n.value, out);
+          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+            addHoles(n.condition, out);
+          } else if constexpr (std::is_same_v<T, gcl::Call>) {
+            for (const auto& a : n.args) addHoles(a, out);
+            collectRead(n.body, taken, out);
+          } else if constexpr (std::is_same_v<T, gcl::If>) {
+            for (const auto& b : n.branches) {
+              if (n.angelic && !taken.count(&b)) continue;
+              addHoles(b.guard, out);
+              collectRead(b.body, taken, out);
+            }
+          } else if constexpr (std::is_same_v<T, gcl::Do>) {
+            for (const auto& b : n.branches) {
+              addHoles(b.guard, out);
+              collectRead(b.body, taken, out);
+            }
+          }
+        },
+        c.node);
+  }
+}
+
+}  // namespace
+
+std::set<std::string> holesRead(const gcl::Block& block, const TakenBranches& taken) {
+  std::set<std::string> out;
+  collectRead(block, taken, out);
+  return out;
 }
 
 }  // namespace tampc::runtime

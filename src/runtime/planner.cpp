@@ -38,6 +38,7 @@ struct Node {
   std::vector<std::vector<std::pair<std::string, Value>>> blocked;  // earlier choices, excluded
   std::vector<std::optional<std::size_t>> blockedBecause;           // each one's blame (Labels::best of its conflict)
   std::vector<std::pair<std::string, Value>> model;  // own holes
+  std::vector<std::pair<std::string, Value>> read;   // those of them the execution read (holesRead)
   bool finalBefore = false;  // whether `require final` was asserted by an earlier segment
 };
 
@@ -301,7 +302,9 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, con
       return;
     }
   }
-  parent.blocked.push_back(parent.model);
+  // Only the holes the execution read: a different value of a hole in a branch not taken gives
+  // the same steps and the same state, so the same failure.
+  parent.blocked.push_back(parent.read);
   parent.blockedBecause.push_back(labels_.best(reason));
 }
 
@@ -319,7 +322,12 @@ void Search::commit(Node node) {
   GroundQuery q = queries_.make(state_);
   for (const auto& [name, value] : node.model) q.fixHole(name, value);
   state_ = node.state;
-  execute(node.segment.block, state_, q, plan_, steps_);
+  TakenBranches taken;
+  execute(node.segment.block, state_, q, plan_, steps_, &taken);
+  std::set<std::string> read = holesRead(node.segment.block, taken);
+  node.read.clear();
+  for (const auto& choice : node.model)
+    if (read.count(choice.first)) node.read.push_back(choice);
   ++stats_.segments;
   stack_.push_back(std::move(node));
 }

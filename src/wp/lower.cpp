@@ -418,6 +418,7 @@ class Lowerer {
     if (c.where)
       call.body.push_back({c.where->span, gcl::Assert{gcl::AssertKind::Where, expr(*c.where, Sort{BaseSort::Bool, false}),
                                                       "`where` of the call"}});
+    definedArguments(c, *a, call);
     // The action's body sees its parameters bound to the arguments, nothing of the caller.
     std::vector<std::pair<std::string, Term>> savedEnv;
     std::swap(savedEnv, env_);
@@ -466,6 +467,21 @@ class Lowerer {
       stmt(*s, effect);
       definedEffect(name, effect, s->span, out);
       out.insert(out.end(), std::make_move_iterator(effect.begin()), std::make_move_iterator(effect.end()));
+    }
+  }
+
+  // A call passes values: an argument that may be undefined (`route(a, b)` between bases no path
+  // joins, `loc(o)` of an object in the hand, an overflow) makes `e == e`, true exactly when e
+  // is defined, a requirement of the call at the argument, so that "no plan" names it and a plan
+  // never records a step without its argument's value. Out-holes get their values from the
+  // search, and Bool arguments always have one (docs/language.md, "Undefined values").
+  void definedArguments(const ast::Call& c, const ast::ActionDecl& a, gcl::Call& call) {
+    for (std::size_t i = 0; i < call.args.size(); ++i) {
+      const Term& value = call.args[i];
+      if (a.params[i].isOut || value.isBool() || provablyDefined(value)) continue;
+      call.body.push_back({c.args[i]->span, gcl::Assert{gcl::AssertKind::Requires, eq(value, value),
+                                                        "the argument `" + a.params[i].name + "` of `" + c.action +
+                                                            "`, which must have a value,"}});
     }
   }
 

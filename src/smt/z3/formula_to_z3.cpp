@@ -54,6 +54,28 @@ struct FormulaToZ3::Impl {
     return out;
   }
 
+  // The operands are translated first, left to right (translateAll): in `translate(a) ==
+  // translate(b)` each compiler picks its own order, and the order Z3 meets new terms in changes
+  // its models, so a counterexample printed by a GCC build differed from a clang build's.
+  static z3::expr combine(Kind kind, const z3::expr_vector& a) {
+    switch (kind) {
+      case Kind::Implies: return z3::implies(a[0], a[1]);
+      case Kind::Iff:
+      case Kind::Eq: return a[0] == a[1];
+      case Kind::Ne: return a[0] != a[1];
+      case Kind::Lt: return a[0] < a[1];
+      case Kind::Le: return a[0] <= a[1];
+      case Kind::Gt: return a[0] > a[1];
+      case Kind::Ge: return a[0] >= a[1];
+      case Kind::Sub: return a[0] - a[1];
+      default: {
+        z3::expr product = a[0];
+        for (unsigned i = 1; i < a.size(); ++i) product = product * a[i];
+        return product;
+      }
+    }
+  }
+
   z3::expr translate(const Term& t) {
     switch (t.kind()) {
       case Kind::IntConst: return ctx.int_val(static_cast<int64_t>(t.intValue()));
@@ -70,25 +92,24 @@ struct FormulaToZ3::Impl {
       case Kind::App:
         if (t.arity() == 0) return constant(t.name(), t.sort());
         return function(t)(translateAll(t.args()));
-      case Kind::Ite: return z3::ite(translate(t.arg(0)), translate(t.arg(1)), translate(t.arg(2)));
+      case Kind::Ite: {
+        z3::expr_vector a = translateAll(t.args());
+        return z3::ite(a[0], a[1], a[2]);
+      }
       case Kind::Not: return !translate(t.arg(0));
       case Kind::And: return z3::mk_and(translateAll(t.args()));
       case Kind::Or: return z3::mk_or(translateAll(t.args()));
-      case Kind::Implies: return z3::implies(translate(t.arg(0)), translate(t.arg(1)));
-      case Kind::Iff:
-      case Kind::Eq: return translate(t.arg(0)) == translate(t.arg(1));
-      case Kind::Ne: return translate(t.arg(0)) != translate(t.arg(1));
-      case Kind::Lt: return translate(t.arg(0)) < translate(t.arg(1));
-      case Kind::Le: return translate(t.arg(0)) <= translate(t.arg(1));
-      case Kind::Gt: return translate(t.arg(0)) > translate(t.arg(1));
-      case Kind::Ge: return translate(t.arg(0)) >= translate(t.arg(1));
       case Kind::Add: return z3::sum(translateAll(t.args()));
-      case Kind::Sub: return translate(t.arg(0)) - translate(t.arg(1));
-      case Kind::Mul: {
-        z3::expr product = translate(t.arg(0));
-        for (std::size_t i = 1; i < t.arity(); ++i) product = product * translate(t.arg(i));
-        return product;
-      }
+      case Kind::Implies:
+      case Kind::Iff:
+      case Kind::Eq:
+      case Kind::Ne:
+      case Kind::Lt:
+      case Kind::Le:
+      case Kind::Gt:
+      case Kind::Ge:
+      case Kind::Sub:
+      case Kind::Mul: return combine(t.kind(), translateAll(t.args()));
       case Kind::Neg: return -translate(t.arg(0));
       case Kind::Forall:
       case Kind::Exists: {

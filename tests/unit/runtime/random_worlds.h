@@ -126,16 +126,48 @@ inline RandomWorld generate(Rng& rng) {
 // Which outline the brute force follows.
 enum class Outline { PackProcessStore, Thesis };
 
-// The brute force: depth-first over objects and slots, both phases.
-class BruteForce {
+// What every brute force keeps of the physical state: where each object stands (none: in the
+// hand), the waiting objects, and the rules of stdlib/tamp.tp that read it.
+class Placement {
  public:
-  BruteForce(const RandomWorld& w, Outline outline) : w_(w), thesis_(outline == Outline::Thesis) {
+  explicit Placement(const RandomWorld& w) : w_(w) {
     for (std::size_t o = 0; o < w.objects.size(); ++o) {
       loc_.push_back(w.objects[o].slot);
       if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
-      if (!w.objects[o].slot) holding_ = true;
     }
   }
+
+ protected:
+  int slots() const { return static_cast<int>(w_.slotBase.size()); }
+  bool occupied(int slot) const {
+    return std::any_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && *l == slot; });
+  }
+  bool clear(int slot) const {
+    return std::none_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && w_.blocks[*l][slot]; });
+  }
+  // The object in the hand at the start, if any (the scenes the outlines' put-down `if` is for).
+  std::optional<int> heldAtStart() const {
+    for (std::size_t o = 0; o < w_.objects.size(); ++o)
+      if (!w_.objects[o].slot) return static_cast<int>(o);
+    return std::nullopt;
+  }
+  // Drives from base `from` to base `to`; false when no route joins them.
+  bool drive(int from, int to, std::int64_t& traveled) const {
+    if (w_.dist[from][to] == kNoRoute) return false;
+    traveled += w_.dist[from][to];
+    return true;
+  }
+
+  const RandomWorld& w_;
+  std::vector<std::optional<int>> loc_;
+  std::vector<int> waiting_;
+};
+
+// The brute force: depth-first over objects and slots, both phases.
+class BruteForce : Placement {
+ public:
+  BruteForce(const RandomWorld& w, Outline outline)
+      : Placement(w), thesis_(outline == Outline::Thesis), holding_(heldAtStart().has_value()) {}
 
   bool planExists() {
     std::vector<bool> done(waiting_.size(), false);
@@ -159,17 +191,7 @@ class BruteForce {
   bool startsHolding() const { return holding_; }
 
  private:
-  bool occupied(int slot) const {
-    return std::any_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && *l == slot; });
-  }
-  bool clear(int slot) const {
-    return std::none_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && w_.blocks[*l][slot]; });
-  }
-  bool travel(int from, int to, std::int64_t& traveled) const {
-    if (w_.dist[from][to] == kNoRoute) return false;
-    traveled += w_.dist[from][to];
-    return withinBound(traveled);
-  }
+  bool travel(int from, int to, std::int64_t& traveled) const { return drive(from, to, traveled) && withinBound(traveled); }
   bool withinBound(std::int64_t traveled) const { return thesis_ ? traveled < w_.maxLength : traveled <= w_.maxLength; }
   // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
   bool blocksNoFreeSlot(int slot, int region) const {
@@ -231,10 +253,7 @@ class BruteForce {
     return false;
   }
 
-  const RandomWorld& w_;
   bool thesis_ = false;
-  std::vector<std::optional<int>> loc_;
-  std::vector<int> waiting_;
   bool holding_ = false;
 };
 

@@ -27,48 +27,27 @@ namespace {
 using testing::RandomWorld;
 using testing::Rng;
 
-class EitherBruteForce {
+class EitherBruteForce : testing::Placement {
  public:
-  explicit EitherBruteForce(const RandomWorld& w) : w_(w) {
-    for (std::size_t o = 0; o < w.objects.size(); ++o) {
-      loc_.push_back(w.objects[o].slot);
-      if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
-    }
-  }
+  explicit EitherBruteForce(const RandomWorld& w) : Placement(w) {}
 
   bool planExists() {
     std::vector<bool> done(waiting_.size(), false);
-    std::size_t held = 0;
-    while (held < loc_.size() && loc_[held]) ++held;
-    if (held == loc_.size()) return objects(done, 0, w_.robot, 0);  // the `skip` branch
+    auto held = heldAtStart();
+    if (!held) return objects(done, 0, w_.robot, 0);  // the `skip` branch
     for (int s = 0; s < slots(); ++s) {  // the put-down branch, on every free, clear slot
       std::int64_t t = 0;
       if (occupied(s) || !clear(s) || !travel(w_.robot, w_.slotBase[s], t)) continue;
-      loc_[held] = s;
+      loc_[*held] = s;
       bool found = objects(done, 0, w_.slotBase[s], t);
-      loc_[held].reset();
+      loc_[*held].reset();
       if (found) return true;
     }
     return false;
   }
 
  private:
-  int slots() const { return static_cast<int>(w_.slotBase.size()); }
-  bool occupied(int slot) const {
-    for (const auto& l : loc_)
-      if (l && *l == slot) return true;
-    return false;
-  }
-  bool clear(int slot) const {
-    for (const auto& l : loc_)
-      if (l && w_.blocks[*l][slot]) return false;
-    return true;
-  }
-  bool travel(int from, int to, std::int64_t& traveled) const {
-    if (w_.dist[from][to] == testing::kNoRoute) return false;
-    traveled += w_.dist[from][to];
-    return traveled <= w_.maxLength;
-  }
+  bool travel(int from, int to, std::int64_t& traveled) const { return drive(from, to, traveled) && traveled <= w_.maxLength; }
   bool settled(int o) const {
     return loc_[o] && (w_.inRegion(*loc_[o], testing::kMachine) || w_.inRegion(*loc_[o], testing::kStorage));
   }
@@ -114,9 +93,6 @@ class EitherBruteForce {
     return false;
   }
 
-  const RandomWorld& w_;
-  std::vector<std::optional<int>> loc_;
-  std::vector<int> waiting_;
 };
 
 struct Answer {
@@ -163,7 +139,7 @@ Answer plan(const RandomWorld& w) {
 }  // namespace
 
 TEST_CASE("an outline `if` with overlapping guards agrees with a brute force over its branch choices") {
-  constexpr int kWorlds = 200;
+  const int kWorlds = testing::scaledCount(200);
   Rng rng(20261219);
   int found = 0, held = 0;
   for (int i = 0; i < kWorlds; ++i) {
@@ -187,5 +163,5 @@ TEST_CASE("an outline `if` with overlapping guards agrees with a brute force ove
   // some worlds where the robot starts with an object in its hand.
   CHECK(found > kWorlds / 5);
   CHECK(kWorlds - found >= kWorlds / 20);
-  CHECK(held > 5);
+  CHECK(held > kWorlds / 40);
 }

@@ -92,7 +92,7 @@ PlannerAnswer runPlanner(const RandomWorld& w, Outline which, runtime::PlanOptio
 // Every plan passes the checker and within the bound; "no plan" exactly where the brute force
 // finds none.
 void checkOnRandomWorlds(Outline outline, std::uint64_t seed) {
-  constexpr int kWorlds = 300;
+  const int kWorlds = testing::scaledCount(300);
   Rng rng(seed);
   int found = 0;
   for (int i = 0; i < kWorlds; ++i) {
@@ -123,7 +123,7 @@ void checkOnRandomWorlds(Outline outline, std::uint64_t seed) {
 // nothing about it). Every nogood is also checked, as it is made, to hold on the state of its
 // conflict (ConflictAnalysis::analyze).
 void checkEachNogoodKind(Outline outline, std::uint64_t seed, std::vector<runtime::NogoodKind> expected) {
-  constexpr int kWorlds = 60;
+  const int kWorlds = testing::scaledCount(60);
   for (std::size_t kind = 0; kind < runtime::kNogoodKinds; ++kind) {
     Rng rng(seed);
     runtime::PlanOptions options;
@@ -147,7 +147,8 @@ void checkEachNogoodKind(Outline outline, std::uint64_t seed, std::vector<runtim
         if (other != kind) CHECK(answer.nogoods[other] == 0);
     }
     CAPTURE(kind);
-    if (std::find(expected.begin(), expected.end(), static_cast<runtime::NogoodKind>(kind)) != expected.end())
+    if (!testing::kScaledDown &&
+        std::find(expected.begin(), expected.end(), static_cast<runtime::NogoodKind>(kind)) != expected.end())
       CHECK(made > 0);
   }
 }
@@ -275,7 +276,7 @@ Blame blameOf(const RandomWorld& w, const ThesisLines& lines) {
 // finds a plan or gets elsewhere (a different iteration is the first it cannot complete), and the
 // iteration named (or the element still to come) is one no run completes.
 TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an iteration that really fail") {
-  constexpr int kWorlds = 160;
+  const int kWorlds = testing::scaledCount(160);
   ThesisLines lines;
   Rng rng(20261219);
   int named = 0, iterations = 0, frontier = 0;
@@ -329,7 +330,7 @@ TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an ite
     CHECK(moves(*blame.rule));
   }
   // Enough no-plan worlds with a named requirement and iteration that the checks say something.
-  CHECK(named > 10);
-  CHECK(iterations > 5);
-  CHECK(frontier > 5);
+  CHECK(named > testing::scaledCount(10));
+  CHECK(iterations > testing::scaledCount(5));
+  CHECK(frontier > testing::scaledCount(5));
 }

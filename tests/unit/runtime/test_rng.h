@@ -22,4 +22,25 @@ class Rng {
   std::uint64_t state_;
 };
 
+// How many random cases a property test runs: `n` in a normal build, a fifth in a sanitizer
+// build. Memory errors and undefined behaviour show on a sample; the full counts, at the
+// sanitizers' slowdown, would take most of CI's half hour (the normal build runs them all).
+constexpr int scaledCount(int n) {
+#if defined(__SANITIZE_ADDRESS__)
+  return n / 5;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return n / 5;
+#else
+  return n;
+#endif
+#else
+  return n;
+#endif
+}
+
+// Whether this build runs the smaller counts: checks that a sample may miss by chance (that some
+// rare event occurred at all) hold only for the full counts.
+inline constexpr bool kScaledDown = scaledCount(100) != 100;
+
 }  // namespace tampc::testing

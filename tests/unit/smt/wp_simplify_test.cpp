@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <random>
+#include <tuple>
+#include <utility>
 
 #include "smt/validity.h"
 #include "wp/print.h"
@@ -22,29 +24,35 @@ class RandomFormulas {
     switch (pick(11)) {
       case 0: return mkNot(formula(depth - 1));
       case 1: return mkAnd({formula(depth - 1), formula(depth - 1), formula(depth - 2)});
-      case 2: return mkOr(formula(depth - 1), formula(depth - 1));
-      case 3: return implies(formula(depth - 1), formula(depth - 1));
-      case 4: return iff(formula(depth - 1), formula(depth - 1));
-      case 5: return ite(formula(depth - 1), formula(depth - 1), formula(depth - 1));
-      case 6: return compare(static_cast<Kind>(static_cast<int>(Kind::Eq) + pick(6)), term(depth - 1), term(depth - 1));
+      case 2: { auto [a, b] = two(depth - 1); return mkOr(a, b); }
+      case 3: { auto [a, b] = two(depth - 1); return implies(a, b); }
+      case 4: { auto [a, b] = two(depth - 1); return iff(a, b); }
+      case 5: { auto [c, a, b] = std::tuple<Term, Term, Term>{formula(depth - 1), formula(depth - 1), formula(depth - 1)}; return ite(c, a, b); }
+      case 6: { Kind k = comparison(); auto [a, b] = twoTerms(depth - 1); return compare(k, a, b); }
       case 7: return forall({{"x", intSort()}}, formula(depth - 1));
       case 8: return exists({{"y", intSort()}}, formula(depth - 1));
       case 9: {  // the same subformula twice, so duplicates and a ∧ ¬a occur
         Term f = formula(depth - 1);
         return pick(2) ? mkAnd(f, mkNot(f)) : mkOr(f, f);
       }
-      default: return eq(formula(depth - 1), boolConst(pick(2) != 0));
+      default: { Term a = formula(depth - 1); return eq(a, boolConst(pick(2) != 0)); }
     }
   }
 
  private:
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
+  // Subterms drawn left to right: braced lists are evaluated in order, function arguments in an
+  // order each compiler chooses (GCC and clang differ), which made the formulas, and so the
+  // test, depend on the compiler.
+  std::pair<Term, Term> two(int depth) { return {formula(depth), formula(depth)}; }
+  std::pair<Term, Term> twoTerms(int depth) { return {term(depth), term(depth)}; }
+  Kind comparison() { return static_cast<Kind>(static_cast<int>(Kind::Eq) + pick(6)); }
 
   Term atom() {
     switch (pick(4)) {
       case 0: return boolConst(pick(2) != 0);
       case 1: return var(pick(2) ? "a" : "b", boolSort());
-      default: return compare(static_cast<Kind>(static_cast<int>(Kind::Eq) + pick(6)), term(1), term(0));
+      default: { Kind k = comparison(); auto [a, b] = std::pair<Term, Term>{term(1), term(0)}; return compare(k, a, b); }
     }
   }
 
@@ -58,10 +66,10 @@ class RandomFormulas {
     }
     switch (pick(7)) {
       case 0: return add({term(depth - 1), term(depth - 1), term(depth - 1)});
-      case 1: return sub(term(depth - 1), term(depth - 1));
-      case 2: return mul(term(depth - 1), term(depth - 1));
+      case 1: { auto [a, b] = twoTerms(depth - 1); return sub(a, b); }
+      case 2: { auto [a, b] = twoTerms(depth - 1); return mul(a, b); }
       case 3: return neg(term(depth - 1));
-      case 4: return ite(formula(depth - 1), term(depth - 1), term(depth - 1));
+      case 4: { auto [c, a, b] = std::tuple<Term, Term, Term>{formula(depth - 1), term(depth - 1), term(depth - 1)}; return ite(c, a, b); }
       case 5: return app(SymbolKind::Function, "f", {term(depth - 1)}, intSort());
       default: return term(0);
     }
@@ -75,7 +83,7 @@ class RandomFormulas {
 TEST_CASE("simplify is an equivalence and never grows a formula") {
   RandomFormulas gen(20260412);
   ValidityChecker checker(5000);
-  int changed = 0;
+  int changed = 0, undecided = 0;
   for (int i = 0; i < 600; ++i) {
     Term f = gen.formula(3 + i % 3);
     Term s = simplify(f);
@@ -83,10 +91,14 @@ TEST_CASE("simplify is an equivalence and never grows a formula") {
     INFO("formula: " << print(f));
     INFO("simplified: " << print(s));
     CHECK(termSize(s) <= termSize(f));
+    // Z3 may not decide a quantified equivalence in time: that is no counterexample, and it
+    // must stay rare; a counterexample (Fails) is a wrong rewrite.
     auto result = checker.equivalent(f, s);
-    CHECK(result.verdict == Verdict::Valid);
+    CHECK(result.verdict != Verdict::Fails);
+    undecided += result.verdict == Verdict::Unknown;
     CHECK(simplify(s) == simplify(simplify(s)));
   }
   // The generator must exercise the simplifier, or the test proves nothing.
   CHECK(changed > 400);
+  CHECK(undecided <= 6);
 }
