@@ -63,14 +63,17 @@ std::vector<wp::Term> relevantAxioms(const std::vector<wp::Term>& axioms, const 
 }  // namespace
 
 struct ValidityChecker::Impl {
-  explicit Impl(unsigned timeout) : timeoutMs(timeout) {}  // clang 14 lacks C++20's Impl(timeoutMs) aggregate init
+  // clang 14 lacks C++20's Impl(timeoutMs) aggregate init
+  Impl(unsigned timeout, wp::Arithmetic a) : timeoutMs(timeout), arithmetic(a) {}
   unsigned timeoutMs;
+  wp::Arithmetic arithmetic;
   std::vector<wp::Term> axioms;
   // Made for the first claim, so that a file without obligations never loads Z3.
   std::unique_ptr<Z3ValidityChecker> z3;
 };
 
-ValidityChecker::ValidityChecker(unsigned timeoutMs) : impl_(std::make_unique<Impl>(timeoutMs)) {}
+ValidityChecker::ValidityChecker(unsigned timeoutMs, wp::Arithmetic arithmetic)
+    : impl_(std::make_unique<Impl>(timeoutMs, arithmetic)) {}
 ValidityChecker::~ValidityChecker() = default;
 
 void ValidityChecker::addAxiom(const wp::Term& axiom) { impl_->axioms.push_back(axiom); }
@@ -78,12 +81,35 @@ void ValidityChecker::addAxiom(const wp::Term& axiom) { impl_->axioms.push_back(
 ValidityResult ValidityChecker::check(const wp::Term& claim) {
   if (!impl_->z3) impl_->z3 = z3Backend().makeValidityChecker(impl_->timeoutMs);
   std::vector<wp::Term> shown = shownTerms(claim);
-  Z3Answer answer = impl_->z3->check(relevantAxioms(impl_->axioms, claim), claim, shown);
+  // Z3 reads every function as total and Int as ℤ: the definedness rules become part of the
+  // formula (the smt2 script of `tampc wp` does the same), and the counterexample shows the
+  // claim's own terms.
+  std::vector<wp::Term> axioms;
+  for (const auto& a : relevantAxioms(impl_->axioms, claim)) axioms.push_back(wp::explicitDefinedness(a, impl_->arithmetic));
+  wp::Term encoded = wp::explicitDefinedness(claim, impl_->arithmetic);
+  wp::Term facts = wp::freeNameFacts(claim, impl_->arithmetic);
+  if (!facts.isTrue()) encoded = wp::implies(facts, encoded);
+  // Of each shown term the model is also asked whether it has a value and whether it is `none`,
+  // so that the counterexample says so instead of naming Z3's element of the sort.
+  std::vector<wp::Term> asked = shown;
+  for (const auto& t : shown) {
+    asked.push_back(wp::definedness(t, impl_->arithmetic));
+    bool world = t.sort().base != wp::BaseSort::Int && t.sort().base != wp::BaseSort::Bool;
+    asked.push_back(world ? wp::eq(t, wp::noneConst(wp::Sort{t.sort().base, true})) : wp::falseTerm());
+  }
+  Z3Answer answer = impl_->z3->check(axioms, encoded, asked);
   ValidityResult result;
   result.verdict = answer.verdict;
   result.reason = std::move(answer.reason);
-  for (std::size_t i = 0; i < answer.values.size(); ++i)
-    result.counterexample.push_back({wp::print(shown[i]), std::move(answer.values[i])});
+  const std::size_t n = shown.size();
+  for (std::size_t i = 0; i < n && i < answer.values.size(); ++i) {
+    std::string value = std::move(answer.values[i]);
+    if (answer.values.size() == 3 * n) {
+      if (answer.values[n + 2 * i] == "false") value = "undefined";
+      else if (answer.values[n + 2 * i + 1] == "true") value = "none";
+    }
+    result.counterexample.push_back({wp::print(shown[i]), std::move(value)});
+  }
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "wp/defined.h"
 #include "wp/formula.h"
 
 namespace tampc::smt {
@@ -30,7 +31,10 @@ struct ValidityResult {
 
 class ValidityChecker {
  public:
-  explicit ValidityChecker(unsigned timeoutMs = 10000);
+  // Claims and axioms are read by the definedness rules of wp/defined.h (explicitDefinedness),
+  // with `arithmetic` for `+`, `-`, `*`: ℤ for the proofs of `tampc wp --check`, 64 bits where
+  // a claim is about what the planner executes (the simplifier's tests).
+  explicit ValidityChecker(unsigned timeoutMs = 10000, wp::Arithmetic arithmetic = wp::Arithmetic::Mathematical);
   ~ValidityChecker();
   ValidityChecker(const ValidityChecker&) = delete;
   ValidityChecker& operator=(const ValidityChecker&) = delete;

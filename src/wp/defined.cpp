@@ -1,5 +1,9 @@
 #include "wp/defined.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include "frontend/builtins.h"
@@ -33,5 +37,189 @@ bool provablyDefined(const Term& t) {
   }
   return true;
 }
+
+namespace {
+
+bool isRoute(const Term& t) {
+  return t.kind() == Kind::App && t.symbol() == SymbolKind::Builtin &&
+         static_cast<frontend::Builtin>(t.builtin()) == frontend::Builtin::Route;
+}
+
+Term conjunction(std::vector<Term> parts) {
+  std::vector<Term> kept;
+  for (auto& p : parts)
+    if (!p.isTrue()) kept.push_back(std::move(p));
+  if (kept.empty()) return trueTerm();
+  if (kept.size() == 1) return kept.front();
+  return mkAnd(std::move(kept));
+}
+
+Term inRange(const Term& e) {
+  return mkAnd(compare(Kind::Le, intConst(std::numeric_limits<std::int64_t>::min()), e),
+               compare(Kind::Le, e, intConst(std::numeric_limits<std::int64_t>::max())));
+}
+
+// Memoised by node: wp formulas share subterms (substitution puts one node at every use), and
+// a tree walk of them can be exponentially longer than the DAG.
+class Explicit {
+ public:
+  explicit Explicit(Arithmetic arithmetic) : machine_(arithmetic == Arithmetic::Machine) {}
+
+  Term claim(const Term& f) { return formula(f); }
+  Term hasValue(const Term& t) { return defined(t); }
+
+  // A free name of a plain world sort is an entity; with Machine arithmetic free Int names and
+  // Int applications outside quantifiers fit in 64 bits.
+  Term facts(const Term& f) {
+    std::vector<Term> assumed;
+    auto known = [&](const Term& x) {
+      Sort sort = x.sort();
+      if (sort.base == BaseSort::Int) {
+        if (machine_) assumed.push_back(inRange(value(x)));
+      } else if (sort.base != BaseSort::Bool && !sort.optional) {
+        assumed.push_back(compare(Kind::Ne, x, noneConst(Sort{sort.base, true})));
+      }
+    };
+    for (const auto& v : freeVars(f)) known(var(v.name, v.sort));
+    for (const auto& h : holes(f)) known(hole(h.name, h.sort));
+    walk(f, [&](const Term& t) {
+      if (t.kind() == Kind::Forall || t.kind() == Kind::Exists) return false;
+      if (t.kind() == Kind::App && (t.arity() == 0 || t.sort().base == BaseSort::Int)) known(t);
+      return true;
+    });
+    std::vector<Term> unique;
+    for (auto& a : assumed)
+      if (std::find(unique.begin(), unique.end(), a) == unique.end()) unique.push_back(std::move(a));
+    return conjunction(std::move(unique));
+  }
+
+ private:
+  // A Bool term: never ⊥, so its meaning is one two-valued formula.
+  Term formula(const Term& f) {
+    auto it = formulas_.find(f.node());
+    if (it != formulas_.end()) return it->second;
+    Term out = formulaOf(f);
+    formulas_.emplace(f.node(), out);
+    return out;
+  }
+
+  Term formulaOf(const Term& f) {
+    switch (f.kind()) {
+      case Kind::Not: case Kind::And: case Kind::Or: case Kind::Implies: case Kind::Iff: case Kind::Ite:
+        return withArgs(f, mapped(f));
+      case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge:
+        if (f.arg(0).isBool()) return withArgs(f, mapped(f));
+        return conjunction({defined(f.arg(0)), defined(f.arg(1)), withArgs(f, mapped(f))});
+      case Kind::App: {
+        if (f.args().empty()) return f;
+        std::vector<Term> parts;
+        for (const auto& a : f.args()) parts.push_back(argumentDefined(a));
+        parts.push_back(withArgs(f, mapped(f)));
+        return conjunction(std::move(parts));
+      }
+      case Kind::Forall:
+      case Kind::Exists: {
+        std::vector<Term> ranges;
+        for (const auto& b : f.binders()) {
+          Term x = var(b.name, b.sort);
+          if (b.sort.base == BaseSort::Int) {
+            if (machine_) ranges.push_back(inRange(x));
+          } else if (b.sort.base != BaseSort::Bool) {
+            ranges.push_back(compare(Kind::Ne, x, noneConst(Sort{b.sort.base, true})));
+          }
+        }
+        Term body = formula(f.body());
+        Term range = conjunction(std::move(ranges));
+        if (range.isTrue()) return withArgs(f, {body});
+        return quantified(f.kind(), f.binders(), f.kind() == Kind::Forall ? implies(range, body) : mkAnd(range, body));
+      }
+      default: return f;
+    }
+  }
+
+  // The arguments of t, Bool ones as formulas and the others as values.
+  std::vector<Term> mapped(const Term& t) {
+    std::vector<Term> out;
+    out.reserve(t.arity());
+    for (const auto& a : t.args()) out.push_back(a.isBool() ? formula(a) : value(a));
+    return out;
+  }
+
+  // A non-Bool term with its Bool parts (the conditions of `ite`s) made explicit.
+  Term value(const Term& t) {
+    if (t.args().empty()) return t;
+    auto it = values_.find(t.node());
+    if (it != values_.end()) return it->second;
+    Term out = withArgs(t, mapped(t));
+    values_.emplace(t.node(), out);
+    return out;
+  }
+
+  // Where an argument of a function has a value that is not `none`.
+  Term argumentDefined(const Term& a) {
+    if (a.isBool()) return trueTerm();
+    if (a.kind() == Kind::NoneConst) return falseTerm();
+    Term d = defined(a);
+    if (!a.sort().optional) return d;
+    return conjunction({d, compare(Kind::Ne, value(a), noneConst(a.sort()))});
+  }
+
+  // When a non-Bool term is not ⊥.
+  Term defined(const Term& t) {
+    if (t.args().empty() || t.isBool()) return trueTerm();
+    auto it = defined_.find(t.node());
+    if (it != defined_.end()) return it->second;
+    Term out = definedOf(t);
+    defined_.emplace(t.node(), out);
+    return out;
+  }
+
+  Term definedOf(const Term& t) {
+    switch (t.kind()) {
+      case Kind::App: {
+        std::vector<Term> parts;
+        for (const auto& a : t.args()) parts.push_back(argumentDefined(a));
+        if (isRoute(t)) parts.push_back(app(SymbolKind::Function, kRouteExists, mapped(t), boolSort()));
+        return conjunction(std::move(parts));
+      }
+      case Kind::Ite: {
+        Term a = defined(t.arg(1)), b = defined(t.arg(2));
+        return a == b ? a : ite(formula(t.arg(0)), a, b);
+      }
+      case Kind::Add: case Kind::Mul: case Kind::Sub: case Kind::Neg: {
+        std::vector<Term> parts;
+        for (const auto& a : t.args()) parts.push_back(defined(a));
+        if (machine_) {
+          std::vector<Term> args = mapped(t);
+          if (t.kind() == Kind::Neg) {
+            parts.push_back(compare(Kind::Ne, args[0], intConst(std::numeric_limits<std::int64_t>::min())));
+          } else if (t.kind() == Kind::Sub) {
+            parts.push_back(inRange(sub(args[0], args[1])));
+          } else {
+            // Each step of the left-to-right fold, as the grounder's checked arithmetic.
+            Term total = args[0];
+            for (std::size_t i = 1; i < args.size(); ++i) {
+              total = t.kind() == Kind::Add ? add(total, args[i]) : mul(total, args[i]);
+              parts.push_back(inRange(total));
+            }
+          }
+        }
+        return conjunction(std::move(parts));
+      }
+      default: return trueTerm();
+    }
+  }
+
+  bool machine_;
+  std::unordered_map<const TermNode*, Term> formulas_, values_, defined_;
+};
+
+}  // namespace
+
+Term explicitDefinedness(const Term& f, Arithmetic arithmetic) { return Explicit(arithmetic).claim(f); }
+
+Term definedness(const Term& t, Arithmetic arithmetic) { return Explicit(arithmetic).hasValue(t); }
+
+Term freeNameFacts(const Term& f, Arithmetic arithmetic) { return Explicit(arithmetic).facts(f); }
 
 }  // namespace tampc::wp

@@ -24,4 +24,33 @@ namespace tampc::wp {
 // an `ite` whose two sides are. Never for arithmetic on non-literals (it may overflow).
 bool provablyDefined(const Term& t);
 
+// How a Z3 encoding reads `+`, `-`, `*`: as the 64-bit machine does (⊥ outside the range, as the
+// planner executes), or as ℤ, where a proof in Dijkstra's calculus lives (`tampc wp --check`).
+enum class Arithmetic { Machine, Mathematical };
+
+// The formula `f` with its definedness made explicit, as Alive2 keeps a value beside its poison
+// flag: the result reads every function as total and `Int` as ℤ, and holds exactly where `f`
+// holds under the rules above. Each comparison and Bool function gets the definedness of its
+// sides as conjuncts (`a` is not ⊥, an argument of optional sort is not `none`, a route exists:
+// the predicate `route.exists(a, b)`, unknown to the encoding, so every answer holds in every
+// world); a quantifier over a world sort ranges over its entities, not over `none`. With
+// Machine arithmetic each step of a sum, difference or product must fit in 64 bits, and Int
+// quantifiers range over the 64-bit values. The Z3 validity checker and the SMT-LIB script of
+// `tampc wp` both encode this formula, so they decide the same question.
+Term explicitDefinedness(const Term& f, Arithmetic arithmetic);
+
+// When the non-Bool term `t` has a value, as a formula of the same explicit reading (true for a
+// Bool term): a counterexample shows a term it makes false as "undefined".
+Term definedness(const Term& t, Arithmetic arithmetic);
+
+// What the free names of `f` are known to be: one of a plain (not optional) world sort, a
+// parameter `o: Object` or the state `robot`, is an entity, not `none`; with Machine arithmetic
+// free Int names and Int applications outside quantifiers fit in 64 bits (state holds 64-bit
+// values). A validity question is `freeNameFacts(f) ==> explicitDefinedness(f)`, a
+// satisfiability question their conjunction.
+Term freeNameFacts(const Term& f, Arithmetic arithmetic);
+
+// The name of the route-existence predicate in explicitDefinedness's result.
+inline constexpr const char* kRouteExists = "route.exists";
+
 }  // namespace tampc::wp

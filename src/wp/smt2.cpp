@@ -4,6 +4,8 @@
 #include <cctype>
 #include <set>
 
+#include "wp/defined.h"
+
 namespace tampc::wp {
 
 namespace {
@@ -123,8 +125,19 @@ std::string smt2Term(const Term& t) {
   return "";
 }
 
-std::string smt2Script(const std::vector<Term>& axioms, const std::vector<NamedFormula>& formulas,
+std::string smt2Script(const std::vector<Term>& givenAxioms, const std::vector<NamedFormula>& given,
                        const std::string& comment) {
+  // The formulas as `tampc wp --check` decides them (smt/validity.h): definedness explicit,
+  // Int as ℤ.
+  std::vector<Term> axioms;
+  for (const auto& a : givenAxioms) axioms.push_back(explicitDefinedness(a, Arithmetic::Mathematical));
+  std::vector<NamedFormula> formulas = given;
+  for (auto& f : formulas) {
+    Term facts = freeNameFacts(f.formula, Arithmetic::Mathematical);
+    Term encoded = explicitDefinedness(f.formula, Arithmetic::Mathematical);
+    if (!facts.isTrue()) encoded = f.mode == Smt2Mode::Valid ? implies(facts, encoded) : mkAnd(facts, encoded);
+    f.formula = encoded;
+  }
   Declarations decls;
   for (const auto& a : axioms) decls.collect(a);
   for (const auto& f : formulas) decls.collect(f.formula);

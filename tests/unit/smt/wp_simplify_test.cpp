@@ -64,7 +64,11 @@ class RandomFormulas {
         default: return var("z", intSort());
       }
     }
-    switch (pick(7)) {
+    switch (pick(8)) {
+      case 6: {  // the same subterm twice, so `a - a` occurs over terms that may be ⊥
+        Term a = term(depth - 1);
+        return pick(2) ? sub(a, a) : add(a, neg(a));
+      }
       case 0: return add({term(depth - 1), term(depth - 1), term(depth - 1)});
       case 1: { auto [a, b] = twoTerms(depth - 1); return sub(a, b); }
       case 2: { auto [a, b] = twoTerms(depth - 1); return mul(a, b); }
@@ -82,7 +86,8 @@ class RandomFormulas {
 
 TEST_CASE("simplify is an equivalence and never grows a formula") {
   RandomFormulas gen(20260412);
-  ValidityChecker checker(5000);
+  // Under the rules the simplifier must keep (wp/defined.h): 64-bit arithmetic, ⊥ on overflow.
+  ValidityChecker checker(5000, tampc::wp::Arithmetic::Machine);
   int changed = 0, undecided = 0;
   for (int i = 0; i < 600; ++i) {
     Term f = gen.formula(3 + i % 3);

@@ -43,10 +43,13 @@ TEST_CASE("SMT-LIB terms and scripts") {
                   compare(Kind::Ne, app(SymbolKind::State, "loc", {var("o", Sort{BaseSort::Object, false})}, slotOpt),
                           noneConst(slotOpt)));
   CHECK(smt2Term(f) == "(forall ((o Object)) (not (= (loc o) |none:Slot|)))");
+  // The script states the question `tampc wp --check` decides (wp/defined.h): `o` ranges over
+  // the objects, not over `none`.
   std::string script = smt2Script({}, {{"wp", f, Smt2Mode::Satisfiable}}, "test");
   CHECK(script ==
-        "; test\n(declare-sort Object 0)\n(declare-sort Slot 0)\n(declare-fun loc (Object) Slot)\n"
-        "(declare-fun |none:Slot| () Slot)\n(define-fun wp () Bool (forall ((o Object)) (not (= (loc o) |none:Slot|))))\n"
+        "; test\n(declare-sort Object 0)\n(declare-sort Slot 0)\n(declare-fun |none:Object| () Object)\n"
+        "(declare-fun loc (Object) Slot)\n(declare-fun |none:Slot| () Slot)\n"
+        "(define-fun wp () Bool (forall ((o Object)) (=> (not (= o |none:Object|)) (not (= (loc o) |none:Slot|)))))\n"
         "(assert wp)\n(check-sat)\n");
   std::string two = smt2Script({}, {{"a", trueTerm(), Smt2Mode::Valid}, {"b", falseTerm(), Smt2Mode::Valid}}, "");
   CHECK(two.find("(push)\n(assert (not a))\n(check-sat)\n(pop)") != std::string::npos);
