@@ -222,6 +222,9 @@ class GroundQuery {
   // Evaluates a node under a (possibly partial) assignment; nothing when it depends on an
   // unassigned hole.
   std::optional<Value> eval(GId id, const std::vector<std::optional<Value>>& assignment) const;
+  // Whether the Lookups of `table` are Bool-valued: formulas, false (never undefined) at `none`
+  // or undefined arguments.
+  bool lookupIsBool(std::uint32_t table) const { return lookups_[table].boolean; }
   // Evaluates a Lookup with concrete arguments.
   Value lookup(std::uint32_t table, std::span<const Value> args) const;
   // The hole of the open cell a Lookup of `table` reads at `args`, if that cell is open.

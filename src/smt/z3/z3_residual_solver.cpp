@@ -270,7 +270,11 @@ class StructuralEncoder {
       return true;
     });
     if (!encoded) return std::nullopt;
-    bool boolean = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.second.boolean; });
+    // By the table's sort, not only by its rows: at arguments that are all undefined there are
+    // no rows, and a Bool function read as an Int made `false == in(loc(holding), ?m)` false
+    // with the hand empty (the differential test of test_goal.cpp found it).
+    bool boolean = query_.lookupIsBool(n.a) ||
+                   std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.second.boolean; });
     std::string key = fmt::format("f{}_{}", n.a, boolean ? "b" : "i");
     z3::sort_vector domain(ctx_);
     for (const auto& a : args) domain.push_back(a.boolean ? ctx_.bool_sort() : ctx_.int_sort());
@@ -292,6 +296,8 @@ class StructuralEncoder {
       at.push_back(a.value);
       all = all && a.defined;
     }
+    // A Bool function is a formula, never ⊥: false where an argument or the cell is undefined.
+    if (boolean) return Encoded{all && d(at) && f(at), ctx_.bool_val(true), true};
     return Encoded{f(at), all && d(at), boolean};
   }
 

@@ -332,11 +332,13 @@ TEST_CASE("the checker's goal evaluator agrees with the grounder on random formu
 
 namespace {
 
-// `t` with the parameter `m` made a hole, so that the solver has to choose it (no binder of the
-// generated formulas is named so). (An Int hole for `k` would reach Z3 more often, but the
-// residual solver answers unknown on those in node-by-node mode: left for later.)
+// `t` with the parameters `m` and `here` made holes, so that the solver has to choose them (no
+// binder of the generated formulas is named so). With two holes in one conjunct, propagation
+// cannot decide it by filtering one domain, and the search goes to Z3. (An Int hole for `k`
+// would too, but the residual solver answers unknown on those in node-by-node mode: left for
+// later.)
 Term withParameterHoles(const Term& t) {
-  if (t.kind() == wp::Kind::Var && t.name() == "m") return wp::hole(t.name(), t.sort());
+  if (t.kind() == wp::Kind::Var && (t.name() == "m" || t.name() == "here")) return wp::hole(t.name(), t.sort());
   if (t.args().empty()) return t;
   std::vector<Term> args;
   for (const auto& a : t.args()) args.push_back(withParameterHoles(a));
@@ -394,18 +396,27 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
         CHECK(groundTruth(view, state, formula, vars) == checker);
         CHECK(groundTruth(view, state, simple, vars) == checker);
         CHECK(evaluator.evaluate(simple, replayed, params).isTrue() == checker);
-        // The solver, told to leave every search to Z3 node by node: m as a hole, fixed by a conjunct.
+        // The solver, told to leave every search to Z3 node by node, with m and here open: sat
+        // exactly when the checker finds the formula true for some region and base.
         Term open = withParameterHoles(simple);
-        if (!wp::holes(open).empty()) {
+        auto openHoles = wp::holes(open);
+        if (!openHoles.empty()) {
           smt::GroundQuery z3Query(view, state);
-          for (const auto& [name, value] : vars) z3Query.bindVar(name, value);
-          Term mHole = wp::hole("m", {BaseSort::Region, false});
-          z3Query.addHole("m", mHole.sort());
+          for (const auto& [name, value] : vars)
+            if (name != "m" && name != "here") z3Query.bindVar(name, value);
+          for (const auto& h : openHoles) z3Query.addHole(h.name, h.sort);
           z3Query.addConjunct(open, 0);
-          z3Query.addConjunct(wp::eq(mHole, wp::var("m", mHole.sort())), 1);
           smt::SolveResult r = solver.solve(z3Query);
           REQUIRE(r.status != smt::Status::Unknown);
-          CHECK((r.status == smt::Status::Sat) == checker);
+          bool some = false;
+          for (std::size_t mi = 0; mi < world.domain.regions().size() && !some; ++mi)
+            for (std::size_t bi = 0; bi < world.domain.bases().size() && !some; ++bi) {
+              runtime::GoalParams at = params;
+              at["m"] = fromSmt(smt::Value::entity(BaseSort::Region, static_cast<std::uint32_t>(mi)));
+              at["here"] = fromSmt(smt::Value::entity(BaseSort::Base, static_cast<std::uint32_t>(bi)));
+              some = evaluator.evaluate(simple, replayed, at).isTrue();
+            }
+          CHECK((r.status == smt::Status::Sat) == some);
           z3Cases += r.usedZ3 ? 1 : 0;
         }
         ++cases;
@@ -418,7 +429,11 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
   CHECK(trueCases > 500);
   CHECK(cases - trueCases > 500);
   CHECK(simplified > 500);  // the simplifier did rewrite, not only pass formulas through
-  MESSAGE("Z3 decided ", z3Cases, " of ", cases, " cases (propagation the rest)");
+  // Z3 is really asked: 32 of the 3000 with this seed (none while only `m` was open, which
+  // propagation decides by filtering its domain); the first of them found a wrong encoding of
+  // Bool functions at undefined arguments in the residual solver.
+  CAPTURE(z3Cases);
+  CHECK(z3Cases >= 20);
 }
 
 TEST_CASE("a goal the checker cannot judge is reported, never evaluated") {
