@@ -8,6 +8,7 @@
 // slot; place a free, clear slot; every call's travel within `max_length`, inclusive).
 #include <doctest/doctest.h>
 
+#include "random_plan.h"
 #include "random_worlds.h"
 
 #include <optional>
@@ -95,45 +96,11 @@ class EitherBruteForce : testing::Placement {
 
 };
 
-struct Answer {
-  runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
-  bool checkerAccepts = false;
-  std::string problems;
-};
-
-Answer plan(const RandomWorld& w) {
-  Answer answer;
-  frontend::SourceManager sources;
-  std::ostringstream err;
-  frontend::Diagnostics diags(sources, err);
-  std::string root = TAMPC_SOURCE_ROOT;
-  auto unit = frontend::loadUnit(root + "/tests/golden/plan/either_region.tp", sources, diags, {{}, root});
-  frontend::FileId file = sources.add("random.tp", w.text);
-  auto world = world::loadWorld(file, file, sources, diags);
-  frontend::ast::Decl* outline = unit ? runtime::findOutline(*unit, diags) : nullptr;
-  std::optional<runtime::PreparedOutline> prepared;
-  if (outline && world) {
-    runtime::PlanRequest request;
-    request.maxLength = w.maxLength;
-    request.binds = {"machine=machine", "storage=storage"};
-    prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
-  }
-  diags.flush();
-  if (!prepared) {
-    answer.problems = err.str();
-    return answer;
-  }
-  runtime::PlanOptions options;
-  options.timeoutSeconds = 20;
-  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                          options, sources);
-  answer.kind = outcome.kind;
-  if (outcome.kind == runtime::PlanOutcome::Kind::Found) {
-    auto report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
-    answer.checkerAccepts = report.valid();
-    for (const auto& v : report.violations) answer.problems += v.describe() + "\n";
-  }
-  return answer;
+testing::PlannerAnswer plan(const RandomWorld& w) {
+  testing::RandomPlanRequest r;
+  r.outlinePath = "tests/golden/plan/either_region.tp";
+  r.binds = {"machine=machine", "storage=storage"};
+  return testing::planRandomWorld(w, r);
 }
 
 }  // namespace
@@ -145,7 +112,7 @@ TEST_CASE("an outline `if` with overlapping guards agrees with a brute force ove
   for (int i = 0; i < kWorlds; ++i) {
     RandomWorld w = generate(rng);
     bool exists = EitherBruteForce(w).planExists();
-    Answer answer = plan(w);
+    testing::PlannerAnswer answer = plan(w);
     CAPTURE(i);
     CAPTURE(w.maxLength);
     CAPTURE(w.text);

@@ -10,6 +10,7 @@
 // reproduces exactly; its message prints the world.
 #include <doctest/doctest.h>
 
+#include "random_plan.h"
 #include "random_worlds.h"
 
 #include <fmt/format.h>
@@ -41,52 +42,13 @@ using testing::Outline;
 using testing::generate;
 
 
-struct PlannerAnswer {
-  runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
-  bool checkerAccepts = false;
-  std::int64_t total = 0;
-  std::string problems;  // diagnostics and checker violations, for the failure message
-  std::array<std::size_t, runtime::kNogoodKinds> nogoods{};
-};
+using testing::PlannerAnswer;
 
 PlannerAnswer runPlanner(const RandomWorld& w, Outline which, runtime::PlanOptions options = {}) {
-  PlannerAnswer answer;
-  frontend::SourceManager sources;
-  std::ostringstream err;
-  frontend::Diagnostics diags(sources, err);
-  std::string root = TAMPC_SOURCE_ROOT;
-  const char* path = which == Outline::Thesis ? "/outlines/thesis.tp" : "/outlines/pack_process_store.tp";
-  auto unit = frontend::loadUnit(root + path, sources, diags, {{}, root});
-  frontend::FileId file = sources.add("random.tp", w.text);
-  auto world = world::loadWorld(file, file, sources, diags);
-  frontend::ast::Decl* outline = unit ? runtime::findOutline(*unit, diags) : nullptr;
-  std::optional<runtime::PreparedOutline> prepared;
-  if (outline && world) {
-    runtime::PlanRequest request;
-    request.maxLength = w.maxLength;
-    prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
-  }
-  diags.flush();
-  if (!prepared) {
-    answer.problems = err.str();
-    return answer;
-  }
-  // A hang is a failure with a message, not a stuck test. The limit is generous: with one nogood
-  // kind alone and no travel bound, the shipped outlines' put-down `if` (whose untaken branch
-  // leaves its holes free, so each of their values is another choice to backtrack over) takes
-  // a few worlds past 20 s on a loaded 2-core machine. Known; issue 18's note says what is left.
-  options.timeoutSeconds = 90;
-  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                          options, sources);
-  answer.kind = outcome.kind;
-  answer.nogoods = outcome.stats.nogoods;
-  if (outcome.kind == runtime::PlanOutcome::Kind::Found) {
-    auto report = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared));
-    answer.checkerAccepts = report.valid();
-    answer.total = outcome.plan.totalLength();
-    for (const auto& v : report.violations) answer.problems += v.describe() + "\n";
-  }
-  return answer;
+  testing::RandomPlanRequest r;
+  r.outlinePath = which == Outline::Thesis ? "outlines/thesis.tp" : "outlines/pack_process_store.tp";
+  r.options = options;
+  return testing::planRandomWorld(w, r);
 }
 
 // Every plan passes the checker and within the bound; "no plan" exactly where the brute force

@@ -14,6 +14,7 @@
 // random_worlds.h states them and each menu entry's meaning as written here.
 #include <doctest/doctest.h>
 
+#include "random_plan.h"
 #include "random_worlds.h"
 
 #include <optional>
@@ -244,51 +245,12 @@ class UserActionBruteForce : testing::Placement {
   std::vector<bool> done_ = std::vector<bool>(w_.objects.size(), false);
 };
 
-struct Answer {
-  runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
-  bool checkerAccepts = false;
-  std::string problems;
-};
-
-Answer plan(const RandomWorld& w, const std::string& outlineText) {
-  Answer answer;
-  frontend::SourceManager sources;
-  std::ostringstream err;
-  frontend::Diagnostics diags(sources, err);
-  std::string root = TAMPC_SOURCE_ROOT;
-  frontend::ast::Unit unit;
-  auto stdlib = frontend::readSource(root + "/stdlib/tamp.tp", sources, diags);
-  REQUIRE(stdlib);
-  unit.modules.push_back(frontend::parseModule(*stdlib, sources, diags));
-  unit.modules.push_back(frontend::parseModule(sources.add("user_actions.tp", outlineText), sources, diags));
-  frontend::checkUnit(unit, diags);
-  frontend::FileId file = sources.add("random.tp", w.text);
-  auto world = diags.hasErrors() ? std::nullopt : world::loadWorld(file, file, sources, diags);
-  frontend::ast::Decl* outline = world ? runtime::findOutline(unit, diags) : nullptr;
-  std::optional<runtime::PreparedOutline> prepared;
-  if (outline) {
-    runtime::PlanRequest request;
-    request.maxLength = w.maxLength;
-    request.binds = {"storage=storage"};
-    prepared = runtime::prepareOutline(unit, *outline, *world, request, diags);
-  }
-  diags.flush();
-  if (!prepared) {
-    answer.problems = err.str();
-    return answer;
-  }
-  runtime::PlanOptions options;
-  options.timeoutSeconds = 60;  // generous: a sanitizer build under load, never the verdict
-  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                          options, sources);
-  answer.kind = outcome.kind;
-  if (outcome.kind == runtime::PlanOutcome::Kind::Found) {
-    auto report = runtime::checkOutlinePlan(outcome.plan, unit, *outline, *world,
-                                            runtime::checkParams(prepared->bindings), sources);
-    answer.checkerAccepts = report.valid();
-    for (const auto& v : report.violations) answer.problems += v.describe() + "\n";
-  }
-  return answer;
+testing::PlannerAnswer plan(const RandomWorld& w, const std::string& outlineText) {
+  testing::RandomPlanRequest r;
+  r.outlineText = outlineText;
+  r.binds = {"storage=storage"};
+  r.judge = testing::Judge::OutlineReplay;
+  return testing::planRandomWorld(w, r);
 }
 
 }  // namespace
@@ -304,7 +266,7 @@ TEST_CASE("random user actions over user state: plans pass the outline-aware che
     bool exists = UserActionBruteForce(w, actions).planExists();
     // Worlds where the moves alone have a plan and the user actions rule it out.
     blockedByActions += !exists && UserActionBruteForce(w, UserActions{}).planExists();
-    Answer answer = plan(w, outline);
+    testing::PlannerAnswer answer = plan(w, outline);
     CAPTURE(i);
     CAPTURE(w.text);
     CAPTURE(outline);
