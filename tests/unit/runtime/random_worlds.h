@@ -157,6 +157,32 @@ class Placement {
     traveled += w_.dist[from][to];
     return true;
   }
+  // The same within `require always traveled <= max_length`.
+  bool driveWithin(int from, int to, std::int64_t& traveled) const {
+    return drive(from, to, traveled) && traveled <= w_.maxLength;
+  }
+  // findPlace(?slot, region); pickup(o, ?p1); place(o, ?slot, ?p2), under `traveled <=
+  // max_length`, for every slot: `next(robot, traveled)` with o on the slot, until one is true.
+  template <typename Next>
+  bool pickAndPlace(int o, int region, int robot, std::int64_t traveled, Next next) {
+    auto from = loc_[o];
+    if (!from || !clear(*from)) return false;
+    for (int s = 0; s < slots(); ++s) {
+      if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;  // findPlace, before the pickup
+      std::int64_t t = traveled;
+      int pickupBase = w_.slotBase[*from];
+      if (!driveWithin(robot, pickupBase, t)) continue;
+      loc_[o].reset();
+      bool found = !occupied(s) && clear(s) && driveWithin(pickupBase, w_.slotBase[s], t);
+      if (found) {
+        loc_[o] = s;
+        found = next(w_.slotBase[s], t);
+      }
+      loc_[o] = from;
+      if (found) return true;
+    }
+    return false;
+  }
 
   const RandomWorld& w_;
   std::vector<std::optional<int>> loc_;

@@ -38,7 +38,7 @@ class EitherBruteForce : testing::Placement {
     if (!held) return objects(done, 0, w_.robot, 0);  // the `skip` branch
     for (int s = 0; s < slots(); ++s) {  // the put-down branch, on every free, clear slot
       std::int64_t t = 0;
-      if (occupied(s) || !clear(s) || !travel(w_.robot, w_.slotBase[s], t)) continue;
+      if (occupied(s) || !clear(s) || !driveWithin(w_.robot, w_.slotBase[s], t)) continue;
       loc_[*held] = s;
       bool found = objects(done, 0, w_.slotBase[s], t);
       loc_[*held].reset();
@@ -48,7 +48,6 @@ class EitherBruteForce : testing::Placement {
   }
 
  private:
-  bool travel(int from, int to, std::int64_t& traveled) const { return drive(from, to, traveled) && traveled <= w_.maxLength; }
   bool settled(int o) const {
     return loc_[o] && (w_.inRegion(*loc_[o], testing::kMachine) || w_.inRegion(*loc_[o], testing::kStorage));
   }
@@ -73,27 +72,9 @@ class EitherBruteForce : testing::Placement {
     return false;
   }
 
-  // findPlace(?slot, region); pickup(o, ?p1); place(o, ?slot, ?p2), for every slot.
   bool move(int o, int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
-    auto from = loc_[o];
-    if (!from || !clear(*from)) return false;
-    for (int s = 0; s < slots(); ++s) {
-      if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;
-      std::int64_t t = traveled;
-      int pickupBase = w_.slotBase[*from];
-      if (!travel(robot, pickupBase, t)) continue;
-      loc_[o].reset();
-      bool found = !occupied(s) && clear(s) && travel(pickupBase, w_.slotBase[s], t);
-      if (found) {
-        loc_[o] = s;
-        found = objects(done, count + 1, w_.slotBase[s], t);
-      }
-      loc_[o] = from;
-      if (found) return true;
-    }
-    return false;
+    return pickAndPlace(o, region, robot, traveled, [&](int at, std::int64_t t) { return objects(done, count + 1, at, t); });
   }
-
 };
 
 testing::PlannerAnswer plan(const RandomWorld& w) {

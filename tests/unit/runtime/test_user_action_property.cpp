@@ -160,7 +160,7 @@ class UserActionBruteForce : testing::Placement {
     if (!held) return afterPutDown(w_.robot, 0);
     for (int s = 0; s < slots(); ++s) {  // the put-down branch, on every free, clear slot
       std::int64_t t = 0;
-      if (occupied(s) || !clear(s) || !travel(w_.robot, w_.slotBase[s], t)) continue;
+      if (occupied(s) || !clear(s) || !driveWithin(w_.robot, w_.slotBase[s], t)) continue;
       loc_[*held] = s;
       bool found = afterPutDown(w_.slotBase[s], t);
       loc_[*held].reset();
@@ -170,7 +170,6 @@ class UserActionBruteForce : testing::Placement {
   }
 
  private:
-  bool travel(int from, int to, std::int64_t& traveled) const { return drive(from, to, traveled) && traveled <= w_.maxLength; }
 
   // sweep(storage): its `requires` on the state before, then mark(x) for every object standing in
   // the storage (all at once), then the tally.
@@ -213,31 +212,17 @@ class UserActionBruteForce : testing::Placement {
     return false;
   }
 
+  // findPlace(?slot, storage); pickup; place; then tag(o): its `requires`, then its effects.
   bool store(int o, int robot, std::int64_t traveled, std::size_t count) {
-    auto from = loc_[o];
-    if (!from || !clear(*from)) return false;
-    for (int s = 0; s < slots(); ++s) {
-      if (!w_.inRegion(s, testing::kStorage) || occupied(s) || !clear(s)) continue;  // findPlace
-      std::int64_t t = traveled;
-      int pickupBase = w_.slotBase[*from];
-      if (!travel(robot, pickupBase, t)) continue;
-      loc_[o].reset();
-      bool found = !occupied(s) && clear(s) && travel(pickupBase, w_.slotBase[s], t);
-      if (found) {
-        loc_[o] = s;
-        UserState before = user_;
-        found = a_.tagAllowed(user_, o);
-        if (found) {
-          user_.mark[o] = UserActions::valueOf(a_.tagValue, user_.mark[o]);
-          user_.tally += a_.tagAdd;
-          found = objects(w_.slotBase[s], t, count + 1);
-        }
-        user_ = before;
-      }
-      loc_[o] = from;
-      if (found) return true;
-    }
-    return false;
+    return pickAndPlace(o, testing::kStorage, robot, traveled, [&](int at, std::int64_t t) {
+      if (!a_.tagAllowed(user_, o)) return false;
+      UserState before = user_;
+      user_.mark[o] = UserActions::valueOf(a_.tagValue, user_.mark[o]);
+      user_.tally += a_.tagAdd;
+      bool found = objects(at, t, count + 1);
+      user_ = before;
+      return found;
+    });
   }
 
   const UserActions& a_;
