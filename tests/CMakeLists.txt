@@ -1,11 +1,20 @@
-# Unit tests: one doctest executable per phase, built from tests/unit/<phase>/*.cpp.
+# Unit tests: one doctest executable per phase, built from tests/unit/<phase>/*.cpp, with
+# doctest's main compiled once for all of them.
+add_library(tampc_doctest_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/unit/doctest_main.cpp)
+target_link_libraries(tampc_doctest_main PRIVATE doctest::doctest)
+# The test code itself is compiled without optimisation: the libraries it calls keep theirs
+# (where the time goes), and the doctest-heavy sources were half of the sanitizer build's 27
+# CPU-minutes at -O1 (a third less compile time for them with GCC too).
+set(TAMPC_TEST_OPTIONS ${TAMPC_WARNINGS} -O0)
+target_compile_options(tampc_doctest_main PRIVATE ${TAMPC_TEST_OPTIONS})
+
 function(tampc_unit_tests phase)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${phase}/*.cpp)
   if(NOT sources)
     return()
   endif()
-  add_executable(unit_${phase} ${CMAKE_CURRENT_SOURCE_DIR}/unit/doctest_main.cpp ${sources})
-  target_compile_options(unit_${phase} PRIVATE ${TAMPC_WARNINGS})
+  add_executable(unit_${phase} $<TARGET_OBJECTS:tampc_doctest_main> ${sources})
+  target_compile_options(unit_${phase} PRIVATE ${TAMPC_TEST_OPTIONS})
   target_link_libraries(unit_${phase} PRIVATE ${ARGN} doctest::doctest)
   target_compile_definitions(unit_${phase} PRIVATE TAMPC_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
   # One CTest test per source file (doctest's --source-file filter), so that `ctest -j` runs the
@@ -55,6 +64,9 @@ file(GLOB_RECURSE wp_programs CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/outlines/*.tp ${PROJECT_SOURCE_DIR}/examples/*.tp
      ${CMAKE_CURRENT_SOURCE_DIR}/golden/wp/*.tp ${CMAKE_CURRENT_SOURCE_DIR}/differential/*.tp)
 list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/unknown/")
+# Nor the depth-limit case, whose answer is an error before any obligation (its golden checks
+# it), and which is the slowest input of all under the sanitizers.
+list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/fail_deep_effect\\.tp$")
 add_test(NAME differential/wp-smt2-agrees-with-check
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_smt2_agreement.py
                  --tampc $<TARGET_FILE:tampc> --z3 ${Z3_EXECUTABLE} ${wp_programs}

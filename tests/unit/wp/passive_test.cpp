@@ -23,10 +23,12 @@ gcl::Command at(std::uint32_t offset, decltype(gcl::Command{}.node) node) {
   return gcl::Command{frontend::Span{1, offset, offset + 1}, std::move(node)};
 }
 
-// `x := x*y + 1`, n times.
-gcl::Block chain(std::size_t n) {
+// `x := (...(x*y + 1)*y + 1 ...)*y + 1` with `levels` levels (each adds two to the depth), n times.
+gcl::Block chain(std::size_t n, int levels = 1) {
+  Term value = x();
+  for (int l = 0; l < levels; ++l) value = add(mul(value, y()), intConst(1));
   gcl::Block b;
-  for (std::size_t i = 0; i < n; ++i) b.push_back(at(i, gcl::Assign{{x()}, {add(mul(x(), y()), intConst(1))}}));
+  for (std::size_t i = 0; i < n; ++i) b.push_back(at(i, gcl::Assign{{x()}, {value}}));
   return b;
 }
 
@@ -68,21 +70,23 @@ TEST_CASE("wp refuses a result deeper than the limit, naming the statement") {
   WpContext ctx;
   ctx.simplify = false;
   Term post = compare(Kind::Ge, x(), intConst(0));
-  // The post is 2 levels deep and each statement (read from the back) adds two; the first
+  // The post is 2 levels deep and each statement (read from the back) adds 2L; the first
   // statement past the limit is the one named. Terms this deep need the stack tampc gives its
-  // command (limits.h), more than a test's main thread has under AddressSanitizer.
-  std::size_t n = kMaxTermDepth / 2 + 5;
-  std::size_t k = (kMaxTermDepth - 2) / 2 + 1;
+  // command (limits.h), more than a test's main thread has under AddressSanitizer. (L = 16, so
+  // that the expanded wp, quadratic in the statements, takes 1/16 of the time of L = 1.)
+  constexpr std::size_t kLevels = 16;
+  std::size_t n = kMaxTermDepth / (2 * kLevels) + 5;
+  std::size_t k = (kMaxTermDepth - 2) / (2 * kLevels) + 1;
   std::optional<TermTooDeep> caught;
   onLargeStack([&] {
     try {
-      wp(chain(n), post, ctx);
+      wp(chain(n, kLevels), post, ctx);
     } catch (const TermTooDeep& e) {
       caught = e;
     }
   });
   REQUIRE(caught.has_value());
-  CHECK(caught->depth == 2 + 2 * k);
+  CHECK(caught->depth == 2 + 2 * kLevels * k);
   CHECK(caught->span.begin == n - k);
 }
 
