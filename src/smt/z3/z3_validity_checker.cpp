@@ -2,6 +2,12 @@
 // model's values when Z3 finds one.
 #include <z3++.h>
 
+#include <chrono>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <thread>
+
 #include "smt/z3/formula_to_z3.h"
 #include "smt/z3/module.h"
 
@@ -17,43 +23,83 @@ std::string valueText(const z3::expr& v) {
   return v.to_string();
 }
 
+// Interrupts the context when the query outlives its time: Z3's own `timeout` parameter is not
+// looked at in every phase (1000 passive assignments `x := x + Y` ran 36 s under a 10 s
+// timeout, in its preprocessing), while an interrupt is (z3's command line does the same for -T).
+class Watchdog {
+ public:
+  Watchdog(z3::context& ctx, unsigned timeoutMs) {
+    if (timeoutMs == 0 || timeoutMs == std::numeric_limits<unsigned>::max()) return;  // no limit
+    thread_ = std::thread([this, &ctx, timeoutMs] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!stopped_.wait_for(lock, std::chrono::milliseconds(timeoutMs), [this] { return done_; })) ctx.interrupt();
+    });
+  }
+  ~Watchdog() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    stopped_.notify_all();
+    thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable stopped_;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 class Z3Validity final : public Z3ValidityChecker {
  public:
-  explicit Z3Validity(unsigned timeoutMs) : solver_(ctx_), toZ3_(ctx_) {
-    z3::params p(ctx_);
-    p.set("timeout", timeoutMs);
-    solver_.set(p);
-  }
+  explicit Z3Validity(unsigned timeoutMs) : timeoutMs_(timeoutMs), toZ3_(ctx_) {}
 
+  // A fresh solver per claim (the axioms are asserted again anyway): popping a scope after a
+  // large check took Z3 longer than the check (35 s after 1000 passive assignments).
   Z3Answer check(const std::vector<wp::Term>& axioms, const wp::Term& claim,
                  const std::vector<wp::Term>& shown) override {
     Z3Answer answer;
-    solver_.push();
-    for (const auto& axiom : axioms) solver_.add(toZ3_.translate(axiom));
-    solver_.add(!toZ3_.translate(claim));
-    switch (solver_.check()) {
+    z3::solver solver(ctx_);
+    z3::params p(ctx_);
+    p.set("timeout", timeoutMs_);
+    solver.set(p);
+    // In a scope, as before, so that Z3 uses its incremental core: quantified claims (the
+    // simplifier's test) were undecided twice as often without it. The scope is never popped.
+    solver.push();
+    for (const auto& axiom : axioms) solver.add(toZ3_.translate(axiom));
+    solver.add(!toZ3_.translate(claim));
+    z3::check_result verdict;
+    {
+      Watchdog watchdog(ctx_, timeoutMs_);
+      verdict = solver.check();
+    }
+    switch (verdict) {
       case z3::unsat: answer.verdict = Verdict::Valid; break;
       case z3::sat: {
         answer.verdict = Verdict::Fails;
-        z3::model model = solver_.get_model();
+        z3::model model = solver.get_model();
         for (const auto& t : shown) answer.values.push_back(valueText(model.eval(toZ3_.translate(t), true)));
         break;
       }
       case z3::unknown:
         answer.verdict = Verdict::Unknown;
-        answer.reason = solver_.reason_unknown();
+        answer.reason = solver.reason_unknown();
         // Z3 says `canceled` when its timer stops a query midway and `timeout` when it expires
         // between steps; for the user both are the timeout they set.
-        if (answer.reason == "canceled") answer.reason = "timeout";
+        // The watchdog's interrupt says `interrupted`.
+        if (answer.reason == "canceled" || answer.reason == "interrupted") answer.reason = "timeout";
         break;
     }
-    solver_.pop();
     return answer;
   }
 
  private:
+  unsigned timeoutMs_;
   z3::context ctx_;
-  z3::solver solver_;
   FormulaToZ3 toZ3_;
 };
 
