@@ -4,11 +4,14 @@
 // around the expression. Guarantees: every checked Expr has its sort (Error after an error, so
 // that one mistake gives one diagnostic); every NameRef and Apply says what it refers to (ref,
 // builtin, decl); a fresh hole in an open scope is declared with the sort its place expects.
+#include <algorithm>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "frontend/checker_internal.h"
+
+#include <algorithm>
 
 namespace tampc::frontend::check_detail {
 namespace {
@@ -58,6 +61,22 @@ bool Checker::isFreshHole(const Expr& expr) {
   return hole && holeMode_ == HoleMode::Open && !findHole(hole->name);
 }
 
+namespace {
+
+// `if` digits `_` digits: the lowering names the choice holes of an outline's `if`s so (wp's
+// lower.cpp), and a user hole of that name would share their unknown.
+bool reservedHoleName(const std::string& name) {
+  auto digits = [&](std::size_t from, std::size_t to) {
+    return from < to && std::all_of(name.begin() + static_cast<std::ptrdiff_t>(from),
+                                    name.begin() + static_cast<std::ptrdiff_t>(to),
+                                    [](char c) { return c >= '0' && c <= '9'; });
+  };
+  std::size_t bar = name.find('_');
+  return name.rfind("if", 0) == 0 && bar != std::string::npos && digits(2, bar) && digits(bar + 1, name.size());
+}
+
+}  // namespace
+
 // Holes check their own fit, since a conflict is about the hole, not the expression.
 Sort Checker::sortOf(Expr& expr, HoleRef& ref, const Expect& expect) {
   if (holeMode_ == HoleMode::Forbidden) {
@@ -70,6 +89,12 @@ Sort Checker::sortOf(Expr& expr, HoleRef& ref, const Expect& expect) {
     if (holeMode_ == HoleMode::VisibleOnly) {
       if (firstReport("?" + ref.name))
         diags_.error(DiagKind::HoleNotAllowed, expr.span, fmt::runtime(holeContext_), ref.name);
+      return kErrorSort;
+    }
+    if (reservedHoleName(ref.name)) {
+      diags_.error(DiagKind::ReservedHoleName, expr.span,
+                   "`?{}` is the name of a choice hole of an outline `if` (`?ifK_j`, docs/language.md); name it otherwise",
+                   ref.name);
       return kErrorSort;
     }
     // An unknown is a world element or a number, never `none`. An Error expectation (after an
