@@ -77,52 +77,14 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
   }
 }
 
-namespace {
-
-void addHoles(const Term& t, std::set<std::string>& out) {
-  if (t.isNull()) return;
-  for (const auto& h : wp::holes(t)) out.insert(h.name);
-}
-
-void collectRead(const gcl::Block& block, const TakenBranches& taken, std::set<std::string>& out) {
-  for (const auto& c : block) {
-    std::visit(
-        [&](const auto& n) {
-          using T = std::decay_t<decltype(n)>;
-          if constexpr (std::is_same_v<T, gcl::Assign>) {
-            for (const auto& t : n.targets) addHoles(t, out);
-            for (const auto& v : n.values) addHoles(v, out);
-          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
-            addHoles(n.guard, out);
-            addHoles(n.target, out);
-            addHoles(n.value, out);
-          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
-            addHoles(n.condition, out);
-          } else if constexpr (std::is_same_v<T, gcl::Call>) {
-            for (const auto& a : n.args) addHoles(a, out);
-            collectRead(n.body, taken, out);
-          } else if constexpr (std::is_same_v<T, gcl::If>) {
-            for (const auto& b : n.branches) {
-              if (n.angelic && !taken.count(&b)) continue;
-              addHoles(b.guard, out);
-              collectRead(b.body, taken, out);
-            }
-          } else if constexpr (std::is_same_v<T, gcl::Do>) {
-            for (const auto& b : n.branches) {
-              addHoles(b.guard, out);
-              collectRead(b.body, taken, out);
-            }
-          }
-        },
-        c.node);
-  }
-}
-
-}  // namespace
-
 std::set<std::string> holesRead(const gcl::Block& block, const TakenBranches& taken) {
   std::set<std::string> out;
-  collectRead(block, taken, out);
+  gcl::forEachTerm(
+      block,
+      [&](const Term& t) {
+        for (const auto& h : wp::holes(t)) out.insert(h.name);
+      },
+      [&](const gcl::If& i, const gcl::Guarded& b) { return !i.angelic || taken.count(&b) > 0; });
   return out;
 }
 

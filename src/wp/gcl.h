@@ -5,6 +5,7 @@
 // effects with parameters and `out` holes replaced by the call's arguments.
 //
 // A Block is a sequence (`S1; S2`); the IR has no separate Seq node.
+#include <functional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -118,6 +119,13 @@ struct Command {
 
 // The disjunction of the guards (Dijkstra's BB).
 Term guardsDisjunction(const std::vector<Guarded>& branches);
+
+// Calls `visit` on every term of `block`: assignment targets and values, `forall` updates'
+// guards, targets and values, assert conditions, call arguments, branch guards, loop invariants
+// and bounds, recursing into call bodies and branches. A branch of an `if` is entered only when
+// `enter(if, branch)` says so (every branch when `enter` is empty).
+void forEachTerm(const Block& block, const std::function<void(const Term&)>& visit,
+                 const std::function<bool(const If&, const Guarded&)>& enter = {});
 
 // A hash consistent with `==` (from the terms' cached hashes, so it does not walk them).
 struct BlockHash {

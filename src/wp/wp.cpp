@@ -18,6 +18,46 @@ Term gcl::guardsDisjunction(const std::vector<Guarded>& branches) {
   return mkOr(std::move(guards));
 }
 
+void gcl::forEachTerm(const Block& block, const std::function<void(const Term&)>& visit,
+                      const std::function<bool(const If&, const Guarded&)>& enter) {
+  auto term = [&](const Term& t) {
+    if (!t.isNull()) visit(t);
+  };
+  for (const auto& c : block) {
+    std::visit(
+        [&](const auto& n) {
+          using T = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<T, Assign>) {
+            for (const auto& t : n.targets) term(t);
+            for (const auto& v : n.values) term(v);
+          } else if constexpr (std::is_same_v<T, ForallUpdate>) {
+            term(n.guard);
+            term(n.target);
+            term(n.value);
+          } else if constexpr (std::is_same_v<T, Assert>) {
+            term(n.condition);
+          } else if constexpr (std::is_same_v<T, Call>) {
+            for (const auto& a : n.args) term(a);
+            forEachTerm(n.body, visit, enter);
+          } else if constexpr (std::is_same_v<T, If>) {
+            for (const auto& b : n.branches) {
+              if (enter && !enter(n, b)) continue;
+              term(b.guard);
+              forEachTerm(b.body, visit, enter);
+            }
+          } else if constexpr (std::is_same_v<T, Do>) {
+            for (const auto& b : n.branches) {
+              term(b.guard);
+              forEachTerm(b.body, visit, enter);
+            }
+            term(n.invariant);
+            term(n.bound);
+          }
+        },
+        c.node);
+  }
+}
+
 std::size_t gcl::BlockHash::operator()(const Block& block) const {
   std::size_t h = block.size();
   auto mix = [&](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
@@ -189,41 +229,8 @@ void collectNames(const Term& t, std::vector<std::string>& out) {
   });
 }
 
-void collectNames(const gcl::Block& block, std::vector<std::string>& out);
-
-void collectGuarded(const std::vector<gcl::Guarded>& branches, std::vector<std::string>& out) {
-  for (const auto& b : branches) {
-    collectNames(b.guard, out);
-    collectNames(b.body, out);
-  }
-}
-
 void collectNames(const gcl::Block& block, std::vector<std::string>& out) {
-  for (const auto& c : block) {
-    std::visit(
-        [&](const auto& n) {
-          using T = std::decay_t<decltype(n)>;
-          if constexpr (std::is_same_v<T, gcl::Assign>) {
-            for (const auto& t : n.targets) collectNames(t, out);
-            for (const auto& v : n.values) collectNames(v, out);
-          } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
-            collectNames(n.guard, out);
-            collectNames(n.target, out);
-            collectNames(n.value, out);
-          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
-            collectNames(n.condition, out);
-          } else if constexpr (std::is_same_v<T, gcl::Call>) {
-            collectNames(n.body, out);
-          } else if constexpr (std::is_same_v<T, gcl::If>) {
-            collectGuarded(n.branches, out);
-          } else if constexpr (std::is_same_v<T, gcl::Do>) {
-            collectGuarded(n.branches, out);
-            collectNames(n.invariant, out);
-            collectNames(n.bound, out);
-          }
-        },
-        c.node);
-  }
+  gcl::forEachTerm(block, [&](const Term& t) { collectNames(t, out); });
 }
 
 }  // namespace
