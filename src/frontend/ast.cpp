@@ -67,4 +67,22 @@ const char* requireKindSpelling(RequireKind kind) {
   return "?";
 }
 
+void forEachChild(const Expr& e, const std::function<void(const Expr&)>& visit) {
+  std::visit(
+      [&](const auto& n) {
+        using T = std::decay_t<decltype(n)>;
+        if constexpr (std::is_same_v<T, Apply>) {
+          for (const auto& a : n.args) visit(*a);
+        } else if constexpr (std::is_same_v<T, Unary>) {
+          visit(*n.operand);
+        } else if constexpr (std::is_same_v<T, Binary>) {
+          visit(*n.lhs);
+          visit(*n.rhs);
+        } else if constexpr (std::is_same_v<T, Quantified>) {
+          visit(*n.body);
+        }
+      },
+      e.node);
+}
+
 }  // namespace tampc::frontend::ast

@@ -5,6 +5,7 @@
 //
 // Closed node sets are std::variants, so every consumer's std::visit must handle each case.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -106,6 +107,10 @@ struct Expr {
                Quantified, ErrorExpr>
       node;
 };
+
+// Calls `visit` on each direct sub-expression of `e` (arguments, operands, a quantifier's body),
+// in source order; literals, names and holes have none.
+void forEachChild(const Expr& e, const std::function<void(const Expr&)>& visit);
 
 // ---------------------------------------------------------------------------------------------
 // Statements

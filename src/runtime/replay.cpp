@@ -39,27 +39,11 @@ void collectAvoided(const ast::Expr& e, const OutlineParams& params, std::vector
 
 // The name of the one hole of a `require path` condition (E0218 makes it exactly one).
 std::string holeOf(const ast::Expr& e) {
+  if (const auto* hole = std::get_if<ast::HoleRef>(&e.node)) return hole->name;
   std::string found;
-  auto visit = [&](auto& self, const ast::Expr& x) -> void {
-    std::visit(
-        [&](const auto& n) {
-          using T = std::decay_t<decltype(n)>;
-          if constexpr (std::is_same_v<T, ast::HoleRef>) {
-            if (found.empty()) found = n.name;
-          } else if constexpr (std::is_same_v<T, ast::Apply>) {
-            for (const auto& a : n.args) self(self, *a);
-          } else if constexpr (std::is_same_v<T, ast::Unary>) {
-            self(self, *n.operand);
-          } else if constexpr (std::is_same_v<T, ast::Binary>) {
-            self(self, *n.lhs);
-            self(self, *n.rhs);
-          } else if constexpr (std::is_same_v<T, ast::Quantified>) {
-            self(self, *n.body);
-          }
-        },
-        x.node);
-  };
-  visit(visit, e);
+  ast::forEachChild(e, [&](const ast::Expr& child) {
+    if (found.empty()) found = holeOf(child);
+  });
   return found;
 }
 

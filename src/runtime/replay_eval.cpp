@@ -93,26 +93,22 @@ std::vector<std::string> unjudgeable(const ast::Expr& expr) {
     std::visit(
         [&](const auto& n) {
           using T = std::decay_t<decltype(n)>;
-          if constexpr (std::is_same_v<T, ast::NameRef>) {
+          if constexpr (std::is_same_v<T, ast::Apply>) {
+            ast::forEachChild(e, [&](const ast::Expr& child) { self(self, child); });  // the arguments first
             if (n.ref == ast::RefKind::Predicate || n.ref == ast::RefKind::Function) callee(n.decl);
-          } else if constexpr (std::is_same_v<T, ast::Apply>) {
-            for (const auto& a : n.args) self(self, *a);
+            return;
+          } else if constexpr (std::is_same_v<T, ast::NameRef>) {
             if (n.ref == ast::RefKind::Predicate || n.ref == ast::RefKind::Function) callee(n.decl);
-          } else if constexpr (std::is_same_v<T, ast::Unary>) {
-            self(self, *n.operand);
-          } else if constexpr (std::is_same_v<T, ast::Binary>) {
-            self(self, *n.lhs);
-            self(self, *n.rhs);
           } else if constexpr (std::is_same_v<T, ast::Quantified>) {
             for (const auto& b : n.binders)
               if (b.sort.sort.base == BaseSort::Int)
                 note(fmt::format("its quantifier over `{}: Int` has no finite range", b.name));
-            self(self, *n.body);
           } else if constexpr (std::is_same_v<T, ast::ErrorExpr>) {
             note("it did not pass the frontend's checks");
           }
         },
         e.node);
+    if (!std::holds_alternative<ast::Apply>(e.node)) ast::forEachChild(e, [&](const ast::Expr& child) { self(self, child); });
   };
   visit(visit, expr);
   return problems;

@@ -18,6 +18,8 @@ import subprocess
 import sys
 import tempfile
 
+from report import report
+
 OBLIGATION = re.compile(r"^  (\S+) \(.*\): ")
 VERDICT = re.compile(r"^    (valid|fails|unknown)\b")
 VARS = ["x", "y", "z"]
@@ -118,13 +120,7 @@ def main():
                 f.write(text)
             c, d = compare(args.tampc, path, text, problems)
             compared, decided = compared + c, decided + d
-    for p in problems:
-        print(p)
-    print(f"{compared} obligations compared, {decided} decided by both, {len(problems)} disagreements")
-    if compared == 0 or decided < compared * 3 // 4:
-        print("too few obligations decided for the comparison to mean anything")
-        return 1
-    return 1 if problems else 0
+    return report(problems, compared, decided)
 
 
 if __name__ == "__main__":

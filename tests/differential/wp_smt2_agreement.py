@@ -15,6 +15,8 @@ import re
 import subprocess
 import sys
 
+from report import report
+
 OBLIGATION = re.compile(r"^  (\S+) \(.*\): ")
 VERDICT = re.compile(r"^    (valid|fails|unknown)\b")
 
@@ -72,13 +74,7 @@ def main():
             decided += 1
             if verdict != other:
                 problems.append(f"{path}: {name}: --check says {verdict}, z3 on the smt2 script says {other}")
-    for p in problems:
-        print(p)
-    print(f"{compared} obligations compared, {decided} decided by both, {len(problems)} disagreements")
-    if compared == 0 or decided < compared * 3 // 4:
-        print("too few obligations decided for the comparison to mean anything")
-        return 1
-    return 1 if problems else 0
+    return report(problems, compared, decided)
 
 
 if __name__ == "__main__":
