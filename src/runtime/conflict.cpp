@@ -179,16 +179,30 @@ std::vector<Literal> ConflictAnalysis::literalsOf(const Conflict& c, const CellS
 
 // The requirement to name: one that bounds an Int kept as a lower bound when there is one (the
 // travel ran out: the bound is the cause, not the route that would exceed it), else the latest
-// written one.
+// written one; but first of all one that every conflict of this state needs (refute.h): a
+// restriction that left this iteration no other choice comes before the later iteration's
+// conflict (a learned requirement) that the remaining choices all lead into.
 std::size_t ConflictAnalysis::labelOf(const Conflict& c, const std::vector<Requirement>& reqs,
                              const std::set<std::size_t>& bounds) const {
-  std::vector<std::size_t> used, bounding;
+  std::vector<std::size_t> needed = refuter_.neededLabels(c.state, labels_, c.base, c.learned, reqs);
+  std::vector<std::size_t> used, bounding, neededBounding;
   for (const auto& r : reqs) {
     used.push_back(r.label);
     if (std::any_of(bounds.begin(), bounds.end(), [&](std::size_t id) { return readsSymbol(r.term, c.state.symbols()[id].name); }))
       bounding.push_back(r.label);
   }
-  return labels_.best(bounding).value_or(labels_.best(used).value_or(used.front()));
+  for (std::size_t id : bounding)
+    if (std::find(needed.begin(), needed.end(), id) != needed.end()) neededBounding.push_back(id);
+  std::optional<std::size_t> chosen, deepest = labels_.best(used);
+  for (const auto* ids : {&neededBounding, &needed, &bounding, &used})
+    if ((chosen = labels_.best(*ids))) break;
+  if (!chosen) return used.front();
+  // A needed requirement of this segment that only narrowed the choices that all lead into a
+  // later iteration's conflict (learned here) is not named: the choices it excluded were never
+  // tried, so whether dropping it helps is not known here. The later conflict is named, with its
+  // iteration: the one no run gets past.
+  if (deepest && labels_[*deepest].depth > labels_[*chosen].depth) return *deepest;
+  return *chosen;
 }
 
 
@@ -377,10 +391,16 @@ std::optional<Nogood> ConflictAnalysis::stuckElementNogood(const Conflict& c) {
     Nogood nogood = nogoodFrom(c, open, reqs, reads, alike);
     // The requirement fails in the iteration that takes x, whichever that is: this one when x is
     // the last element remaining, else one still to come, named by its element.
+    // A nogood that covers every element alike (x among them, as `exists y`) holds wherever some
+    // remaining element is stuck so, which need not be x: it names the loop, not x.
     Label later = labels_[nogood.label];
+    std::string xName = queries_.constant(x, loop.sort).name();
+    auto free = wp::freeVars(nogood.term);
+    bool namesX = std::any_of(free.begin(), free.end(), [&](const wp::NameSort& v) { return v.name == xName; });
     if (candidates.size() > 1) {
-      later.where = fmt::format("the iteration of `{}` ({}) that takes {}", loop.title, lineOf(loop.span, sources_),
-                                queries_.view().name(x));
+      later.loop = loopPlace(loop.title, loop.span, sources_);
+      later.where = namesX ? "the iteration of " + later.loop + " that takes " + queries_.view().name(x)
+                           : "a later iteration of " + later.loop;
       later.iteration.reset();
     }
     nogood.label = labels_.add(std::move(later));

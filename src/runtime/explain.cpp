@@ -9,6 +9,10 @@ std::string lineOf(frontend::Span span, const frontend::SourceManager& sources) 
   return fmt::format("line {}", sources.file(span.file).lineCol(span.begin).line);
 }
 
+std::string loopPlace(const std::string& title, frontend::Span span, const frontend::SourceManager& sources) {
+  return fmt::format("`{}` ({})", title, lineOf(span, sources));
+}
+
 std::string sourceText(frontend::Span span, const frontend::SourceManager& sources) {
   if (!span.valid()) return "";
   const auto& text = sources.file(span.file).text();
@@ -41,13 +45,15 @@ NoPlan explainNoPlan(const Labels& labels, const std::vector<std::size_t>& core,
   auto bestId = labels.best(core);
   const Label* best = bestId ? &labels[*bestId] : nullptr;
   if (best) {
+    std::string where = best->where;
+    if (!best->loop.empty() && !labels.agreeOn(core, *bestId)) where = best->loop;
     out.iteration = best->iteration;
     out.requirement = sourceText(best->span, sources);
     out.source = best->span;
     if (reason.empty()) {
       reason = fmt::format("{} cannot hold", best->origin);
       if (!out.requirement.empty()) reason = fmt::format("{} `{}` cannot hold", best->origin, out.requirement);
-      if (!best->where.empty()) reason += " in " + best->where;
+      if (!where.empty()) reason += " in " + where;
       else if (best->kind == Label::Kind::Final) reason += " at the end";
     }
   }

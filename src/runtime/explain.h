@@ -17,6 +17,8 @@ namespace tampc::runtime {
 
 // "line 12", or "" for an invalid span.
 std::string lineOf(frontend::Span span, const frontend::SourceManager& sources);
+// "`foreach o in Object where waiting0(o)` (line 20)": a loop as messages name it.
+std::string loopPlace(const std::string& title, frontend::Span span, const frontend::SourceManager& sources);
 // The text of a requirement, without its keyword (`requires`, `where`, ...), on one line.
 std::string sourceText(frontend::Span span, const frontend::SourceManager& sources);
 

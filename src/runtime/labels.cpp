@@ -18,12 +18,17 @@ std::size_t Labels::copy(std::size_t id) {
   return labels_.size() - 1;
 }
 
+std::size_t Labels::resolve(std::size_t id) const {
+  // A blocked choice stands for the conflict it led into.
+  for (int hops = 0; labels_[id].kind == Label::Kind::Blocking && labels_[id].cause && hops < 64; ++hops)
+    id = *labels_[id].cause;
+  return id;
+}
+
 std::optional<std::size_t> Labels::best(const std::vector<std::size_t>& core) const {
   std::optional<std::size_t> best;
   for (std::size_t id : core) {
-    // A blocked choice stands for the conflict it led into.
-    for (int hops = 0; labels_[id].kind == Label::Kind::Blocking && labels_[id].cause && hops < 64; ++hops)
-      id = *labels_[id].cause;
+    id = resolve(id);
     const Label& l = labels_[id];
     if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
     const Label& b = best ? labels_[*best] : l;
@@ -31,6 +36,15 @@ std::optional<std::size_t> Labels::best(const std::vector<std::size_t>& core) co
       best = id;
   }
   return best;
+}
+
+bool Labels::agreeOn(const std::vector<std::size_t>& core, std::size_t id) const {
+  for (std::size_t other : core) {
+    const Label& l = labels_[resolve(other)];
+    if (l.kind == Label::Kind::Blocking || l.kind == Label::Kind::Element) continue;
+    if (l.where != labels_[id].where) return false;
+  }
+  return true;
 }
 
 std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& sites, const std::string& where,

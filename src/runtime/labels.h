@@ -28,6 +28,10 @@ struct Label {
   std::string origin;     // "`requires` of `place`"
   std::string where;      // "iteration 3 of `foreach ...` (line 13)"
   std::optional<std::uint64_t> iteration;
+  // Set when `where` names an element still to come ("the iteration of `foreach ...` that takes
+  // o3") rather than an iteration: the loop alone, "`foreach ...` (line 13)". Such a claim holds
+  // on the state of the branch that found it, so it is named only when every branch agrees.
+  std::string loop;
   std::size_t sequence = 0;  // the segment (in the order of the search's visits) it was first asserted in
   std::size_t depth = 0;     // segments the run had done before that segment
   // Written in the outline as a restriction of a choice (a `where` clause, `require always`,
@@ -65,6 +69,10 @@ class Labels {
   // an action's `requires`, then the latest asserted (the route after the slot, the bound after
   // the route).
   std::optional<std::size_t> best(const std::vector<std::size_t>& core) const;
+  // Whether every requirement the core stands for (a blocked choice for the conflict it led
+  // into) is named in the same place as `id`: an element's iteration found stuck in one branch is
+  // where every run fails only if the other branches failed there too.
+  bool agreeOn(const std::vector<std::size_t>& core, std::size_t id) const;
 
   // The requirements of a segment's assert sites: each top-level conjunct its own requirement
   // (so propagation sees each part and cores name only the parts that conflict), labelled with
@@ -73,6 +81,8 @@ class Labels {
                                           std::optional<std::uint64_t> iteration);
 
  private:
+  std::size_t resolve(std::size_t id) const;
+
   std::vector<Label> labels_;
   std::size_t sequence_ = 0;
   std::size_t depth_ = 0;

@@ -7,7 +7,8 @@
 // is refuted with every finite cell it reads open (requirements on Int state left out, since it
 // changes); the walk stops where the segments to come depend on the state (a `while`, a set
 // that changes). Each loop body is checked once per element the loop must take, and so is the
-// segment with `require final`.
+// segment with `require final`; a loop body refuted for one element of several names the
+// iteration that takes it, and the requirement named is one the initial state needs.
 #include <optional>
 
 #include "runtime/context.h"

@@ -142,6 +142,30 @@ bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement
   }
 }
 
+std::vector<std::size_t> Refuter::neededLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
+                                               const std::vector<Requirement>& kept,
+                                               const std::vector<Requirement>& conflict, unsigned z3Resources) {
+  std::vector<std::size_t> needed;
+  std::vector<frontend::Span> tried;
+  for (const auto& r : conflict) {
+    const frontend::Span span = labels[r.label].span;
+    if (std::find(tried.begin(), tried.end(), span) != tried.end()) continue;
+    tried.push_back(span);
+    std::vector<Requirement> rest = kept;
+    bool dropped = false;
+    for (const auto& o : own) {
+      if (labels[o.label].span == span) dropped = true;
+      else rest.push_back(o);
+    }
+    if (!dropped || refutes(state, {}, rest, z3Resources)) continue;
+    for (const auto& same : conflict)
+      if (labels[same.label].span == span &&
+          std::any_of(own.begin(), own.end(), [&](const Requirement& o) { return o.label == same.label; }))
+        needed.push_back(same.label);
+  }
+  return needed;
+}
+
 void Refuter::minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                        unsigned z3Resources) {
   smt::minimizeByDeletion(reqs, [&](const std::vector<Requirement>& trial) { return refutes(state, open, trial, z3Resources); });

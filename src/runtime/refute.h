@@ -112,6 +112,15 @@ class Refuter {
   // holds the cells tried so far. False when `reqs` are not refuted with `open` to begin with.
   bool openWhileRefuted(const State& state, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
                         CellSet& tried);
+  // The labels of `conflict` (a refuted subset of `own` and `kept`) that every conflict of `state`
+  // needs, nothing open: dropping the requirement, with every one of `own` written at the same
+  // place, leaves `own` and `kept` satisfiable. A conflict found with cells open, or one of
+  // several minimal ones, may hold a requirement that this state does not need (a slot rule
+  // where no slot is free anyway); naming a needed one says what to change for the state to go
+  // through. `kept` (learned requirements) is never dropped.
+  std::vector<std::size_t> neededLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
+                                        const std::vector<Requirement>& kept, const std::vector<Requirement>& conflict,
+                                        unsigned z3Resources = kAnalysisBudget);
   // Drops every requirement the refutation does not need, last first.
   void minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                 unsigned z3Resources = kAnalysisBudget);

@@ -101,7 +101,9 @@ TEST_CASE("an isolated storage is no plan without search, naming the route requi
   Run run("outlines/thesis.tp", kConfigs + "Domen_UNSAT_nema_putanje_do_skladista.txt",
           kConfigs + "Scena_SAT_20predmeta.txt", 300);
   requireNoPlanNaming(run, "route(");
-  CHECK(run.outcome.noPlan.iteration == 1);
+  // Proved per element on every state: the iteration that takes the first object fails.
+  CHECK_FALSE(run.outcome.noPlan.iteration);
+  CHECK(run.outcome.noPlan.reason.find("that takes o") != std::string::npos);
   CHECK(run.outcome.stats.backtracks == 0);
 }
 
