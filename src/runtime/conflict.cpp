@@ -198,10 +198,16 @@ std::size_t ConflictAnalysis::labelOf(const Conflict& c, const std::vector<Requi
     if ((chosen = labels_.best(*ids))) break;
   if (!chosen) return used.front();
   // A needed requirement of this segment that only narrowed the choices that all lead into a
-  // later iteration's conflict (learned here) is not named: the choices it excluded were never
-  // tried, so whether dropping it helps is not known here. The later conflict is named, with its
-  // iteration: the one no run gets past.
-  if (deepest && labels_[*deepest].depth > labels_[*chosen].depth) return *deepest;
+  // later iteration's conflict (learned here) is not named as the cause: the choices it excluded
+  // were never tried, so whether dropping it helps is not known here. The later conflict is
+  // named, with its iteration (the one no run gets past), and carries it as a restriction to try.
+  if (deepest && labels_[*deepest].depth > labels_[*chosen].depth) {
+    // Only a rule the outline writes on a choice, which a user can drop; an action's physics stays.
+    if (labels_[*chosen].kind != Label::Kind::Requirement || !labels_[*chosen].outlineRule) return *deepest;
+    Label later = labels_[*deepest];
+    later.restriction = *chosen;
+    return labels_.add(std::move(later), later.depth);
+  }
   return *chosen;
 }
 

@@ -56,6 +56,10 @@ NoPlan explainNoPlan(const Labels& labels, const std::vector<std::size_t>& core,
       if (!where.empty()) reason += " in " + where;
       else if (best->kind == Label::Kind::Final) reason += " at the end";
     }
+    if (best->restriction) {
+      const Label& r = labels[*best->restriction];
+      out.restriction = NoPlan::Restriction{r.span, r.origin, sourceText(r.span, sources), r.where, where};
+    }
   }
   if (reason.empty()) reason = "no choice satisfies the outline";
   out.reason = std::move(reason);

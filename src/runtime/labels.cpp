@@ -13,6 +13,12 @@ std::size_t Labels::add(Label label) {
   return labels_.size() - 1;
 }
 
+std::size_t Labels::add(Label label, std::size_t depth) {
+  std::size_t id = add(std::move(label));
+  labels_[id].depth = depth;
+  return id;
+}
+
 std::size_t Labels::copy(std::size_t id) {
   labels_.push_back(labels_[id]);
   return labels_.size() - 1;

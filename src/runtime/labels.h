@@ -32,6 +32,10 @@ struct Label {
   // o3") rather than an iteration: the loop alone, "`foreach ...` (line 13)". Such a claim holds
   // on the state of the branch that found it, so it is named only when every branch agrees.
   std::string loop;
+  // A requirement of an earlier segment that every conflict of that segment's state needed, and
+  // that left only choices leading here: maybe the one to drop, which the planner decides by
+  // planning without it (planner.cpp), since the choices it excluded were never tried.
+  std::optional<std::size_t> restriction;
   std::size_t sequence = 0;  // the segment (in the order of the search's visits) it was first asserted in
   std::size_t depth = 0;     // segments the run had done before that segment
   // Written in the outline as a restriction of a choice (a `where` clause, `require always`,
@@ -52,6 +56,8 @@ class Labels {
  public:
   // A new label of the current segment.
   std::size_t add(Label label);
+  // The same at a given depth (a label that stands for a deeper segment's conflict).
+  std::size_t add(Label label, std::size_t depth);
   // A copy of `id` (a learned requirement keeps the label of the conflict it came from).
   std::size_t copy(std::size_t id);
   const Label& operator[](std::size_t id) const { return labels_[id]; }

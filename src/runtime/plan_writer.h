@@ -21,6 +21,14 @@ struct NoPlan {
   std::optional<std::uint64_t> iteration;  // 1-based loop iteration that failed, if any
   std::string requirement;                 // the requirement's source text, e.g. "free(?slot)"
   frontend::Span source;                   // where the requirement is written (may be invalid)
+  // An earlier requirement that left only choices leading to this one (labels.h), not yet
+  // shown to matter: the planner tries the outline without it (planner.cpp), then drops this.
+  struct Restriction {
+    frontend::Span source;
+    std::string origin, requirement, where;
+    std::string after;  // where the conflict it led into is: "iteration 2 of `foreach ...` (line 20)"
+  };
+  std::optional<Restriction> restriction;
 };
 
 // The version the JSON form records in its first field (docs/plan-format.md): 2 since plans

@@ -9,6 +9,7 @@
 #include "runtime/execute.h"
 #include "runtime/explain.h"
 #include "runtime/preflight.h"
+#include "runtime/restriction.h"
 #include "runtime/step_recorder.h"
 #include "runtime/stdlib_model.h"
 #include "runtime/travel.h"
@@ -346,12 +347,18 @@ void Search::requireTravelFits(const Node& node) {
 PlanOutcome planIncremental(const OutlineProgram& program, const smt::WorldView& view, const State& initial,
                             const std::map<std::string, Value>& bindings, const PlanOptions& options,
                             const frontend::SourceManager& sources) {
-  Search search(program, view, initial, bindings, options, sources);
-  try {
-    return search.run();
-  } catch (const smt::LimitReached& limit) {
-    return search.gaveUp(limit);
+  PlanOutcome outcome;
+  {
+    Search search(program, view, initial, bindings, options, sources);
+    try {
+      outcome = search.run();
+    } catch (const smt::LimitReached& limit) {
+      outcome = search.gaveUp(limit);
+    }
   }
+  if (options.triesRestrictions) tryRestriction(outcome, program, view, initial, bindings, options, sources);
+  outcome.noPlan.restriction.reset();
+  return outcome;
 }
 
 }  // namespace tampc::runtime

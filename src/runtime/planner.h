@@ -68,6 +68,7 @@ struct PlanOptions {
   bool boundTravel = true;           // a bound the least travel breaks ends the search; false = by search alone (for tests)
   std::array<bool, kNogoodKinds> nogoods{true, true, true, true};  // by NogoodKind; off = not tried (for tests)
   std::size_t whileLimit = 10000;    // iterations of one `while exists` before giving up
+  bool triesRestrictions = true;     // a no-plan tries the outline without a restriction it may name (restriction.h)
 };
 
 struct PlanStats {

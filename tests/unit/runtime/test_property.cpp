@@ -238,15 +238,15 @@ Blame blameOf(const RandomWorld& w, const ThesisLines& lines) {
 // finds a plan or gets elsewhere (a different iteration is the first it cannot complete), and the
 // iteration named (or the element still to come) is one no run completes.
 TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an iteration that really fail") {
-  // Known gaps (issue 17, left open), so these seeds are not in the list: seeds 1, 2 and 5 hold
-  // worlds where an earlier iteration's restriction (the size rule) left only choices that fail
-  // later, and the later iteration's requirement is named (true, but dropping it does not help);
-  // seed 3 world 51 names a storing iteration that some run completes; seed 7 world 73 names
-  // `require final` where dropping it does not help.
+  // Known gaps (issue 17, left open), so these seeds are not in the list: seed 1 worlds 28 and
+  // 116 and seed 5 world 22, where the size rule of an earlier iteration only changes which
+  // elements are done before iteration 2 fails (the rerun without it fails at the same place,
+  // so it is not named); seed 3 world 51 names a storing iteration that some run completes;
+  // seed 7 world 73 names `require final` where dropping it does not help.
   const int kWorlds = testing::scaledCount(160);
   ThesisLines lines;
   int named = 0, iterations = 0, frontier = 0;
-  for (std::uint64_t seed : {20261219, 4, 6, 8}) {
+  for (std::uint64_t seed : {20261219, 2, 4, 6, 8}) {
     Rng rng(seed);
     for (int i = 0; i < kWorlds; ++i) {
       RandomWorld w = generate(rng);

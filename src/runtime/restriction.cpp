@@ -1,0 +1,66 @@
+#include "runtime/restriction.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace tampc::runtime {
+
+namespace {
+
+void dropAssertsAt(wp::gcl::Block& block, frontend::Span span) {
+  for (auto& command : block) {
+    if (std::holds_alternative<wp::gcl::Assert>(command.node) && command.span == span) command.node = wp::gcl::Skip{};
+    if (auto* call = std::get_if<wp::gcl::Call>(&command.node)) dropAssertsAt(call->body, span);
+    if (auto* branching = std::get_if<wp::gcl::If>(&command.node))
+      for (auto& branch : branching->branches) dropAssertsAt(branch.body, span);
+    if (auto* loop = std::get_if<wp::gcl::Do>(&command.node))
+      for (auto& branch : loop->branches) dropAssertsAt(branch.body, span);
+  }
+}
+
+}  // namespace
+
+OutlineProgram withoutAssertsAt(const OutlineProgram& program, frontend::Span span) {
+  wp::LoweredOutline lowered = program.lowered;
+  for (auto& piece : lowered.pieces) dropAssertsAt(piece.body, span);
+  OutlineProgram out = buildProgram(std::move(lowered));
+  out.actions = program.actions;
+  return out;
+}
+
+void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const smt::WorldView& view,
+                    const State& initial, const std::map<std::string, smt::Value>& bindings, const PlanOptions& options,
+                    const frontend::SourceManager& sources) {
+  auto restriction = std::move(outcome.noPlan.restriction);
+  outcome.noPlan.restriction.reset();
+  if (outcome.kind != PlanOutcome::Kind::NoPlan || !restriction || !restriction->source.valid()) return;
+  // A second search as large as the first at most, a few times over: enough to get past the
+  // conflict that ended the first when the restriction was its cause.
+  PlanOptions without = options;
+  without.triesRestrictions = false;
+  std::uint64_t backtracks = std::max<std::uint64_t>(200, 4 * outcome.stats.backtracks);
+  without.maxBacktracks = options.maxBacktracks ? std::min(*options.maxBacktracks, backtracks) : backtracks;
+  double seconds = std::max(1.0, 4 * outcome.stats.seconds);
+  if (options.timeoutSeconds) seconds = std::min(seconds, *options.timeoutSeconds - outcome.stats.seconds);
+  if (seconds <= 0) return;
+  without.timeoutSeconds = seconds;
+  OutlineProgram dropped = withoutAssertsAt(program, restriction->source);
+  PlanOutcome other = planIncremental(dropped, view, initial, bindings, without, sources);
+  std::string effect;
+  if (other.kind == PlanOutcome::Kind::Found) effect = "without it the outline has a plan";
+  else if (other.kind == PlanOutcome::Kind::NoPlan &&
+           (other.noPlan.source != outcome.noPlan.source || other.noPlan.iteration != outcome.noPlan.iteration))
+    effect = "without it the search fails elsewhere";
+  else return;
+  NoPlan& noPlan = outcome.noPlan;
+  noPlan.reason = fmt::format("{} `{}` in {} leaves no way through {}; {}", restriction->origin,
+                              restriction->requirement, restriction->where, restriction->after, effect);
+  noPlan.requirement = restriction->requirement;
+  noPlan.source = restriction->source;
+  outcome.stats.backtracks += other.stats.backtracks;
+  outcome.stats.queries += other.stats.queries;
+  outcome.stats.checks += other.stats.checks;
+}
+
+}  // namespace tampc::runtime
