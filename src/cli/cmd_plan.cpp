@@ -11,7 +11,7 @@
 #include "cli/commands.h"
 #include "cli/html.h"
 #include "frontend/frontend.h"
-#include "runtime/replay.h"
+#include "runtime/optimize.h"
 #include "runtime/plan_writer.h"
 #include "runtime/replay.h"
 #include "runtime/planner_setup.h"
@@ -53,7 +53,9 @@ int runPlan(const Args& args) {
   std::string strategy = args.value("strategy").value_or("incremental");
   if (strategy != "incremental")
     return usage(fmt::format("strategy `{}` is not available; use `incremental`", strategy)), kExitBadInput;
-  if (args.has("optimize")) return usage("`--optimize` needs the global strategy, which is not available"), kExitBadInput;
+  std::optional<std::string> optimize = args.value("optimize");
+  if (optimize && *optimize != "length")
+    return usage(fmt::format("`--optimize {}` is not available; use `length`", *optimize)), kExitBadInput;
 
   runtime::PlanRequest request;
   request.binds = args.values("bind");
@@ -97,8 +99,28 @@ int runPlan(const Args& args) {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();
     if (!prepared) return kExitBadInput;
-    outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                       options, sources);
+    if (optimize) {
+      if (!runtime::measuresTravel(prepared->initial))
+        return usage(fmt::format("`--optimize length` minimises the stdlib's `traveled`, which outline `{}` "
+                                 "does not have (import \"stdlib/tamp.tp\")",
+                                 outline->name)),
+               kExitBadInput;
+      bool quiet = args.has("quiet");
+      auto optimum = runtime::optimizeLength(prepared->program, *prepared->view, prepared->initial,
+                                             prepared->bindings, options, sources,
+                                             [&](std::int64_t length, double seconds) {
+                                               if (!quiet)
+                                                 std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n",
+                                                                          length, seconds);
+                                             });
+      outcome = std::move(optimum.outcome);
+      if (args.has("stats"))
+        std::cerr << fmt::format("tampc: optimize: {} rounds, {} plans, {} proofs\n", optimum.stats.rounds,
+                                 optimum.stats.plans, optimum.stats.proofs);
+    } else {
+      outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                         options, sources);
+    }
   } catch (const wp::TermTooDeep& e) {
     wp::reportTooDeep(e, diags);
     diags.flush();

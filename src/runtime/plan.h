@@ -19,6 +19,7 @@
 //     no step.
 // All step types compare by value (`==`), so a written and re-read plan can be compared whole.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -76,10 +77,18 @@ struct Step {
   bool operator==(const Step&) const = default;
 };
 
+// What `--optimize length` knows of a plan: every plan under the outline travels at least
+// `lowerBound`; `optimal` when that is the plan's own length (optimize.h).
+struct Optimality {
+  bool optimal = false;
+  std::int64_t lowerBound = 0;
+};
+
 struct Plan {
   std::string outline;   // the outline's name
   std::string strategy;  // "incremental" or "global"
   std::vector<Step> steps;
+  std::optional<Optimality> optimality;  // only from `--optimize length`
 
   // The sum of the stated move lengths, saturated at the int64 limits (plan.cpp says why).
   std::int64_t totalLength() const;

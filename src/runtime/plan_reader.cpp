@@ -305,7 +305,11 @@ class Decoder {
     }
     // An unknown version stops the reading: its other fields may mean anything.
     if (!readVersion(root, stored.version)) return std::nullopt;
-    unknownFields(root, {"version", "status", "outline", "total_length", "steps"}, "the plan");
+    // `optimal` and `lower_bound` are what `--optimize` claims; a check reads the steps only, but
+    // the claims must be of their kinds when present.
+    unknownFields(root, {"version", "status", "outline", "total_length", "optimal", "lower_bound", "steps"}, "the plan");
+    if (root.member("optimal")) field(root, "optimal", JsonNode::Kind::Bool, "the plan");
+    if (root.member("lower_bound")) field(root, "lower_bound", JsonNode::Kind::Integer, "the plan");
     if (const JsonNode* outline = field(root, "outline", JsonNode::Kind::String, "the plan"))
       stored.plan.outline = outline->text;
     const JsonNode* total = field(root, "total_length", JsonNode::Kind::Integer, "the plan");

@@ -162,6 +162,12 @@ std::string writePlanText(const Plan& plan, const world::World& world) {
   out += fmt::format("{} ({}, {}, {}, {}{}), total length {}\n", plural(plan.steps.size(), "step"),
                      plural(moves, "move"), plural(pickups, "pickup"), plural(places, "place"),
                      plural(runs, "run"), calls > 0 ? ", " + plural(calls, "call") : "", total);
+  if (const auto& o = plan.optimality) {
+    if (o->optimal) out += fmt::format("optimal: no plan under the outline travels less than {}\n", o->lowerBound);
+    else
+      out += fmt::format("not proved optimal: every plan travels at least {} (gap {})\n", o->lowerBound,
+                         saturatingAdd(total, -o->lowerBound));
+  }
   return out;
 }
 
@@ -170,6 +176,8 @@ std::string writePlanJson(const Plan& plan, const world::World& world) {
   std::string out = fmt::format("{{\n  \"version\": {},\n  \"status\": \"sat\",\n", kPlanJsonVersion);
   out += fmt::format("  \"outline\": {},\n", jsonString(plan.outline));
   out += fmt::format("  \"total_length\": {},\n", plan.totalLength());
+  if (const auto& o = plan.optimality)
+    out += fmt::format("  \"optimal\": {},\n  \"lower_bound\": {},\n", o->optimal ? "true" : "false", o->lowerBound);
   if (plan.steps.empty()) return out + "  \"steps\": []\n}\n";
   out += "  \"steps\": [\n";
   for (std::size_t i = 0; i < plan.steps.size(); ++i) {

@@ -164,6 +164,7 @@ PlanOutcome Search::finish(Ending ending) {
   stats_.z3Queries = solver_.stats().z3Queries;
   outcome.kind = kind;
   outcome.stats = stats_;
+  if (leastTravel_) outcome.leastTravel = leastTravel_->total;
   if (kind == PlanOutcome::Kind::Found) {
     outcome.plan = std::move(plan_);
     outcome.finalState = state_;

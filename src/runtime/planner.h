@@ -89,6 +89,8 @@ struct PlanOutcome {
   State finalState;
   NoPlan noPlan;  // when not Found
   PlanStats stats;
+  // The least travel (travel.h) when the search measured it: no plan travels less.
+  std::optional<std::int64_t> leastTravel;
 };
 
 // `bindings` gives every outline parameter its value. `world` must be the one `view` was made

@@ -84,7 +84,15 @@ bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellD
   }
   QueryBuilder::declareHoles(q, reqs);
   QueryBuilder::assertAll(q, reqs);
-  return solver_.check(q, kEffort, z3Resources) == smt::Status::Unsat;
+  // The resource units are calibrated at about 5 per microsecond; a query that runs slower is
+  // cut at that time too (an unknown only weakens a nogood).
+  unsigned ms = std::max(1u, z3Resources / 5000);
+  if (z3Until_) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*z3Until_ - std::chrono::steady_clock::now()).count();
+    if (left <= 0) return false;
+    ms = std::min<unsigned>(ms, static_cast<unsigned>(left));
+  }
+  return solver_.check(q, kEffort, z3Resources, ms) == smt::Status::Unsat;
 }
 
 bool Refuter::refutedWithReadsOpen(const State& state, const std::vector<Requirement>& reqs,

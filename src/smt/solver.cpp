@@ -42,17 +42,18 @@ SolveResult Solver::solve(GroundQuery& query) {
   return solveWithZ3(query, answer);
 }
 
-Status Solver::check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit) {
+Status Solver::check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit, unsigned timeLimitMs) {
   ++stats_.checks;
   std::vector<std::size_t> all(query.conjuncts().size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   GroundAnswer answer = decideGround(query, all, effortLimit);
   if (answer.status == GroundAnswer::Status::Sat) return Status::Sat;
   if (answer.status == GroundAnswer::Status::Unsat) return Status::Unsat;
-  return solveWithZ3(query, answer, resourceLimit).status;
+  return solveWithZ3(query, answer, resourceLimit, timeLimitMs).status;
 }
 
-SolveResult Solver::solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit) {
+SolveResult Solver::solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit,
+                                unsigned timeLimitMs) {
   ++stats_.z3Queries;
   // A hole of sort Int leaves no roots to encode; saying so needs no Z3, so the module stays unloaded.
   if (residual.roots.size() != query.conjuncts().size()) {
@@ -62,7 +63,7 @@ SolveResult Solver::solveWithZ3(GroundQuery& query, const GroundAnswer& residual
     return result;
   }
   if (!z3_) z3_ = z3Backend().makeResidualSolver(options_);
-  return z3_->solve(query, residual, resourceLimit);
+  return z3_->solve(query, residual, resourceLimit, timeLimitMs);
 }
 
 }  // namespace tampc::smt

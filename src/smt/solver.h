@@ -69,11 +69,14 @@ class Solver {
   // `effortLimit` assignments before it asks Z3, and Z3 spends at most `resourceLimit` of its
   // resource units (deterministic, unlike a timeout) before it answers Unknown. For conflict
   // analysis, which asks many such questions and may take Unknown for "no".
-  Status check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit);
+  // `timeLimitMs` (0: none) bounds the Z3 call's wall time too: Z3's resource units are
+  // deterministic but not equally long (one query of conflict analysis ran 26 s to 18.8M units).
+  Status check(GroundQuery& query, std::size_t effortLimit, unsigned resourceLimit, unsigned timeLimitMs = 0);
   const SolverStats& stats() const { return stats_; }
 
  private:
-  SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit = 0);
+  SolveResult solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit = 0,
+                          unsigned timeLimitMs = 0);
 
   SolverOptions options_;
   SolverStats stats_;

@@ -28,7 +28,8 @@ class Z3ResidualSolver {
   virtual ~Z3ResidualSolver() = default;
   // `residual` has a root for every conjunct of `query`; `resourceLimit` 0 is none. An error
   // inside Z3 answers Unknown with Z3's message as the reason.
-  virtual SolveResult solve(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit) = 0;
+  virtual SolveResult solve(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit,
+                            unsigned timeLimitMs = 0) = 0;
 };
 
 // Z3's answer on a claim (validity.h), before its counterexample is printed.

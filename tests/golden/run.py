@@ -9,12 +9,15 @@ the expectation files beside the input.
   NAME.out, NAME.err                  expected stdout and stderr (absent = must be empty)
   NAME.exit                           expected exit code (absent = 0, or 2 for fail_* files)
 
+In stderr, "after 0.123 s" (the progress lines of `--optimize`) reads "after T s".
+
 A file named fail_* must exit non-zero and print an error; every other file must exit 0 (or the
 code in NAME.exit, which must not be 2 unless the name starts with fail_). Set TAMPC_UPDATE=1 to
 rewrite the expectations from the actual output after reviewing the change.
 """
 import argparse
 import os
+import re
 import shlex
 import subprocess
 import sys
@@ -58,6 +61,8 @@ def main():
     out = result.stdout.decode("utf-8", errors="replace")
     err = result.stderr.decode("utf-8", errors="replace")
     code = result.returncode
+    # The times of `--optimize`'s progress lines vary from run to run; the lengths do not.
+    err = re.sub(r"after \d+\.\d+ s", "after T s", err)
 
     is_fail = name.startswith("fail_")
     expected_code_text = read(stem + ".exit")

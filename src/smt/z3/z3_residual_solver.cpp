@@ -2,6 +2,7 @@
 #include <z3++.h>
 
 #include <algorithm>
+#include <limits>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -329,9 +330,10 @@ class Z3Session final : public Z3ResidualSolver {
     solver_.set(p);
   }
 
-  SolveResult solve(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit) override {
+  SolveResult solve(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit,
+                    unsigned timeLimitMs) override {
     try {
-      return check(query, residual, resourceLimit);
+      return check(query, residual, resourceLimit, timeLimitMs);
     } catch (const z3::exception& e) {
       SolveResult result;
       result.reason = e.msg();
@@ -353,7 +355,7 @@ class Z3Session final : public Z3ResidualSolver {
     z3::solver& solver_;
   };
 
-  SolveResult check(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit) {
+  SolveResult check(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit, unsigned timeLimitMs) {
     SolveResult result;
     result.usedZ3 = true;
     const auto& holes = query.holes();
@@ -418,13 +420,32 @@ class Z3Session final : public Z3ResidualSolver {
         solver.set(p);
       }
     } limit(ctx, solver, resourceLimit);
-    // No query may outlast the search's deadline: the per-query timeout shrinks to what is left.
+    // No query may outlast the search's deadline: the per-query timeout shrinks to what is left,
+    // and to the caller's limit on this one.
+    unsigned timeout = options_.timeoutMs;
+    auto tighten = [&](unsigned ms) { timeout = timeout > 0 ? std::min(timeout, ms) : ms; };
     if (const Budget* budget = query.budget())
-      if (auto left = budget->remainingMs()) {
+      if (auto left = budget->remainingMs()) tighten(*left);
+    if (timeLimitMs > 0) tighten(timeLimitMs);
+    // Set for this check only, like the resource limit: the solver is reused for every query.
+    struct TimeLimit {
+      z3::context& ctx;
+      z3::solver& solver;
+      unsigned restore;
+      bool set;
+      TimeLimit(z3::context& c, z3::solver& s, unsigned ms, unsigned usual) : ctx(c), solver(s), restore(usual), set(ms > 0) {
+        if (set) apply(ms);
+      }
+      ~TimeLimit() {
+        if (set) apply(restore);
+      }
+      void apply(unsigned ms) {
         z3::params p(ctx);
-        p.set("timeout", options_.timeoutMs > 0 ? std::min(options_.timeoutMs, *left) : *left);
+        p.set("timeout", ms);
         solver.set(p);
       }
+    } timeLimit(ctx, solver, timeout,
+                options_.timeoutMs > 0 ? options_.timeoutMs : std::numeric_limits<unsigned>::max());
     switch (solver.check(assumptions)) {
       case z3::sat: {
         result.status = Status::Sat;

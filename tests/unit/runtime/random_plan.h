@@ -16,6 +16,7 @@
 #include "frontend/frontend.h"
 #include "random_worlds.h"
 #include "runtime/checker.h"
+#include "runtime/optimize.h"
 #include "runtime/planner_setup.h"
 #include "runtime/replay.h"
 #include "world/loader.h"
@@ -26,6 +27,7 @@ struct PlannerAnswer {
   runtime::PlanOutcome::Kind kind = runtime::PlanOutcome::Kind::Unknown;
   bool checkerAccepts = false;
   std::int64_t total = 0;
+  std::optional<runtime::Optimality> optimality;  // with `optimize`
   std::string problems;  // diagnostics and checker violations, for the failure message
   std::array<std::size_t, runtime::kNogoodKinds> nogoods{};
 };
@@ -38,6 +40,7 @@ struct RandomPlanRequest {
   std::vector<std::string> binds;
   Judge judge = Judge::WorldRules;
   runtime::PlanOptions options;
+  bool optimize = false;  // `--optimize length` (optimize.h)
 };
 
 inline PlannerAnswer planRandomWorld(const RandomWorld& w, RandomPlanRequest r) {
@@ -76,12 +79,16 @@ inline PlannerAnswer planRandomWorld(const RandomWorld& w, RandomPlanRequest r) 
   // A hang is a failure with a message, not a stuck test; the limit is generous (a sanitizer
   // build on a loaded machine), never what decides a verdict.
   r.options.timeoutSeconds = 90;
-  auto outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
-                                          r.options, sources);
+  auto outcome = r.optimize ? runtime::optimizeLength(prepared->program, *prepared->view, prepared->initial,
+                                                      prepared->bindings, r.options, sources)
+                                  .outcome
+                            : runtime::planIncremental(prepared->program, *prepared->view, prepared->initial,
+                                                       prepared->bindings, r.options, sources);
   answer.kind = outcome.kind;
   answer.nogoods = outcome.stats.nogoods;
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) return answer;
   answer.total = outcome.plan.totalLength();
+  answer.optimality = outcome.plan.optimality;
   std::vector<runtime::Violation> violations;
   if (r.judge == Judge::WorldRules) {
     violations = runtime::checkPlan(outcome.plan, *world, runtime::checkOptionsFor(*prepared)).violations;

@@ -56,13 +56,21 @@ struct RandomWorld {
   bool inRegion(int slot, int region) const { return baseRegion[slotBase[slot]] == region; }
 };
 
-inline RandomWorld generate(Rng& rng) {
+// `objects` bounds the number of objects (at least one free slot stays for each above four).
+struct ObjectCount {
+  int least = 1, most = 3;
+};
+
+inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
   static const char* const kRegionNames[] = {"machine", "storage", "surface"};
   RandomWorld w;
   int bases = rng.range(2, 4);
   for (int b = 0; b < bases; ++b) w.baseRegion.push_back(b < 2 ? b : rng.range(0, 2));
-  int slots = rng.range(4, 8);
-  for (int s = 0; s < slots; ++s) w.slotBase.push_back(rng.range(0, bases - 1));
+  int slots = count.most <= 3 ? rng.range(4, 8) : rng.range(2 * count.most + 1, 2 * count.most + 2);
+  // With more than three objects the machine (b0) and the storage (b1) get a slot per object
+  // first, or few worlds have room for them all.
+  for (int s = 0; s < slots; ++s)
+    w.slotBase.push_back(count.most > 3 && s < 2 * count.most ? s % 2 : rng.range(0, bases - 1));
 
   std::ostringstream text;
   text << "domain random {\n";
@@ -74,7 +82,9 @@ inline RandomWorld generate(Rng& rng) {
   for (int b = 0; b < bases; ++b) w.dist[b][b] = 0;
   for (int a = 0; a < bases; ++a)
     for (int b = a + 1; b < bases; ++b)
-      for (int copies = 0; copies < 2 && rng.chance(copies == 0 ? 65 : 15); ++copies) {  // parallel paths too
+      // With more than three objects the bases form a chain at least, or few worlds have a plan.
+      for (int copies = 0; copies < 2 && ((copies == 0 && count.most > 3 && b == a + 1) || rng.chance(copies == 0 ? 65 : 15));
+           ++copies) {  // parallel paths too
         int length = rng.range(1, 5);
         text << "  path b" << a << " -- b" << b << " length " << length << ";\n";
         w.dist[a][b] = w.dist[b][a] = std::min<std::int64_t>(w.dist[a][b], length);
@@ -88,7 +98,7 @@ inline RandomWorld generate(Rng& rng) {
   w.blocks.assign(slots, std::vector<bool>(slots, false));
   for (int a = 0; a < slots; ++a)
     for (int b = 0; b < slots; ++b)
-      if (a != b && rng.chance(12)) {
+      if (a != b && rng.chance(count.most <= 3 ? 12 : 5)) {
         w.blocks[a][b] = true;
         text << "  blocks s" << a << " -> s" << b << ";\n";
       }
@@ -98,7 +108,7 @@ inline RandomWorld generate(Rng& rng) {
   text << "  robot at b" << w.robot << ";\n";
   std::vector<int> freeSlots(slots);
   for (int s = 0; s < slots; ++s) freeSlots[s] = s;
-  int objects = rng.range(1, 3);
+  int objects = rng.range(count.least, count.most);
   bool someoneHeld = false;
   for (int o = 0; o < objects; ++o) {
     RandomObject object;
@@ -118,7 +128,8 @@ inline RandomWorld generate(Rng& rng) {
     w.objects.push_back(object);
   }
   text << "}\n";
-  w.maxLength = rng.range(0, 36);
+  // Up to three objects the bound is often too tight (both verdicts); more need room to move.
+  w.maxLength = count.most <= 3 ? rng.range(0, 36) : rng.range(10 * count.most, 30 * count.most);
   w.text = text.str();
   return w;
 }
@@ -195,6 +206,16 @@ class BruteForce : Placement {
   BruteForce(const RandomWorld& w, Outline outline)
       : Placement(w), thesis_(outline == Outline::Thesis), holding_(heldAtStart().has_value()) {}
 
+  // The least travel of every plan, or none when there is none: the same enumeration, which
+  // goes on past each plan and prunes where the travel reaches the best so far.
+  std::optional<std::int64_t> leastTravel() {
+    std::optional<std::int64_t> best;
+    best_ = &best;
+    planExists();
+    best_ = nullptr;
+    return best;
+  }
+
   bool planExists() {
     std::vector<bool> done(waiting_.size(), false);
     if (!holding_) return phase(kMachine, done, 0, w_.robot, 0);
@@ -217,7 +238,9 @@ class BruteForce : Placement {
   bool startsHolding() const { return holding_; }
 
  private:
-  bool travel(int from, int to, std::int64_t& traveled) const { return drive(from, to, traveled) && withinBound(traveled); }
+  bool travel(int from, int to, std::int64_t& traveled) const {
+    return drive(from, to, traveled) && withinBound(traveled) && (!best_ || !*best_ || traveled < **best_);
+  }
   bool withinBound(std::int64_t traveled) const { return thesis_ ? traveled < w_.maxLength : traveled <= w_.maxLength; }
   // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
   bool blocksNoFreeSlot(int slot, int region) const {
@@ -241,7 +264,11 @@ class BruteForce : Placement {
       // can break: at 0, thesis.tp has no plan even without objects); every waiting object
       // stands in the machine now, so all are processed; after storing, the goal holds by
       // construction.
-      if (region == kStorage) return true;
+      if (region == kStorage) {
+        if (!best_) return true;
+        if (!*best_ || traveled < **best_) *best_ = traveled;
+        return false;
+      }
       if (!withinBound(traveled)) return false;
       std::vector<bool> again(waiting_.size(), false);
       return phase(kStorage, again, 0, robot, traveled);
@@ -281,6 +308,7 @@ class BruteForce : Placement {
 
   bool thesis_ = false;
   bool holding_ = false;
+  std::optional<std::int64_t>* best_ = nullptr;  // while leastTravel runs
 };
 
 

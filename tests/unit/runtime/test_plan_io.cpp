@@ -153,10 +153,16 @@ TEST_CASE("missing fields, unknown fields and wrong types") {
   CHECK(!result->stored);
   REQUIRE(result->messages.size() == 4);
   CHECK(result->messages[0] ==
-        "plan.json:1:46: error: unknown field `extra` in the plan; expected `version`, `status`, `outline`, `total_length`, `steps` [E0504]");
+        "plan.json:1:46: error: unknown field `extra` in the plan; expected `version`, `status`, `outline`, `total_length`, `optimal`, `lower_bound`, `steps` [E0504]");
   CHECK(result->messages[1] == "plan.json:1:30: error: `outline` must be a string, not an integer [E0504]");
   CHECK(result->messages[2] == "plan.json:1:1: error: the plan has no `total_length` field [E0504]");
   CHECK(result->messages[3] == "plan.json:1:42: error: `steps` must be an array, not an object [E0504]");
+
+  // `--optimize`'s claims are read when of their kinds, and refused otherwise.
+  CHECK(read(R"({"status": "sat", "outline": "x", "total_length": 0, "optimal": true, "lower_bound": 0, "steps": []})", world)
+            ->stored);
+  CHECK(firstError(R"({"status": "sat", "outline": "x", "total_length": 0, "optimal": "yes", "steps": []})", world) ==
+        "plan.json:1:65: error: `optimal` must be a boolean, not a string [E0504]");
 
   std::string head = R"({"status": "sat", "outline": "x", "total_length": 0, "steps": [)";
   CHECK(firstError(head + R"({"action": "fly"}]})", world) ==
