@@ -84,9 +84,9 @@ bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellD
   }
   QueryBuilder::declareHoles(q, reqs);
   QueryBuilder::assertAll(q, reqs);
-  // The resource units are calibrated at about 5 per microsecond; a query that runs slower is
-  // cut at that time too (an unknown only weakens a nogood).
-  unsigned ms = std::max(1u, z3Resources / 5000);
+  // The resource units are calibrated at about 5 per microsecond; a query that runs at less than
+  // half that is cut at twice its nominal time too (an unknown only weakens a nogood).
+  unsigned ms = std::max(1u, z3Resources / 2500);
   if (z3Until_) {
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*z3Until_ - std::chrono::steady_clock::now()).count();
     if (left <= 0) return false;

@@ -32,7 +32,9 @@ namespace tampc::runtime {
 inline constexpr unsigned kAnalysisBudget = 20000000;
 // The wall time of Z3 in the analysis of one conflict (the resource limit above bounds one query,
 // and one conflict may ask hundreds: thesis.tp on 20 objects below its optimum spent minutes).
-inline constexpr std::chrono::milliseconds kAnalysisTime{4000};
+// Far above what any analysis of the shipped cases takes, even under sanitizers, so that their
+// answers stay deterministic: the limit is a safety net, not a tuning knob.
+inline constexpr std::chrono::milliseconds kAnalysisTime{10000};
 // The same for the preflight and the travel bound, which meet mostly satisfiable segments: a
 // route that does not exist is found by the finite search alone.
 inline constexpr unsigned kPreflightBudget = 200000;
