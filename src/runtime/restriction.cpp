@@ -35,13 +35,14 @@ void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const s
   auto restriction = std::move(outcome.noPlan.restriction);
   outcome.noPlan.restriction.reset();
   if (outcome.kind != PlanOutcome::Kind::NoPlan || !restriction || !restriction->source.valid()) return;
-  // A second search as large as the first at most, a few times over: enough to get past the
-  // conflict that ended the first when the restriction was its cause.
+  // A second search no larger than the first (and 50 backtracks more): enough to get past the
+  // conflict that ended the first when the restriction was its cause, and a no-plan answer costs
+  // at most about twice its search.
   PlanOptions without = options;
   without.triesRestrictions = false;
-  std::uint64_t backtracks = std::max<std::uint64_t>(200, 4 * outcome.stats.backtracks);
+  std::uint64_t backtracks = outcome.stats.backtracks + 50;
   without.maxBacktracks = options.maxBacktracks ? std::min(*options.maxBacktracks, backtracks) : backtracks;
-  double seconds = std::max(1.0, 4 * outcome.stats.seconds);
+  double seconds = std::max(0.05, outcome.stats.seconds);
   if (options.timeoutSeconds) seconds = std::min(seconds, *options.timeoutSeconds - outcome.stats.seconds);
   if (seconds <= 0) return;
   without.timeoutSeconds = seconds;
