@@ -57,10 +57,7 @@ std::optional<Alike> alikeSort(const std::vector<Requirement>& reqs, wp::BaseSor
 }  // namespace
 
 std::optional<Nogood> ConflictAnalysis::analyze(const Conflict& c) {
-  // Z3 for a few seconds per conflict: past that the nogood is weaker (or none), never wrong.
-  refuter_.limitZ3Until(std::chrono::steady_clock::now() + kAnalysisTime);
   std::optional<Nogood> nogood = strongest(c);
-  refuter_.limitZ3Until(std::nullopt);
   if (nogood && !queries_.make(c.state).evaluate(nogood->term).isTrue())
     throw std::logic_error("a nogood that excludes its own conflict's state");
   return nogood;

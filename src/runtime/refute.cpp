@@ -85,13 +85,11 @@ bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellD
   QueryBuilder::declareHoles(q, reqs);
   QueryBuilder::assertAll(q, reqs);
   // The resource units are calibrated at about 5 per microsecond; a query that runs at less than
-  // half that is cut at twice its nominal time too (an unknown only weakens a nogood).
+  // half that (one of thesis.tp on 20 objects below its optimum ran 26 s on 18.8M units) is cut
+  // at twice its nominal time too: an unknown only weakens a nogood. Z3 is not built with the
+  // sanitizers, so the cut does not move in a sanitizer build; far from every shipped case's
+  // queries, it keeps their answers deterministic.
   unsigned ms = std::max(1u, z3Resources / 2500);
-  if (z3Until_) {
-    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*z3Until_ - std::chrono::steady_clock::now()).count();
-    if (left <= 0) return false;
-    ms = std::min<unsigned>(ms, static_cast<unsigned>(left));
-  }
   return solver_.check(q, kEffort, z3Resources, ms) == smt::Status::Unsat;
 }
 

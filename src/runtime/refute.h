@@ -11,7 +11,6 @@
 //     limit; running out answers false, which only makes a caller's nogood weaker, never wrong;
 //   - a RecordingState records every cell a decision read, so a refutation is known to depend on
 //     those cells only.
-#include <chrono>
 #include <cstddef>
 #include <map>
 #include <optional>
@@ -30,11 +29,6 @@ namespace tampc::runtime {
 // of conflict analysis. Less makes the nogoods of the thesis's unsat cases too weak to end the
 // search (at 1M, thesis.tp on 10 objects under 100 runs past 300 s instead of 28 s).
 inline constexpr unsigned kAnalysisBudget = 20000000;
-// The wall time of Z3 in the analysis of one conflict (the resource limit above bounds one query,
-// and one conflict may ask hundreds: thesis.tp on 20 objects below its optimum spent minutes).
-// Far above what any analysis of the shipped cases takes, even under sanitizers, so that their
-// answers stay deterministic: the limit is a safety net, not a tuning knob.
-inline constexpr std::chrono::milliseconds kAnalysisTime{10000};
 // The same for the preflight and the travel bound, which meet mostly satisfiable segments: a
 // route that does not exist is found by the finite search alone.
 inline constexpr unsigned kPreflightBudget = 200000;
@@ -131,16 +125,10 @@ class Refuter {
   void minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                 unsigned z3Resources = kAnalysisBudget);
 
-  // Until `until`, decisions are made as above; after it, every decision answers false (not
-  // refuted), and a Z3 call never runs past it. Conflict analysis sets it per conflict, so one
-  // conflict costs seconds, not minutes, whatever its queries (none: no limit).
-  void limitZ3Until(std::optional<std::chrono::steady_clock::time_point> until) { z3Until_ = until; }
-
  private:
   QueryBuilder& queries_;
   smt::Solver& solver_;
   std::map<std::size_t, std::vector<smt::Value>> invariants_;
-  std::optional<std::chrono::steady_clock::time_point> z3Until_;
 };
 
 }  // namespace tampc::runtime
