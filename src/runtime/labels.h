@@ -21,6 +21,9 @@ namespace tampc::runtime {
 
 struct AssertSite;
 
+// The depth of a failure that comes at the end of every run it stands for (labels.h, `depth`).
+inline constexpr std::size_t kAtTheEnd = std::size_t{1} << 40;
+
 struct Label {
   enum class Kind { Requirement, Element, Final, Blocking };
   Kind kind = Kind::Requirement;

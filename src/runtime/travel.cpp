@@ -441,7 +441,9 @@ std::vector<Requirement> travelRequirements(SearchContext& context, const LeastT
     // The bound breaks in some step still to come, not in this segment, which can be done: the
     // message says after which segment, with no iteration of its own (issue 17).
     if (!segment.where.empty()) label.where = "the steps after " + segment.where;
-    out.push_back(Requirement{wp::wp(block, condition, ctx), context.labels.add(std::move(label))});
+    // And it is as deep as a failure gets: a run it prunes would go on to the end, past any
+    // iteration a conflict beside it names (Labels::best takes the deepest).
+    out.push_back(Requirement{wp::wp(block, condition, ctx), context.labels.add(std::move(label), kAtTheEnd)});
   }
   return out;
 }

@@ -241,12 +241,12 @@ TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an ite
   // Known gaps (issue 17, left open), so these seeds are not in the list: seed 1 worlds 28 and
   // 116 and seed 5 world 22, where the size rule of an earlier iteration only changes which
   // elements are done before iteration 2 fails (the rerun without it fails at the same place,
-  // so it is not named); seed 3 world 51 names a storing iteration that some run completes;
-  // seed 7 world 73 names `require final` where dropping it does not help.
+  // so it is not named, and the requirement named is true but not the one to drop); seed 7
+  // world 73 names `require final` where dropping it does not help.
   const int kWorlds = testing::scaledCount(160);
   ThesisLines lines;
   int named = 0, iterations = 0, frontier = 0;
-  for (std::uint64_t seed : {20261219, 2, 4, 6, 8}) {
+  for (std::uint64_t seed : {20261219, 2, 3, 4, 6, 8}) {
     Rng rng(seed);
     for (int i = 0; i < kWorlds; ++i) {
       RandomWorld w = generate(rng);
