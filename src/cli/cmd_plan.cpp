@@ -40,6 +40,22 @@ bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
   return true;
 }
 
+// `--optimize length`: each better plan on stderr as it comes (not with `--quiet`), the rounds
+// with `--stats`.
+runtime::PlanOutcome optimizeLength(const Args& args, const runtime::PreparedOutline& prepared,
+                                    const runtime::PlanOptions& options, const frontend::SourceManager& sources) {
+  bool quiet = args.has("quiet");
+  auto report = [&](std::int64_t length, double seconds) {
+    if (!quiet) std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n", length, seconds);
+  };
+  auto optimum = runtime::optimizeLength(prepared.program, *prepared.view, prepared.initial, prepared.bindings, options,
+                                         sources, report);
+  if (args.has("stats"))
+    std::cerr << fmt::format("tampc: optimize: {} rounds, {} plans, {} proofs\n", optimum.stats.rounds,
+                             optimum.stats.plans, optimum.stats.proofs);
+  return std::move(optimum.outcome);
+}
+
 }  // namespace
 
 int runPlan(const Args& args) {
@@ -105,18 +121,7 @@ int runPlan(const Args& args) {
                                  "does not have (import \"stdlib/tamp.tp\")",
                                  outline->name)),
                kExitBadInput;
-      bool quiet = args.has("quiet");
-      auto optimum = runtime::optimizeLength(prepared->program, *prepared->view, prepared->initial,
-                                             prepared->bindings, options, sources,
-                                             [&](std::int64_t length, double seconds) {
-                                               if (!quiet)
-                                                 std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n",
-                                                                          length, seconds);
-                                             });
-      outcome = std::move(optimum.outcome);
-      if (args.has("stats"))
-        std::cerr << fmt::format("tampc: optimize: {} rounds, {} plans, {} proofs\n", optimum.stats.rounds,
-                                 optimum.stats.plans, optimum.stats.proofs);
+      outcome = optimizeLength(args, *prepared, options, sources);
     } else {
       outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                          options, sources);
