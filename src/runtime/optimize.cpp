@@ -32,13 +32,9 @@ bool measuresTravel(const State& initial) {
 }
 
 OutlineProgram withTravelBelow(const OutlineProgram& program, const std::string& symbol, std::int64_t bound) {
-  wp::LoweredOutline lowered = program.lowered;
   wp::Term condition =
       wp::compare(wp::Kind::Lt, wp::stateVar(symbol, wp::Sort{wp::BaseSort::Int, false}), wp::intConst(bound));
-  for (auto& piece : lowered.pieces) boundSteps(piece.body, condition);
-  OutlineProgram out = buildProgram(std::move(lowered));
-  out.actions = program.actions;
-  return out;
+  return rebuiltWith(program, [&](wp::gcl::Block& body) { boundSteps(body, condition); });
 }
 
 OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldView& view, const State& initial,

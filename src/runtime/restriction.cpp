@@ -22,11 +22,7 @@ void dropAssertsAt(wp::gcl::Block& block, frontend::Span span) {
 }  // namespace
 
 OutlineProgram withoutAssertsAt(const OutlineProgram& program, frontend::Span span) {
-  wp::LoweredOutline lowered = program.lowered;
-  for (auto& piece : lowered.pieces) dropAssertsAt(piece.body, span);
-  OutlineProgram out = buildProgram(std::move(lowered));
-  out.actions = program.actions;
-  return out;
+  return rebuiltWith(program, [&](wp::gcl::Block& body) { dropAssertsAt(body, span); });
 }
 
 void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const smt::WorldView& view,

@@ -262,4 +262,12 @@ std::vector<wp::NameSort> introducedHoles(const gcl::Block& block) {
   return out;
 }
 
+OutlineProgram rebuiltWith(const OutlineProgram& program, const std::function<void(wp::gcl::Block&)>& edit) {
+  wp::LoweredOutline lowered = program.lowered;
+  for (auto& piece : lowered.pieces) edit(piece.body);
+  OutlineProgram out = buildProgram(std::move(lowered));
+  out.actions = program.actions;
+  return out;
+}
+
 }  // namespace tampc::runtime

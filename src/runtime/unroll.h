@@ -29,6 +29,7 @@
 // Every segment instance renames its holes `?h` to `?h#k` (k unique per instance), so holes of
 // different iterations never meet when the planner regresses one segment's failure into another.
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -107,6 +108,9 @@ struct OutlineProgram {
 // Builds the program of one lowered outline (wp::lowerUnit ran without errors). It cannot fail:
 // the IR names every piece it uses.
 OutlineProgram buildProgram(wp::LoweredOutline outline);
+// `program` built again after `edit` changed the body of every piece (and so every handler), with
+// its action signatures kept: the outline with a clause dropped or a bound added.
+OutlineProgram rebuiltWith(const OutlineProgram& program, const std::function<void(wp::gcl::Block&)>& edit);
 
 // Replaces variables and holes in every term of a block (the instance renaming).
 struct Renaming {
