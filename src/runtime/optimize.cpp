@@ -50,6 +50,7 @@ OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldVi
   OptimizeOutcome result;
   PlanOptions round = options;
   round.triesRestrictions = false;  // a bound's "no plan" is the proof; its blame is not shown
+  round.travelFirst = true;          // the bound is tight: prune with it from the first segment
   result.outcome = planIncremental(program, view, initial, bindings, options, sources);
   ++result.stats.rounds;
   if (result.outcome.kind != PlanOutcome::Kind::Found) return result;

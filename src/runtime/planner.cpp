@@ -79,6 +79,7 @@ class Search {
   std::optional<Ending> prepare(Node& node);
   smt::SolveResult solve(Node& node);
   std::optional<NoPlan> atFirstConflict();
+  std::optional<NoPlan> measureTravel();
   std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
   std::optional<Ending> backjump(std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason, Node& parent);
   void learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason);
@@ -131,6 +132,9 @@ class Search {
 // backjump to a parent that can avoid it, learn (or block the parent's choice), restore the
 // parent's state and solve it again; on success execute the choice and go on.
 PlanOutcome Search::run() {
+  if (options_.travelFirst && options_.boundTravel) {
+    if (auto tooLong = measureTravel()) return finish({PlanOutcome::Kind::NoPlan, std::move(*tooLong)});
+  }
   while (true) {
     if (timedOut()) return finish(unknown("the time limit ran out"));
     Node node;
@@ -250,9 +254,16 @@ std::optional<NoPlan> Search::atFirstConflict() {
   if (firstConflictSeen_) return std::nullopt;
   firstConflictSeen_ = true;
   if (auto impossible = failsEverywhere(context_, initial_)) return impossible;
-  // What the grounder cannot evaluate was refused before the search (supported.h), so a
-  // GroundError here is an internal error, as anywhere in the search.
-  if (options_.boundTravel) leastTravel_ = measureLeastTravel(context_, initial_);
+  if (!options_.boundTravel || leastTravel_) return std::nullopt;
+  return measureTravel();
+}
+
+// Measures the least travel (once): "no plan" when it already breaks a bound; otherwise every
+// segment from here on, and each one waiting on the stack, gets its requirement. What the
+// grounder cannot evaluate was refused before the search (supported.h), so a GroundError here
+// is an internal error, as anywhere in the search.
+std::optional<NoPlan> Search::measureTravel() {
+  leastTravel_ = measureLeastTravel(context_, initial_);
   if (!leastTravel_) return std::nullopt;
   if (auto tooLong = travelExceeds(context_, *leastTravel_, initial_)) return tooLong;
   for (const auto& waiting : stack_) requireTravelFits(waiting);

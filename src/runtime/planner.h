@@ -69,6 +69,10 @@ struct PlanOptions {
   std::array<bool, kNogoodKinds> nogoods{true, true, true, true};  // by NogoodKind; off = not tried (for tests)
   std::size_t whileLimit = 10000;    // iterations of one `while exists` before giving up
   bool triesRestrictions = true;     // a no-plan tries the outline without a restriction it may name (restriction.h)
+  // Measure the least travel before the first segment rather than at the first conflict: for a
+  // bound known to be tight (the optimizer's rounds), where the first conflict would otherwise
+  // come only at the last iteration, after every order has been tried once.
+  bool travelFirst = false;
 };
 
 struct PlanStats {

@@ -89,6 +89,9 @@ class Measurer {
   std::vector<Value> valuesNow(const Cell& cell) const;
   std::optional<std::int64_t> leastGrowth(const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                           const std::vector<CellDomain>& open);
+  std::optional<std::int64_t> firstGrowth(const gcl::Block& own, const std::vector<Requirement>& reqs,
+                                          const Renaming& fixed, const std::vector<CellDomain>& open);
+  static constexpr std::int64_t kCannotStart = -1;
   std::vector<Value> endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                const std::vector<CellDomain>& open, const Term& target);
   bool addLeast(std::int64_t growth) { return wp::addTo(least_, growth); }
@@ -170,6 +173,21 @@ std::optional<std::int64_t> Measurer::leastGrowth(const gcl::Block& effects, con
     (grows(mid) ? high : low) = mid;
   }
   return low;
+}
+
+// The least growth over an iteration that starts the loop, under all of `reqs` with the element
+// fixed by `fixed`: kCannotStart when no choice runs it from the loop's start; nothing when it
+// cannot be measured (an `unknown` within the budget counts as a choice, so it is never
+// claimed to be larger than it is).
+std::optional<std::int64_t> Measurer::firstGrowth(const gcl::Block& own, const std::vector<Requirement>& reqs,
+                                                  const Renaming& fixed, const std::vector<CellDomain>& open) {
+  std::vector<Requirement> all;
+  for (const auto& r : reqs) all.push_back(Requirement{rename(r.term, fixed), r.label});
+  wp::WpContext ctx;
+  std::vector<Requirement> runs = all;
+  runs.push_back({wp::wp(own, wp::trueTerm(), ctx), label_});
+  if (context_.refuter.unsatisfiable(state_, open, runs, kPreflightBudget)) return kCannotStart;
+  return leastGrowth(own, all, open);
 }
 
 // The values `target` (a cell term over the segment's holes) may have after `effects`, under
@@ -318,10 +336,17 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     fixed.holes[element->name()] = constant;
     gcl::Block own = rename(piece.effects, fixed);
     std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, fixed, loop->sort.base, constant);
-    auto first = leastGrowth(own, ownReqs, openCells(atStart));
-    auto rest = globals.empty() ? first : leastGrowth(own, ownReqs, openCells(atEnd));
-    if (!first || !rest || !wp::addTo(later, *rest)) return false;
+    auto rest = leastGrowth(own, ownReqs, openCells(atEnd));
+    if (!rest || !wp::addTo(later, *rest)) return false;
     costs.later.emplace_back(x, *rest);
+    // The first iteration starts from the loop's start, where the other elements' cells are as
+    // known: it is measured under every requirement (a rule that picks which element goes
+    // first, as thesis.tp's size rule does, counts here), and an element that cannot go first
+    // is left out.
+    auto first = firstGrowth(own, piece.reqs, fixed, openCells(atStart));
+    if (!first) first = leastGrowth(own, ownReqs, openCells(atStart));  // too hard with the others: as any
+    if (!first) return false;
+    if (*first == kCannotStart) continue;
     auto extra = wp::checkedSub(*first, *rest);
     if (!extra) return false;
     firstExtra = std::min(firstExtra.value_or(*extra), *extra);

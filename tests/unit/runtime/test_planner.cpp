@@ -130,13 +130,14 @@ TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not
 }
 
 TEST_CASE("the least travel of every plan: 20 objects under 100 is no plan without search") {
-  // Each object's packing and storing trips cost at least their cheapest choice; their sum (241)
+  // Each object's packing and storing trips cost at least their cheapest choice, the first under
+  // the size rule (the largest object, o16, waits at b2); their sum (249, the optimum)
   // breaks `traveled < max_length` at the end of any plan, whatever the order. The search alone
   // took about two minutes here (and timed out on Domen_UNSAT_19mesta).
   for (const char* domain : {"Domen_SAT_2blokiranja", "Domen_UNSAT_19mesta"}) {
     Run run("outlines/thesis.tp", kConfigs + domain + ".txt", kConfigs + "Scena_SAT_20predmeta.txt", 100);
     requireNoPlanNaming(run, "traveled < max_length");
-    CHECK(run.outcome.noPlan.reason.find("at least 241") != std::string::npos);
+    CHECK(run.outcome.noPlan.reason.find("at least 249") != std::string::npos);
     CHECK(run.outcome.stats.backtracks == 0);
   }
 }

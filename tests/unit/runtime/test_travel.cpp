@@ -212,45 +212,51 @@ using testing::Outline;
 using testing::RandomWorld;
 using testing::Rng;
 
-TEST_CASE("least travel on random worlds: never more than the shortest plan the brute force finds") {
-  // The shortest plan by brute force (random_worlds.h, independent of the planner): the least
-  // max_length under which pack_process_store has a plan. The bound must not exceed it, and at
-  // that length it must not say "no plan".
+namespace {
+
+// The bound must not exceed the brute force's least travel (random_worlds.h, independent of the
+// planner), and at a max_length that admits that plan it must not say "no plan". With
+// thesis.tp, whose size rule picks the first element of the packing, the first iteration is
+// measured under it (travel.cpp, firstGrowth).
+void boundNeverAboveOptimum(Outline outline, const std::string& path, std::uint64_t seed, int& compared, int& tight) {
   constexpr int kWorlds = 80;
   constexpr std::int64_t kFar = 1000000;
-  Rng rng(20261219);
-  int compared = 0, positive = 0, tight = 0;
+  Rng rng(seed);
   for (int i = 0; i < kWorlds; ++i) {
     RandomWorld w = generate(rng);
-    auto exists = [&](std::int64_t max) {
-      RandomWorld at = w;
-      at.maxLength = max;
-      return BruteForce(at, Outline::PackProcessStore).planExists();
-    };
-    if (!exists(kFar)) continue;
-    std::int64_t none = -1, some = kFar;  // no plan within `none`, a plan within `some`
-    while (some - none > 1) {
-      std::int64_t mid = none + (some - none) / 2;
-      (exists(mid) ? some : none) = mid;
-    }
+    w.maxLength = kFar;
+    auto least = BruteForce(w, outline).leastTravel();
+    if (!least) continue;
     CAPTURE(i);
     CAPTURE(w.text);
-    CAPTURE(some);
-    Prepared p(kPack, w.text, some, true);
+    CAPTURE(*least);
+    // thesis.tp's bound is strict: the least plan fits under least + 1.
+    Prepared p(path, w.text, outline == Outline::Thesis ? *least + 1 : *least, true);
     Parts parts(p);
     auto travel = runtime::measureLeastTravel(parts.context, p.initial());
     if (!travel) continue;
     ++compared;
     CHECK(travel->total >= 0);
-    CHECK(travel->total <= some);
+    CHECK(travel->total <= *least);
     CHECK_FALSE(runtime::travelExceeds(parts.context, *travel, p.initial()));
-    positive += travel->total > 0;
-    tight += travel->total == some;
+    tight += travel->total == *least;
   }
-  // Enough worlds have a plan and are measured, and the bound is not trivially 0 (with this seed
-  // 21 of the 80 have a plan and are measured, and 18 of those bounds equal the shortest plan).
+}
+
+}  // namespace
+
+TEST_CASE("least travel on random worlds: never more than the shortest plan the brute force finds") {
+  // With this seed 21 of the 80 worlds have a plan and are measured, with either outline; the
+  // bound equals the shortest plan on 18 (pack_process_store) and 17 (thesis.tp; 16 before the
+  // first iteration was measured under the size rule) of them.
+  int compared = 0, tight = 0;
+  boundNeverAboveOptimum(Outline::PackProcessStore, kPack, 20261219, compared, tight);
   CAPTURE(tight);
   CHECK(compared >= 20);
-  CHECK(positive >= compared / 2);
   CHECK(tight >= compared / 2);
+  compared = tight = 0;
+  boundNeverAboveOptimum(Outline::Thesis, "outlines/thesis.tp", 20261219, compared, tight);
+  CAPTURE(tight);
+  CHECK(compared >= 20);
+  CHECK(tight >= 17);
 }
