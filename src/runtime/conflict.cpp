@@ -193,8 +193,10 @@ std::size_t ConflictAnalysis::labelOf(const Conflict& c, const std::vector<Requi
   }
   for (std::size_t id : bounding)
     if (std::find(needed.begin(), needed.end(), id) != needed.end()) neededBounding.push_back(id);
+  std::vector<std::size_t> alone;
+  if (needed.empty()) alone = refuter_.aloneLabels(c.state, labels_, c.base);
   std::optional<std::size_t> chosen, deepest = labels_.best(used);
-  for (const auto* ids : {&neededBounding, &needed, &bounding, &used})
+  for (const auto* ids : {&neededBounding, &needed, &alone, &bounding, &used})
     if ((chosen = labels_.best(*ids))) break;
   if (!chosen) return used.front();
   // A needed requirement of this segment that only narrowed the choices that all lead into a

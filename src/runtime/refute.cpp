@@ -172,6 +172,24 @@ std::vector<std::size_t> Refuter::neededLabels(const State& state, const Labels&
   return needed;
 }
 
+std::vector<std::size_t> Refuter::aloneLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
+                                              unsigned z3Resources) {
+  std::vector<std::size_t> alone;
+  std::vector<frontend::Span> tried;
+  for (const auto& r : own) {
+    const frontend::Span span = labels[r.label].span;
+    if (std::find(tried.begin(), tried.end(), span) != tried.end()) continue;
+    tried.push_back(span);
+    std::vector<Requirement> clause;
+    std::copy_if(own.begin(), own.end(), std::back_inserter(clause),
+                 [&](const Requirement& o) { return labels[o.label].span == span; });
+    if (!refutes(state, {}, clause, z3Resources)) continue;
+    for (const auto& o : clause) alone.push_back(o.label);
+    break;
+  }
+  return alone;
+}
+
 void Refuter::minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                        unsigned z3Resources) {
   smt::minimizeByDeletion(reqs, [&](const std::vector<Requirement>& trial) { return refutes(state, open, trial, z3Resources); });

@@ -121,6 +121,15 @@ class Refuter {
   std::vector<std::size_t> neededLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
                                         const std::vector<Requirement>& kept, const std::vector<Requirement>& conflict,
                                         unsigned z3Resources = kAnalysisBudget);
+  // The labels of the first clause of `own` (every requirement written at the same place) that
+  // is refuted on its own, nothing open; `own` is in the segment's order, so this is the first
+  // step that cannot be done. Where no requirement is needed (several minimal conflicts:
+  // `findPlace`'s `free(?slot)` and `place`'s `free(s)` under `require final` when the storage
+  // has no free slot), the first that fails alone is the direct cause, and the solver's core
+  // may not hold it. An effect whose arithmetic overflows comes before the `require final` that
+  // reads its result.
+  std::vector<std::size_t> aloneLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
+                                       unsigned z3Resources = kAnalysisBudget);
   // Drops every requirement the refutation does not need, last first.
   void minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
                 unsigned z3Resources = kAnalysisBudget);

@@ -325,7 +325,13 @@ enum class Rule {
   SlotRuleStoring,  // the storing loop's findPlace `where`
   Always,           // require always traveled < max_length
   Final,            // require final
+  // Not a clause of its own: the `in(?slot, r)` conjunct of FindPlace's clause, FindPlace itself
+  // being the rest (`free(?slot) && clear(?slot)`); dropping the clause drops both. A minimal
+  // cause may hold only the region (`place`'s route with the machine's region, where the
+  // machine's base has no path), so the brute force can keep it alone.
+  FindPlaceRegion,
 };
+inline constexpr int kRules = static_cast<int>(Rule::FindPlaceRegion) + 1;
 
 // thesis.tp as a brute force that also says how far a run gets: the iterations some run
 // completes (by phase and element), and whether a plan exists, with one rule dropped. For worlds
@@ -334,7 +340,9 @@ enum class Rule {
 // the move is free and needs no route.
 class ProgressBruteForce {
  public:
-  ProgressBruteForce(const RandomWorld& w, std::optional<Rule> dropped) : w_(w), dropped_(dropped) {
+  ProgressBruteForce(const RandomWorld& w, std::optional<Rule> dropped)
+      : ProgressBruteForce(w, dropped ? std::vector<Rule>{*dropped} : std::vector<Rule>{}) {}
+  ProgressBruteForce(const RandomWorld& w, std::vector<Rule> dropped) : w_(w), dropped_(std::move(dropped)) {
     for (std::size_t o = 0; o < w.objects.size(); ++o) {
       loc_.push_back(w.objects[o].slot);
       if (w.objects[o].waiting) waiting_.push_back(static_cast<int>(o));
@@ -358,7 +366,7 @@ class ProgressBruteForce {
   }
 
  private:
-  bool on(Rule r) const { return dropped_ != r; }
+  bool on(Rule r) const { return std::find(dropped_.begin(), dropped_.end(), r) == dropped_.end(); }
   bool occupied(int slot) const {
     return std::any_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && *l == slot; });
   }
@@ -411,7 +419,8 @@ class ProgressBruteForce {
       if (done[i]) continue;
       int o = waiting_[i];
       for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s) {
-        if (on(Rule::FindPlace) && (!w_.inRegion(s, region) || occupied(s) || !clear(s))) continue;
+        if (on(Rule::FindPlaceRegion) && !w_.inRegion(s, region)) continue;
+        if (on(Rule::FindPlace) && (occupied(s) || !clear(s))) continue;
         Rule slotRule = region == kMachine ? Rule::SlotRulePacking : Rule::SlotRuleStoring;
         if (on(slotRule) && !blocksNoFreeSlot(s, region)) continue;
         auto from = loc_[o];
@@ -440,7 +449,7 @@ class ProgressBruteForce {
   }
 
   const RandomWorld& w_;
-  std::optional<Rule> dropped_;
+  std::vector<Rule> dropped_;
   std::vector<std::optional<int>> loc_;
   std::vector<bool> processed_;
   std::vector<int> waiting_;
