@@ -92,6 +92,16 @@ class Measurer {
   std::optional<std::int64_t> firstGrowth(const gcl::Block& own, const std::vector<Requirement>& reqs,
                                           const Renaming& fixed, const std::vector<CellDomain>& open);
   static constexpr std::int64_t kCannotStart = -1;
+  // An element of a loop, as a candidate for its first iteration.
+  struct FirstCandidate {
+    Renaming fixed;           // the element hole fixed to it
+    gcl::Block own;           // the iteration's effects for it
+    std::int64_t rest = 0;    // its least cost as a later iteration
+    std::int64_t ownExtra = 0;  // first minus later, under its own requirements
+  };
+  std::optional<std::optional<std::int64_t>> leastFirstExtra(std::vector<FirstCandidate>& candidates,
+                                                             const std::vector<Requirement>& reqs,
+                                                             const std::vector<CellDomain>& atStart);
   std::vector<Value> endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                const std::vector<CellDomain>& open, const Term& target);
   bool addLeast(std::int64_t growth) { return wp::addTo(least_, growth); }
@@ -188,6 +198,29 @@ std::optional<std::int64_t> Measurer::firstGrowth(const gcl::Block& own, const s
   runs.push_back({wp::wp(own, wp::trueTerm(), ctx), label_});
   if (context_.refuter.unsatisfiable(state_, open, runs, kPreflightBudget)) return kCannotStart;
   return leastGrowth(own, all, open);
+}
+
+// The least extra cost of the loop's first iteration over a later one, min over the elements.
+// Each element's own measure (its own requirements, a lower bound) orders them; the first
+// iteration is then measured under every requirement (firstGrowth: thesis.tp's size rule picks
+// which element goes first) only while an element's own extra can still beat the best so far,
+// since every requirement only raises it. Nothing inside when no element can go first (the
+// loop then adds only the later costs); nothing at all when a growth cannot be measured.
+std::optional<std::optional<std::int64_t>> Measurer::leastFirstExtra(std::vector<FirstCandidate>& candidates,
+                                                                     const std::vector<Requirement>& reqs,
+                                                                     const std::vector<CellDomain>& atStart) {
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const FirstCandidate& a, const FirstCandidate& b) { return a.ownExtra < b.ownExtra; });
+  std::optional<std::int64_t> best;
+  for (const auto& c : candidates) {
+    if (best && c.ownExtra >= *best) break;
+    auto first = firstGrowth(c.own, reqs, c.fixed, atStart);
+    std::optional<std::int64_t> extra = c.ownExtra;  // too hard with the others: as any
+    if (first && *first == kCannotStart) continue;
+    if (first && !(extra = wp::checkedSub(*first, c.rest))) return std::nullopt;
+    best = std::min(best.value_or(*extra), *extra);
+  }
+  return best;
 }
 
 // The values `target` (a cell term over the segment's holes) may have after `effects`, under
@@ -328,30 +361,27 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     elementEnds.emplace_back(target, endValues(piece.effects, anyElement, open, target));
   // Each element's iteration, first (from the loop's start) and later (from an iteration's end).
   std::int64_t later = 0;
-  std::optional<std::int64_t> firstExtra;
   LeastTravel::Loop& costs = travel.loops[loop];
+  std::vector<FirstCandidate> candidates;
   for (const auto& x : elements) {
     Term constant = context_.queries.constant(x, loop->sort);
-    Renaming fixed;
-    fixed.holes[element->name()] = constant;
-    gcl::Block own = rename(piece.effects, fixed);
-    std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, fixed, loop->sort.base, constant);
-    auto rest = leastGrowth(own, ownReqs, openCells(atEnd));
-    if (!rest || !wp::addTo(later, *rest)) return false;
+    FirstCandidate c;
+    c.fixed.holes[element->name()] = constant;
+    c.own = rename(piece.effects, c.fixed);
+    std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, c.fixed, loop->sort.base, constant);
+    auto rest = leastGrowth(c.own, ownReqs, openCells(atEnd));
+    auto first = leastGrowth(c.own, ownReqs, openCells(atStart));
+    if (!rest || !first || !wp::addTo(later, *rest)) return false;
     costs.later.emplace_back(x, *rest);
-    // The first iteration starts from the loop's start, where the other elements' cells are as
-    // known: it is measured under every requirement (a rule that picks which element goes
-    // first, as thesis.tp's size rule does, counts here), and an element that cannot go first
-    // is left out.
-    auto first = firstGrowth(own, piece.reqs, fixed, openCells(atStart));
-    if (!first) first = leastGrowth(own, ownReqs, openCells(atStart));  // too hard with the others: as any
-    if (!first) return false;
-    if (*first == kCannotStart) continue;
     auto extra = wp::checkedSub(*first, *rest);
     if (!extra) return false;
-    firstExtra = std::min(firstExtra.value_or(*extra), *extra);
+    c.rest = *rest;
+    c.ownExtra = *extra;
+    candidates.push_back(std::move(c));
   }
-  if (!wp::addTo(later, firstExtra.value_or(0)) || !addLeast(later)) return false;
+  auto firstExtra = leastFirstExtra(candidates, piece.reqs, openCells(atStart));
+  if (!firstExtra) return false;
+  if (!wp::addTo(later, firstExtra->value_or(0)) || !addLeast(later)) return false;
   stages_.push_back({std::nullopt, loop, least_});
   for (auto& [cell, values] : atEnd) {
     if (values.empty()) return false;
