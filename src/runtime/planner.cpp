@@ -115,6 +115,7 @@ class Search {
   // Once the first conflict has measured it: the least travel, for the requirement each segment
   // gets from it, and the positions that have that requirement.
   std::optional<LeastTravel> leastTravel_;
+  bool travelMeasured_ = false;
   std::unordered_set<Position, PositionHash> travelRequired_;
 
   std::vector<Node> stack_;
@@ -132,9 +133,8 @@ class Search {
 // backjump to a parent that can avoid it, learn (or block the parent's choice), restore the
 // parent's state and solve it again; on success execute the choice and go on.
 PlanOutcome Search::run() {
-  if (options_.travelFirst && options_.boundTravel) {
+  if (options_.travelFirst && options_.boundTravel)
     if (auto tooLong = measureTravel()) return finish({PlanOutcome::Kind::NoPlan, std::move(*tooLong)});
-  }
   while (true) {
     if (timedOut()) return finish(unknown("the time limit ran out"));
     Node node;
@@ -254,7 +254,7 @@ std::optional<NoPlan> Search::atFirstConflict() {
   if (firstConflictSeen_) return std::nullopt;
   firstConflictSeen_ = true;
   if (auto impossible = failsEverywhere(context_, initial_)) return impossible;
-  if (!options_.boundTravel || leastTravel_) return std::nullopt;
+  if (!options_.boundTravel || travelMeasured_) return std::nullopt;
   return measureTravel();
 }
 
@@ -263,6 +263,7 @@ std::optional<NoPlan> Search::atFirstConflict() {
 // grounder cannot evaluate was refused before the search (supported.h), so a GroundError here
 // is an internal error, as anywhere in the search.
 std::optional<NoPlan> Search::measureTravel() {
+  travelMeasured_ = true;  // a measurement that gave up gives up again: it reads only the initial state
   leastTravel_ = measureLeastTravel(context_, initial_);
   if (!leastTravel_) return std::nullopt;
   if (auto tooLong = travelExceeds(context_, *leastTravel_, initial_)) return tooLong;

@@ -148,15 +148,23 @@ bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement
   }
 }
 
+namespace {
+
+// The places `reqs` are written at (a clause's conjuncts share one), each once, in order.
+std::vector<frontend::Span> clausesOf(const Labels& labels, const std::vector<Requirement>& reqs) {
+  std::vector<frontend::Span> spans;
+  for (const auto& r : reqs)
+    if (std::find(spans.begin(), spans.end(), labels[r.label].span) == spans.end()) spans.push_back(labels[r.label].span);
+  return spans;
+}
+
+}  // namespace
+
 std::vector<std::size_t> Refuter::neededLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
                                                const std::vector<Requirement>& kept,
                                                const std::vector<Requirement>& conflict, unsigned z3Resources) {
   std::vector<std::size_t> needed;
-  std::vector<frontend::Span> tried;
-  for (const auto& r : conflict) {
-    const frontend::Span span = labels[r.label].span;
-    if (std::find(tried.begin(), tried.end(), span) != tried.end()) continue;
-    tried.push_back(span);
+  for (const auto& span : clausesOf(labels, conflict)) {
     std::vector<Requirement> rest = kept;
     bool dropped = false;
     for (const auto& o : own) {
@@ -174,20 +182,16 @@ std::vector<std::size_t> Refuter::neededLabels(const State& state, const Labels&
 
 std::vector<std::size_t> Refuter::aloneLabels(const State& state, const Labels& labels, const std::vector<Requirement>& own,
                                               unsigned z3Resources) {
-  std::vector<std::size_t> alone;
-  std::vector<frontend::Span> tried;
-  for (const auto& r : own) {
-    const frontend::Span span = labels[r.label].span;
-    if (std::find(tried.begin(), tried.end(), span) != tried.end()) continue;
-    tried.push_back(span);
+  for (const auto& span : clausesOf(labels, own)) {
     std::vector<Requirement> clause;
     std::copy_if(own.begin(), own.end(), std::back_inserter(clause),
                  [&](const Requirement& o) { return labels[o.label].span == span; });
     if (!refutes(state, {}, clause, z3Resources)) continue;
+    std::vector<std::size_t> alone;
     for (const auto& o : clause) alone.push_back(o.label);
-    break;
+    return alone;
   }
-  return alone;
+  return {};
 }
 
 void Refuter::minimise(const State& state, const std::vector<OpenCell>& open, std::vector<Requirement>& reqs,
