@@ -87,6 +87,7 @@ class Search {
   void commit(Node node);
   void requireTravelFits(const Node& node);
   const std::vector<Requirement>& learnedAt(const Position& position) const;
+  std::vector<std::size_t> blameable(const std::vector<std::size_t>& reason) const;
 
   Ending unknown(std::string reason, const std::vector<std::size_t>& core = {}) const {
     return {PlanOutcome::Kind::Unknown, explainNoPlan(labels_, core, NoPlan::Kind::Unknown, program_.name, sources_,
@@ -118,6 +119,12 @@ class Search {
   bool travelMeasured_ = false;
   std::unordered_set<Position, PositionHash> travelRequired_;
 
+  // For the blame of "no plan": the `where` of every segment some run got past, and the label
+  // each failed segment was blamed on. A conflict closed at the root may carry the blame of a
+  // branch that stopped earlier than another one did (blameable).
+  std::unordered_set<std::string> completed_;
+  std::vector<std::size_t> failures_;
+
   std::vector<Node> stack_;
   Cursor cursor_;
   State state_;
@@ -148,6 +155,7 @@ PlanOutcome Search::run() {
       std::optional<Nogood> nogood;
       if (options_.learn && !node.segment.structural) nogood = analyze(node, result.core);
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
+      if (auto blamed = labels_.best(reason)) failures_.push_back(*blamed);
       Node parent;
       if (auto ended = backjump(nogood, reason, parent)) return finish(std::move(*ended));
       learnOrBlock(parent, nogood, reason);
@@ -280,7 +288,7 @@ std::optional<Search::Ending> Search::backjump(std::optional<Nogood>& nogood, co
   while (true) {
     if (stack_.empty())
       return Ending{PlanOutcome::Kind::NoPlan,
-                    explainNoPlan(labels_, reason, NoPlan::Kind::Unsat, program_.name, sources_)};
+                    explainNoPlan(labels_, blameable(reason), NoPlan::Kind::Unsat, program_.name, sources_)};
     Node candidate = std::move(stack_.back());
     stack_.pop_back();
     ++stats_.backtracks;
@@ -300,6 +308,22 @@ std::optional<Search::Ending> Search::backjump(std::optional<Nogood>& nogood, co
     parent = std::move(candidate);
     return std::nullopt;
   }
+}
+
+// The conflict to name when the search has closed at the root. Each branch's conflict is named
+// where it stopped, and the root's core joins those of several branches: it may name an
+// iteration that another branch got past (o1 first stops at iteration 2, o0 first completes it
+// and stops at 3), which is not one that "cannot hold". Then the deepest failure whose place no
+// run got past is named instead: no run completes that iteration, and its requirement was in the
+// conflict proved there.
+std::vector<std::size_t> Search::blameable(const std::vector<std::size_t>& reason) const {
+  auto best = labels_.best(reason);
+  if (!best || !completed_.count(labels_[*best].where) || !labels_.agreeOn(reason, *best)) return reason;
+  std::vector<std::size_t> open;
+  for (std::size_t id : failures_)
+    if (!completed_.count(labels_[id].where)) open.push_back(id);
+  auto deepest = labels_.best(open);
+  return deepest ? std::vector<std::size_t>{*deepest} : reason;
 }
 
 // The parent must not lead into the nogood: ¬wp(parent's effects, nogood) joins its position's
@@ -343,6 +367,7 @@ void Search::commit(Node node) {
   for (const auto& choice : node.model)
     if (read.count(choice.first)) node.read.push_back(choice);
   ++stats_.segments;
+  if (!node.segment.where.empty()) completed_.insert(node.segment.where);
   stack_.push_back(std::move(node));
 }
 

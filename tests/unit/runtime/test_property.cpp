@@ -251,9 +251,9 @@ TEST_CASE("thesis.tp on random worlds: a no-plan blames a requirement and an ite
   const int kWorlds = testing::scaledCount(160);
   ThesisLines lines;
   int named = 0, iterations = 0, frontier = 0, minimal = 0;
-  // Seeds 9-24 were tried once (four minutes): one world fails, seed 10 world 127, where the
-  // iteration named (2) is one a run completes (issue 17, left open); it is not in the list.
-  for (std::uint64_t seed : {20261219, 1, 2, 3, 4, 5, 6, 7, 8}) {
+  // Seed 10, world 127 is the class of a root conflict that joins branches: o1 first stops at
+  // packing iteration 2, o0 first completes it and stops at 3; the blame named iteration 2.
+  for (std::uint64_t seed : {20261219, 1, 2, 3, 4, 5, 6, 7, 8, 10}) {
     Rng rng(seed);
     for (int i = 0; i < kWorlds; ++i) {
       RandomWorld w = generate(rng);
