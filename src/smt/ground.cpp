@@ -23,6 +23,17 @@ WorldView::WorldView(const world::World& world, const world::Routes& routes)
   entities_ = world::sortDomains<Value>(
       world, routes, [](BaseSort sort, std::uint32_t i) { return Value::entity(sort, i); },
       [](bool b) { return Value::boolean(b); });
+  const auto& d = world.domain;
+  blockedBy_.resize(d.slots().size());
+  for (const auto& b : d.blockings()) blockedBy_[b.blocker.index].push_back(b.blocked);
+  for (auto& list : blockedBy_) {
+    std::sort(list.begin(), list.end(), [](auto a, auto b) { return a.index < b.index; });
+    list.erase(std::unique(list.begin(), list.end(), [](auto a, auto b) { return a.index == b.index; }), list.end());
+  }
+  slotsIn_.resize(d.regions().size());
+  for (std::size_t r = 0; r < d.regions().size(); ++r)
+    for (world::SlotId s : d.slotsIn(world::RegionId{static_cast<std::uint32_t>(r)}))
+      slotsIn_[r].push_back(Value::entity(BaseSort::Slot, s.index));
 }
 
 const std::vector<Value>& WorldView::entities(BaseSort sort) const {
@@ -317,12 +328,17 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
 // valueOf() of a quantifier over finite sorts. Not inlined there: valueOf recurses through
 // every subterm, and each level would pay for this loop's stack space.
 [[gnu::noinline]] Value GroundQuery::quantifierValue(const Term& t, Env& env) {
+  if (auto indexed = valueIndexed(t, env)) return *indexed;
   const bool isForall = t.kind() == Kind::Forall;
   const auto& binders = t.binders();
   const std::size_t mark = env.bound.size();
   Value result = Value::boolean(isForall);
+  const std::vector<Value>* range = narrowedRange(t, env);
+  auto domains = [&](std::size_t i) -> const std::vector<Value>& {
+    return range ? *range : world_.entities(binders[i].sort.base);
+  };
   // Like ground(), the instance that decides is the value.
-  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+  forEachTuple(binders.size(), domains, [&](std::span<const Value> tuple) {
     if (budget_) budget_->tick();
     env.bound.resize(mark);
     for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
@@ -387,6 +403,8 @@ GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
     }
     if (keptScratch_.empty()) return unit ? true_ : false_;
     if (keptScratch_.size() == 1) return keptScratch_[0];
+    if (unit)
+      if (GId combined = combineExclusions(keptScratch_); combined != kNoNode) return combined;
     args = keptScratch_;
   }
   if (kind == GKind::Ite && nodes_[args[0]].kind == GKind::Const)
@@ -479,6 +497,12 @@ bool GroundQuery::inDomain(std::uint32_t hole, Value value) const {
   if (!value.defined()) return false;
   const auto& info = holes_[hole];
   if (!info.finite) return value.tag == Value::Tag::Int || value.tag == Value::Tag::Bool;
+  // Domains are only narrowed or reordered, never given values of another sort, so one as large
+  // as its whole sort holds every entity of it (a Path hole's domain is every route: searching
+  // it was most of a large world's query).
+  if (value.tag == Value::Tag::Entity && value.sort == info.sort.base &&
+      info.domain.size() == world_.entities(info.sort.base).size() + (info.sort.optional ? 1 : 0))
+    return true;
   return std::find(info.domain.begin(), info.domain.end(), value) != info.domain.end();
 }
 
@@ -650,12 +674,17 @@ GId GroundQuery::groundQuantifier(const Term& t, Env& env) {
   for (const auto& b : binders)
     if (!world_.finite(b.sort.base))
       throw GroundError(fmt::format("a quantifier over `{}` cannot be expanded", b.name));
+  if (auto indexed = groundIndexed(t, env)) return *indexed;
+  const std::vector<Value>* range = narrowedRange(t, env);
+  auto domains = [&](std::size_t i) -> const std::vector<Value>& {
+    return range ? *range : world_.entities(binders[i].sort.base);
+  };
   const std::size_t partsMark = env.args.size();  // the undecided instances
   const std::size_t mark = env.bound.size();
   // Every instance, in odometer order; stops as soon as one decides the result. Over an empty
   // domain there is none, and the empty And/Or below is true/false.
   std::optional<GId> decided;
-  forEachTuple(binders.size(), BinderDomains{world_, binders}, [&](std::span<const Value> tuple) {
+  forEachTuple(binders.size(), domains, [&](std::span<const Value> tuple) {
     if (budget_) budget_->tick();  // instances that fold to constants make no node, but take time
     env.bound.resize(mark);
     for (std::size_t i = 0; i < binders.size(); ++i) env.bound.emplace_back(&binders[i].name, tuple[i]);
@@ -761,6 +790,11 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
       auto v = eval(n.args[0], assignment);
       if (!v) return std::nullopt;
       return Value::boolean(inDomain(n.a, *v));
+    }
+    case GKind::Member: {
+      auto v = eval(n.args[0], assignment);
+      if (!v) return std::nullopt;
+      return Value::boolean(sets_[n.a].test(*v));
     }
   }
   return std::nullopt;

@@ -85,12 +85,29 @@ class WorldView {
   std::optional<world::Route> routeOf(Value path) const;
 
   std::string name(Value value) const;  // `s12`, `3`, `true`, `none`, `b0->b4`
+  // The slots `blocker` blocks (the inverse of world::Domain::blockersOf), for the indexes.
+  const std::vector<world::SlotId>& blockedBy(world::SlotId blocker) const { return blockedBy_[blocker.index]; }
+  // The slots of region `region` as values, in index order.
+  const std::vector<Value>& slotsIn(std::uint32_t region) const { return slotsIn_[region]; }
 
  private:
   const world::World& world_;
   const world::Routes& routes_;
   std::size_t baseCount_ = 0;
   std::vector<std::vector<Value>> entities_;  // by BaseSort
+  std::vector<std::vector<world::SlotId>> blockedBy_;  // by slot
+  std::vector<std::vector<Value>> slotsIn_;            // by region
+};
+
+// The values a Member node tests against: sorted by valueLess, without repeats. The node is true
+// when its argument is defined and (in != negate) for `in` its membership; an undefined argument
+// gives `whenUndefined` (the value the expanded quantifier would have had).
+struct MemberSet {
+  std::vector<Value> values;
+  bool negate = false;
+  bool whenUndefined = false;
+  bool contains(const Value& v) const;
+  bool test(const Value& v) const { return v.defined() ? contains(v) != negate : whenUndefined; }
 };
 
 // The domains of a list of binders (a quantifier's, a ForallUpdate's) for forEachTuple
@@ -121,6 +138,7 @@ enum class GKind : std::uint8_t {
   Add, Sub, Mul, Neg,
   Lookup,               // a world builtin or state symbol at hole-dependent arguments
   InDomain,             // arg[0]'s value is defined and in the domain of hole `a`
+  Member,               // arg[0]'s value in MemberSet `a` (ground_index.h): a quantifier answered from an index
 };
 
 // Nodes are immutable once made. Their argument and hole lists live in the query's arenas, so
@@ -188,6 +206,10 @@ class GroundQuery {
   // The bytes the query's nodes and their lists take (what the memory budget bounds).
   std::size_t formulaBytes() const { return bytes_; }
 
+  // Whether quantifiers of the shapes in ground_index.cpp are answered from indexes (the
+  // default) or expanded element by element; the two give the same values (the unit test
+  // compares them).
+  void setIndexing(bool on) { indexing_ = on; }
   // Declares a hole (by its name in the terms to ground); its domain is its sort's entities.
   std::uint32_t addHole(const std::string& name, Sort sort);
   std::optional<std::uint32_t> findHole(const std::string& name) const;
@@ -231,6 +253,9 @@ class GroundQuery {
   std::optional<std::uint32_t> openCellHole(std::uint32_t table, std::span<const Value> args) const;
   // Whether `value` lies in the (current) domain of hole `hole`.
   bool inDomain(std::uint32_t hole, Value value) const;
+  // The set of a Member node (its `a`).
+  const MemberSet& memberSet(std::uint32_t set) const { return sets_[set]; }
+  std::uint32_t addMemberSet(MemberSet set);
 
   // Builders used by the grounder and by the decision procedure (hole substitution).
   GId constant(Value value);
@@ -261,6 +286,16 @@ class GroundQuery {
   Value quantifierValue(const wp::Term& t, Env& env);
   std::optional<Value> evalNode(const GNode& n, const std::vector<std::optional<Value>>& assignment) const;
   GId groundQuantifier(const wp::Term& t, Env& env);
+  // ground_index.cpp: a quantifier whose body compares a state function of its binder with a
+  // term of the rest, answered from the function's values (nothing when the shape differs).
+  struct IndexedShape;
+  std::optional<IndexedShape> indexedShape(const wp::Term& t);
+  const MemberSet* indexedSet(const IndexedShape& shape, bool once);
+  std::optional<GId> groundIndexed(const wp::Term& t, Env& env);
+  std::optional<Value> valueIndexed(const wp::Term& t, Env& env);
+  const std::vector<Value>* narrowedRange(const wp::Term& t, Env& env);
+  // make()'s: an And of many exclusions of one node's values becomes one Member node.
+  GId combineExclusions(std::span<const GId> args);
   GId pushNode(const GNode& n);
   void charge(std::size_t bytes);
   Value apply(const LookupFn& fn, std::span<const Value> args) const;
@@ -300,6 +335,13 @@ class GroundQuery {
     std::uint32_t hole = 0;
   };
   std::vector<OpenCell> openCells_;
+  bool indexing_ = true;
+  std::vector<MemberSet> sets_;
+  // indexedSet's cache, by (symbol, relation): the state is fixed for the query's life.
+  std::unordered_map<std::uint64_t, std::uint32_t> indexCache_;
+  // The quantifiers indexedShape did not match, by term node (each entry holds its term, as
+  // holeNodes_ does).
+  std::unordered_map<const wp::TermNode*, wp::Term> shapeCache_;
   const OpenCell* openCell(std::size_t symbol, std::span<const Value> args) const;
   GId true_ = 0, false_ = 0;
   static constexpr GId kNoNode = ~GId{0};

@@ -176,6 +176,14 @@ class StructuralEncoder {
         for (const Value& v : info.domain) in.push_back(args[0].value == as(constant(v), args[0].boolean).value);
         return Encoded{args[0].defined && (in.empty() ? ctx_.bool_val(false) : z3::mk_or(in)), yes, true};
       }
+      case GKind::Member: {  // as the expansion it stands for: one equality per value of the set
+        const MemberSet& set = query_.memberSet(n.a);
+        z3::expr_vector in(ctx_);
+        for (const Value& v : set.values) in.push_back(args[0].value == as(constant(v), args[0].boolean).value);
+        z3::expr member = in.empty() ? ctx_.bool_val(false) : z3::mk_or(in);
+        z3::expr test = set.negate ? !member : member;
+        return Encoded{z3::ite(args[0].defined, test, ctx_.bool_val(set.whenUndefined)), yes, true};
+      }
       default: break;
     }
     return std::nullopt;
@@ -201,7 +209,7 @@ class StructuralEncoder {
       case GKind::Const: return std::vector<Value>{n.value};
       case GKind::Hole: return holeValues(n.a);
       case GKind::Not: case GKind::And: case GKind::Or: case GKind::Eq: case GKind::Ne:
-      case GKind::Lt: case GKind::Le: case GKind::InDomain:
+      case GKind::Lt: case GKind::Le: case GKind::InDomain: case GKind::Member:
         return std::vector<Value>{Value::boolean(false), Value::boolean(true)};
       case GKind::Ite:
         for (std::size_t i = 1; i < 3; ++i) {
