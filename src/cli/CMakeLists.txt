@@ -16,7 +16,17 @@ tampc_embed_page(serve.html serve_page.h kServePage)
 find_package(Threads REQUIRED)
 add_executable(tampc main.cpp args.cpp output.cpp html.cpp subprocess.cpp ${command_sources})
 target_include_directories(tampc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tampc PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
+target_link_libraries(tampc PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+# `tampc serve` is a module that cmd_serve.cpp loads (it says why): cpp-httplib, with the
+# OpenSSL, zlib and Brotli it is built with, is not mapped by any other command. Its references
+# to tampc's own code (Args, runSelf, ...) resolve against the executable, which exports its
+# symbols (src/smt/CMakeLists.txt), so no code of ours is linked into it twice.
+add_library(tampc_serve MODULE serve_module.cpp)
+target_include_directories(tampc_serve PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_options(tampc_serve PRIVATE ${TAMPC_WARNINGS})
+target_link_libraries(tampc_serve PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
+add_dependencies(tampc tampc_serve)
+target_compile_definitions(tampc PRIVATE TAMPC_SERVE_MODULE="$<TARGET_FILE:tampc_serve>")
 target_compile_options(tampc PRIVATE ${TAMPC_WARNINGS})
 target_include_directories(tampc PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tampc PRIVATE tampc_runtime tampc_smt tampc_wp tampc_world tampc_frontend)
