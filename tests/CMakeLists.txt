@@ -91,6 +91,9 @@ add_test(NAME differential/wp-passive-agrees-with-expanded
                  --tampc $<TARGET_FILE:tampc> --random ${form_random} ${form_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The progress line on a terminal's stderr, erased at the end; none with --quiet or off a terminal.
+add_test(NAME cli/progress-line
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/progress_line.py $<TARGET_FILE:tampc>)
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
 add_test(NAME cli/failed-write-keeps-file
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/failed_write_keeps_file.py $<TARGET_FILE:tampc>

@@ -14,7 +14,7 @@ endfunction()
 tampc_embed_page(viewer.html viewer_page.h kViewerPage)
 tampc_embed_page(serve.html serve_page.h kServePage)
 find_package(Threads REQUIRED)
-add_executable(tampc main.cpp args.cpp output.cpp html.cpp subprocess.cpp ${command_sources})
+add_executable(tampc main.cpp args.cpp output.cpp html.cpp progress.cpp subprocess.cpp ${command_sources})
 target_include_directories(tampc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tampc PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # `tampc serve` is a module that cmd_serve.cpp loads (it says why): cpp-httplib, with the

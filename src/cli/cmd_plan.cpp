@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/html.h"
+#include "cli/progress.h"
 #include "frontend/frontend.h"
 #include "runtime/optimize.h"
 #include "runtime/plan_writer.h"
@@ -43,9 +44,11 @@ bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
 // `--optimize length`: each better plan on stderr as it comes (not with `--quiet`), the rounds
 // with `--stats`.
 runtime::PlanOutcome optimizeLength(const Args& args, const runtime::PreparedOutline& prepared,
-                                    const runtime::PlanOptions& options, const frontend::SourceManager& sources) {
+                                    const runtime::PlanOptions& options, const frontend::SourceManager& sources,
+                                    ProgressLine& progress) {
   bool quiet = args.has("quiet");
   auto report = [&](std::int64_t length, double seconds) {
+    progress.erase();
     if (!quiet) std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n", length, seconds);
   };
   auto optimum = runtime::optimizeLength(prepared.program, *prepared.view, prepared.initial, prepared.bindings, options,
@@ -111,6 +114,8 @@ int runPlan(const Args& args) {
   if (groundMemory) options.solver.groundMemoryMB = *groundMemory;
   // Below kNoTimeLimit seconds, so the milliseconds fit; at least 1, since 0 means none.
   if (timeout) options.solver.timeoutMs = std::max(1u, static_cast<unsigned>(*timeout * 1000));
+  ProgressLine progress(args, sources);
+  if (progress.enabled()) options.progress = [&](const runtime::Progress& p) { progress.update(p); };
   try {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();
@@ -121,16 +126,19 @@ int runPlan(const Args& args) {
                                  "does not have (import \"stdlib/tamp.tp\")",
                                  outline->name)),
                kExitBadInput;
-      outcome = optimizeLength(args, *prepared, options, sources);
+      outcome = optimizeLength(args, *prepared, options, sources, progress);
     } else {
       outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                          options, sources);
     }
+    progress.erase();
   } catch (const wp::TermTooDeep& e) {
+    progress.erase();
     wp::reportTooDeep(e, diags);
     diags.flush();
     return kExitBadInput;
   } catch (const smt::GroundError& e) {
+    progress.erase();
     // prepareOutline refuses what the grounder cannot evaluate (runtime/supported.h), so a
     // GroundError here is a construct that check let through: a bug in tampc, not in the input.
     diags.flush();

@@ -40,7 +40,7 @@ const std::vector<Command>& commands() {
         {"timeout", true, false, "solver timeout in seconds", "", "SEC"},
         {"ground-memory", true, false, "memory budget of one query's grounded formula in MB (default 1024)", "", "MB"},
         {"stats", false, false, "print search statistics (queries, backtracks, nogoods, time) to stderr", ""},
-        {"quiet", false, false, "no progress lines on stderr (each better plan of `--optimize`)", ""}},
+        {"quiet", false, false, "no progress on stderr (the line a run past a second shows on a terminal, each better plan of `--optimize`)", ""}},
        runPlan},
       {"parse", "tampc parse FILE... [--dump-ast]",
        {kInclude, {"dump-ast", false, false, "print the AST with source spans", ""}},

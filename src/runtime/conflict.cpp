@@ -137,24 +137,24 @@ std::optional<Nogood> ConflictAnalysis::wholeSegmentNogood(const Conflict& c, st
 // parent must avoid them.
 std::optional<Nogood> ConflictAnalysis::cellByCellNogood(const Conflict& c, std::vector<OpenCell> open,
                                                          const std::vector<Requirement>& reqs, CellSet tried) {
-  if (!refuter_.openWhileRefuted(c.state, reqs, open, tried)) return std::nullopt;
-  RecordingState recording(c.state);
-  if (!refuter_.refutes(c.state, recording, open, reqs, kAnalysisBudget)) return std::nullopt;
-  for (const auto& cell : recording.reads()) {
+  CellSet reads;
+  if (!refuter_.openWhileRefuted(c.state, reqs, open, tried, reads)) return std::nullopt;
+  CellSet finalReads = reads;  // of the refutation with the final `open`
+  for (const auto& cell : reads) {
     if (c.state.read(cell.symbol, cell.args).tag != Value::Tag::Entity) continue;
     for (auto& chain : entityChains(c.state.symbols()[cell.symbol].result.base)) {
       std::vector<OpenCell> trial = open;
       trial.push_back({cell, std::move(chain)});
+      RecordingState recording(c.state);
       if (refuter_.openDomain(c.state, trial.back()).size() > 1 &&
-          refuter_.refutes(c.state, trial, reqs, kAnalysisBudget)) {
+          refuter_.refutes(c.state, recording, trial, reqs, kAnalysisBudget)) {
         open = std::move(trial);
+        finalReads = recording.reads();
         break;
       }
     }
   }
-  RecordingState final(c.state);
-  if (!refuter_.refutes(c.state, final, open, reqs, kAnalysisBudget)) return std::nullopt;
-  return nogoodFrom(c, open, reqs, final.reads(),
+  return nogoodFrom(c, open, reqs, finalReads,
                     c.segment.loop ? alikeSort(reqs, c.segment.loop->sort.base, "") : std::nullopt);
 }
 
@@ -380,15 +380,14 @@ std::optional<Nogood> ConflictAnalysis::stuckElementNogood(const Conflict& c) {
     CellSet tried;
     for (const auto& o : open) tried.insert(o.cell);
     refuter_.minimise(c.state, open, reqs);
-    if (!refuter_.openWhileRefuted(c.state, reqs, open, tried)) return std::nullopt;
-    RecordingState final(c.state);
-    if (!refuter_.refutes(c.state, final, open, reqs, kAnalysisBudget)) return std::nullopt;
+    CellSet finalReads;
+    if (!refuter_.openWhileRefuted(c.state, reqs, open, tried, finalReads)) return std::nullopt;
     // A kept cell of a written symbol stays as it is only while x remains, or once its element
     // is done.
-    CellSet opened, reads = final.reads();
+    CellSet opened, reads = finalReads;
     for (const auto& o : open) opened.insert(o.cell);
     reads.insert(Cell{*remainingId, {x}});
-    for (const auto& cell : final.reads())
+    for (const auto& cell : finalReads)
       if (!opened.count(cell) && written.count(symbols[cell.symbol].name))
         for (std::size_t i = 0; i < cell.args.size(); ++i)
           if (symbols[cell.symbol].args[i].base == loop.sort.base) reads.insert(Cell{*remainingId, {cell.args[i]}});

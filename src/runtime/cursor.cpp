@@ -291,7 +291,11 @@ Advance ProgramWalker::next(Cursor& cursor, const State& state) {
     s.position = std::move(position);
     s.structural = structural;
     for (auto f = cursor.frames_.rbegin(); f != cursor.frames_.rend() && !s.loop; ++f)
-      if (f->kind == Frame::Kind::Foreach) s.loop = f->foreach;
+      if (f->kind == Frame::Kind::Foreach) {
+        s.loop = f->foreach;
+        s.loopIteration = f->iteration;
+        s.loopIterations = f->total;
+      }
     return out;
   };
   while (!cursor.frames_.empty()) {

@@ -64,6 +64,8 @@ struct Segment {
   bool structural = false;           // reached through a decision that read the state
   bool final = false;                // carries `require final`
   const ForeachNode* loop = nullptr; // the innermost foreach around it
+  std::size_t loopIteration = 0;     // of `loop`, from 1
+  std::size_t loopIterations = 0;    // elements of `loop`
 };
 
 class Cursor {

@@ -212,6 +212,9 @@ const std::vector<Requirement>& Search::learnedAt(const Position& position) cons
 }
 
 smt::SolveResult Search::solve(Node& node) {
+  if (options_.progress)
+    options_.progress(Progress{stack_.size(), node.segment.loop, node.segment.loopIteration,
+                               node.segment.loopIterations, stats_.backtracks});
   GroundQuery q = queries_.make(node.state);
   std::vector<Requirement> all = node.base;
   const auto& learned = learnedAt(node.segment.position);

@@ -42,6 +42,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -60,7 +61,18 @@ namespace tampc::runtime {
 enum class NogoodKind { WholeSegment, StuckElement, Symmetric, CellByCell };
 inline constexpr std::size_t kNogoodKinds = 4;
 
+// Where the search is, for a progress display: the planner reports it before each query (it does
+// no I/O; the CLI decides whether and how often to draw it).
+struct Progress {
+  std::size_t depth = 0;               // segments executed on the current path
+  const ForeachNode* loop = nullptr;   // the innermost foreach around the segment tried, if any
+  std::size_t iteration = 0;           // of `loop`, from 1
+  std::size_t iterations = 0;          // elements of `loop`
+  std::size_t backtracks = 0;          // so far
+};
+
 struct PlanOptions {
+  std::function<void(const Progress&)> progress;  // called before each query; may be empty
   std::optional<std::uint64_t> maxBacktracks;  // none = unlimited
   std::optional<double> timeoutSeconds;        // the whole search
   smt::SolverOptions solver;

@@ -118,21 +118,28 @@ bool Refuter::refutedWithReadsOpen(const State& state, const std::vector<Require
 }
 
 // All new cells at once, else by symbol, else one by one; again for the cells that only an
-// opened one brings in (loc(o) of every object an open element may be), until none is new.
+// opened one brings in (loc(o) of every object an open element may be), until none is new. The
+// reads of the last refutation that held are kept, so no refutation is decided twice: a round
+// starts from the reads of the one that ended the round before.
 bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
-                               CellSet& tried) {
+                               CellSet& tried, CellSet& reads) {
   auto tryOpen = [&](const std::vector<OpenCell>& more) {
     std::vector<OpenCell> trial = open;
     trial.insert(trial.end(), more.begin(), more.end());
-    if (!refutes(state, trial, reqs, kAnalysisBudget)) return false;
+    RecordingState recording(state);
+    if (!refutes(state, recording, trial, reqs, kAnalysisBudget)) return false;
     open = std::move(trial);
+    reads = recording.reads();
     return true;
   };
-  while (true) {
+  {
     RecordingState recording(state);
     if (!refutes(state, recording, open, reqs, kAnalysisBudget)) return false;
+    reads = recording.reads();
+  }
+  while (true) {
     std::vector<OpenCell> fresh;
-    for (const auto& cell : recording.reads())
+    for (const auto& cell : reads)
       if (openable(state, cell) && tried.insert(cell).second) fresh.push_back({cell, {}});
     if (fresh.empty()) return true;
     if (tryOpen(fresh)) continue;
@@ -141,7 +148,9 @@ bool Refuter::openWhileRefuted(const State& state, const std::vector<Requirement
       while (j < fresh.size() && fresh[j].cell.symbol == fresh[i].cell.symbol) ++j;
       std::vector<OpenCell> group(fresh.begin() + static_cast<std::ptrdiff_t>(i),
                                   fresh.begin() + static_cast<std::ptrdiff_t>(j));
-      if (!tryOpen(group) && group.size() > 1)
+      // A group that is all of `fresh` was just refused.
+      bool whole = group.size() == fresh.size();
+      if ((whole || !tryOpen(group)) && group.size() > 1)
         for (const auto& c : group) tryOpen({c});
       i = j;
     }

@@ -110,8 +110,12 @@ class Refuter {
                             bool intsFixed, unsigned z3Resources);
   // Opens the cells the refutation of `reqs` reads, as many as keep it a refutation; `tried`
   // holds the cells tried so far. False when `reqs` are not refuted with `open` to begin with.
+  // On true, `reads` holds the cells the refutation with the final `open` reads (each decision is
+  // a deterministic function of the cells it reads, so a caller need not decide it again: on the
+  // mutual-blocking thesis case one such decision took a third of the run, and was made three
+  // times).
   bool openWhileRefuted(const State& state, const std::vector<Requirement>& reqs, std::vector<OpenCell>& open,
-                        CellSet& tried);
+                        CellSet& tried, CellSet& reads);
   // The labels of `conflict` (a refuted subset of `own` and `kept`) that every conflict of `state`
   // needs, nothing open: dropping the requirement, with every one of `own` written at the same
   // place, leaves `own` and `kept` satisfiable. A conflict found with cells open, or one of
