@@ -22,13 +22,14 @@ int runServe(const Args& args) {
   const char* path = configured != nullptr && *configured != '\0' ? configured : TAMPC_SERVE_MODULE;
   void* module = dlopen(path, RTLD_NOW | RTLD_LOCAL);
   if (module == nullptr) {
-    std::cerr << "tampc: error: cannot load the server module: " << dlerror() << " [E0601]\n";
-    return kExitBadInput;
+    // Like a missing Z3 module: the build or installation is incomplete, not the input.
+    std::cerr << "tampc: internal error: cannot load the server module: " << dlerror() << "\n";
+    return kExitInternal;
   }
   auto entry = reinterpret_cast<decltype(&tampc_serve_main)>(dlsym(module, "tampc_serve_main"));
   if (entry == nullptr) {
-    std::cerr << "tampc: error: the server module " << path << " has no entry point [E0601]\n";
-    return kExitBadInput;
+    std::cerr << "tampc: internal error: the server module " << path << " has no entry point\n";
+    return kExitInternal;
   }
   return entry(args);  // never closed: the server's threads are joined before it returns
 }

@@ -5,6 +5,7 @@
 //      our recursive passes can exhaust the C++ stack on hostile input;
 //   4. parse, rewording ANTLR's messages in the language's terms;
 //   5. build the AST only from an error-free parse tree.
+#include <optional>
 #include <set>
 
 #include "frontend/frontend.h"
@@ -347,15 +348,21 @@ class ParseSession {
     parser_.removeErrorListeners();
   }
 
-  // Steps 1-3 in one streaming pass that keeps no tokens, so hostile input (a 10 MB line of
-  // operators) is rejected at its first too-deep token without materialising millions of
-  // tokens. False when the text must not be parsed.
+  // Steps 1-3 in one pass. Hostile input (a 10 MB line of operators) is rejected at its first
+  // too-deep token, so the tokens kept are at most those up to it; the parser reads the kept
+  // tokens rather than lexing the text again (lexing, with the lexer's DFA still cold, was a
+  // third of parsing the stdlib and an outline; bench/README.md, session 6). After a lexical
+  // mistake no token is kept: the text is not parsed. False when the text must not be parsed.
   bool prepare() {
     NestingScanner nesting(tokenKinds(parser_.getVocabulary()));
     bool clean = true;
+    std::vector<std::unique_ptr<antlr4::Token>> kept;
     for (;;) {
       std::unique_ptr<antlr4::Token> token = lexer_.nextToken();
-      if (token->getType() == antlr4::Token::EOF) break;
+      if (token->getType() == antlr4::Token::EOF) {
+        kept.push_back(std::move(token));
+        break;
+      }
       Span where{file_, offsets_.byteOffset(token->getStartIndex()),
                  offsets_.byteOffset(token->getStopIndex() + 1)};
       switch (token->getType()) {
@@ -375,7 +382,7 @@ class ParseSession {
         default:
           if (!clean) break;
           switch (nesting.feed(*token)) {
-            case NestingScanner::Verdict::Fine: break;
+            case NestingScanner::Verdict::Fine: kept.push_back(std::move(token)); break;
             case NestingScanner::Verdict::TooDeep:
               diags_.error(DiagKind::NestingTooDeep, where,
                            "brackets and operators nest more than {} levels deep here; split the expression",
@@ -388,8 +395,10 @@ class ParseSession {
           }
       }
     }
-    lexer_.reset();  // the parser lexes again from the start
-    return clean;
+    if (!clean) return false;
+    lexed_.emplace(std::move(kept));
+    tokens_.setTokenSource(&*lexed_);
+    return true;
   }
 
   // Step 4 in two stages, the usual ANTLR recipe: SLL prediction never falls back to full-context
@@ -431,6 +440,7 @@ class ParseSession {
   Diagnostics& diags_;
   antlr4::ANTLRInputStream input_;
   TampLexer lexer_;
+  std::optional<antlr4::ListTokenSource> lexed_;  // the tokens of prepare(), which the parser reads
   RepairableTokens tokens_;
   TampParser parser_;
   SilentListener silent_;
