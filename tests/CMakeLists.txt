@@ -56,6 +56,12 @@ add_test(NAME golden/diagnostic-coverage
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/coverage.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The incremental and the global strategy give the same verdicts (and optimal lengths) on every
+# golden planning case, but for the exceptions the script lists (tests/golden/strategies.py).
+add_test(NAME golden/strategies
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/strategies.py --tampc $<TARGET_FILE:tampc>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # Differential: `tampc wp --check` and its `--format smt2` script through z3 agree on every
 # shipped program's obligations (tests/differential/wp_smt2_agreement.py). The programs under
 # golden/wp/unknown are left out: they are there to time out.

@@ -1,7 +1,7 @@
 // `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
 //        [--max-backtracks N] [--emit text|json|html] [-o FILE] [--timeout SEC] [--ground-memory MB]`:
-// plan with the incremental strategy (src/runtime/planner.h), check the plan (replay.h),
-// and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout/memory budget, 4 the
+// plan with the incremental strategy (src/runtime/planner.h) or, with `--strategy global`, by
+// one query of the whole outline (src/runtime/global.h), check the plan (replay.h), and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout/memory budget, 4 the
 // checker rejected the plan (a bug in tampc, never printed as a plan).
 #include <algorithm>
 #include <charconv>
@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/html.h"
 #include "frontend/frontend.h"
+#include "runtime/global.h"
 #include "runtime/optimize.h"
 #include "runtime/plan_writer.h"
 #include "runtime/replay.h"
@@ -43,13 +44,14 @@ bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
 // `--optimize length`: each better plan on stderr as it comes (not with `--quiet`), the rounds
 // with `--stats`.
 runtime::PlanOutcome optimizeLength(const Args& args, const runtime::PreparedOutline& prepared,
-                                    const runtime::PlanOptions& options, const frontend::SourceManager& sources) {
+                                    const runtime::PlanOptions& options, const frontend::SourceManager& sources,
+                                    runtime::PlanFunction plan) {
   bool quiet = args.has("quiet");
   auto report = [&](std::int64_t length, double seconds) {
     if (!quiet) std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n", length, seconds);
   };
   auto optimum = runtime::optimizeLength(prepared.program, *prepared.view, prepared.initial, prepared.bindings, options,
-                                         sources, report);
+                                         sources, report, plan);
   if (args.has("stats"))
     std::cerr << fmt::format("tampc: optimize: {} rounds, {} plans, {} proofs\n", optimum.stats.rounds,
                              optimum.stats.plans, optimum.stats.proofs);
@@ -67,8 +69,9 @@ int runPlan(const Args& args) {
   if (format != "text" && format != "json" && format != "html")
     return usage(fmt::format("`--emit {}` is not available; use `text`, `json` or `html`", format)), kExitBadInput;
   std::string strategy = args.value("strategy").value_or("incremental");
-  if (strategy != "incremental")
-    return usage(fmt::format("strategy `{}` is not available; use `incremental`", strategy)), kExitBadInput;
+  if (strategy != "incremental" && strategy != "global")
+    return usage(fmt::format("strategy `{}` is not available; use `incremental` or `global`", strategy)), kExitBadInput;
+  runtime::PlanFunction plan = strategy == "global" ? runtime::planGlobal : runtime::planIncremental;
   std::optional<std::string> optimize = args.value("optimize");
   if (optimize && *optimize != "length")
     return usage(fmt::format("`--optimize {}` is not available; use `length`", *optimize)), kExitBadInput;
@@ -115,15 +118,24 @@ int runPlan(const Args& args) {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();
     if (!prepared) return kExitBadInput;
+    if (strategy == "global")
+      if (auto unsupported = runtime::globalUnsupported(prepared->program)) {
+        diags.report(frontend::DiagKind::PlanGlobalUnsupported, unsupported->span,
+                     fmt::format("`--strategy global` cannot plan {}: its iterations depend on the state reached; "
+                                 "use `--strategy incremental`",
+                                 unsupported->construct));
+        diags.flush();
+        return kExitBadInput;
+      }
     if (optimize) {
       if (!runtime::measuresTravel(prepared->initial))
         return usage(fmt::format("`--optimize length` minimises the stdlib's `traveled`, which outline `{}` "
                                  "does not have (import \"stdlib/tamp.tp\")",
                                  outline->name)),
                kExitBadInput;
-      outcome = optimizeLength(args, *prepared, options, sources);
+      outcome = optimizeLength(args, *prepared, options, sources, plan);
     } else {
-      outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+      outcome = plan(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                          options, sources);
     }
   } catch (const wp::TermTooDeep& e) {

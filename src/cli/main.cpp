@@ -33,7 +33,7 @@ const std::vector<Command>& commands() {
        {kInclude, kDomain, kScene, kOutput,
         {"bind", true, true, "bind an outline parameter", "", "NAME=ENTITY|NAME=INT"},
         {"max-length", true, false, "bind the outline parameter `max_length`", "", "N"},
-        {"strategy", true, false, "incremental (the default; `global` is not built yet)", ""},
+        {"strategy", true, false, "incremental (the default) or global (the whole outline as one Z3 query)", ""},
         {"optimize", true, false, "length: the plan of least total travel, proved (docs/planner.md)", ""},
         {"max-backtracks", true, false, "give up after N backtracks (default: unlimited)", "", "N"},
         {"emit", true, false, "text (default), json or html (the viewer, docs/viewer.md)", ""},

@@ -40,7 +40,8 @@ OutlineProgram withTravelBelow(const OutlineProgram& program, const std::string&
 OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldView& view, const State& initial,
                                const std::map<std::string, smt::Value>& bindings, const PlanOptions& options,
                                const frontend::SourceManager& sources,
-                               const std::function<void(std::int64_t length, double seconds)>& onBetter) {
+                               const std::function<void(std::int64_t length, double seconds)>& onBetter,
+                               PlanFunction plan) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
@@ -51,7 +52,7 @@ OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldVi
   PlanOptions round = options;
   round.triesRestrictions = false;  // a bound's "no plan" is the proof; its blame is not shown
   round.travelFirst = true;          // the bound is tight: prune with it from the first segment
-  result.outcome = planIncremental(program, view, initial, bindings, options, sources);
+  result.outcome = plan(program, view, initial, bindings, options, sources);
   ++result.stats.rounds;
   if (result.outcome.kind != PlanOutcome::Kind::Found) return result;
   ++result.stats.plans;
@@ -68,7 +69,7 @@ OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldVi
       round.solver.timeoutMs = std::max(1u, static_cast<unsigned>(left * 1000));
     }
     OutlineProgram bounded = withTravelBelow(program, symbol, start + best);
-    PlanOutcome next = planIncremental(bounded, view, initial, bindings, round, sources);
+    PlanOutcome next = plan(bounded, view, initial, bindings, round, sources);
     ++result.stats.rounds;
     result.outcome.stats.backtracks += next.stats.backtracks;
     result.outcome.stats.queries += next.stats.queries;

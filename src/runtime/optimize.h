@@ -40,11 +40,18 @@ struct OptimizeOutcome {
 // minimises.
 bool measuresTravel(const State& initial);
 
+// A strategy that plans one round: planIncremental, or planGlobal (global.h), whose rounds are
+// the global strategy's sequence of bounded calls (each one query of the whole outline).
+using PlanFunction = PlanOutcome (*)(const OutlineProgram&, const smt::WorldView&, const State&,
+                                     const std::map<std::string, smt::Value>&, const PlanOptions&,
+                                     const frontend::SourceManager&);
+
 // `onBetter` is told of each better plan as it comes (its length, the seconds since the start).
 OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldView& view, const State& initial,
                                const std::map<std::string, smt::Value>& bindings, const PlanOptions& options,
                                const frontend::SourceManager& sources,
-                               const std::function<void(std::int64_t length, double seconds)>& onBetter = {});
+                               const std::function<void(std::int64_t length, double seconds)>& onBetter = {},
+                               PlanFunction plan = planIncremental);
 
 // `program` with `require always traveled < bound` asserted after every step, as lowering
 // asserts a written `require always` (wp/lower.cpp).
