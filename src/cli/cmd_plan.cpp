@@ -120,10 +120,9 @@ int runPlan(const Args& args) {
     if (!prepared) return kExitBadInput;
     if (strategy == "global")
       if (auto unsupported = runtime::globalUnsupported(prepared->program)) {
-        diags.report(frontend::DiagKind::PlanGlobalUnsupported, unsupported->span,
-                     fmt::format("`--strategy global` cannot plan {}: its iterations depend on the state reached; "
-                                 "use `--strategy incremental`",
-                                 unsupported->construct));
+        diags.report(frontend::DiagKind::PlanDoLoop /*TEMP E0520*/, unsupported->span,
+                     fmt::format("`--strategy global` cannot plan {}: {}; use `--strategy incremental`",
+                                 unsupported->construct, unsupported->why));
         diags.flush();
         return kExitBadInput;
       }

@@ -19,13 +19,30 @@ namespace {
 namespace gcl = wp::gcl;
 using smt::Value;
 
-std::optional<GlobalUnsupported> firstUnsupported(const ProgramBlock& block) {
+// The first `if` of a block, inlined calls included.
+const gcl::Command* firstIf(const gcl::Block& block) {
+  for (const auto& command : block) {
+    if (std::holds_alternative<gcl::If>(command.node)) return &command;
+    if (const auto* call = std::get_if<gcl::Call>(&command.node))
+      if (const auto* inner = firstIf(call->body)) return inner;
+  }
+  return nullptr;
+}
+
+// `inLoop`: inside a `foreach`, where an `if` is regressed once per iteration: wp copies what
+// follows into each branch, so the formula would grow as branches^iterations.
+std::optional<GlobalUnsupported> firstUnsupported(const ProgramBlock& block, bool inLoop) {
   for (const auto& node : block) {
+    if (const auto* steps = std::get_if<StepsNode>(&node.node); steps && inLoop)
+      if (const auto* branching = firstIf(steps->piece->body))
+        return GlobalUnsupported{"an `if` inside a `foreach` or handler", "wp copies the steps after it into each branch, once per iteration",
+                                 branching->span};
     if (const auto* loop = std::get_if<WhileNode>(&node.node))
-      return GlobalUnsupported{"a `while exists` loop", loop->span};
+      return GlobalUnsupported{"a `while exists` loop", "its iterations depend on the state reached", loop->span};
     if (const auto* loop = std::get_if<ForeachNode>(&node.node)) {
-      if (!loop->staticSet) return GlobalUnsupported{"a `foreach` whose set reads the state", loop->span};
-      if (auto inner = firstUnsupported(loop->body)) return inner;
+      if (!loop->staticSet) return GlobalUnsupported{"a `foreach` whose set reads the state", "its iterations depend on the state reached",
+                                                     loop->span};
+      if (auto inner = firstUnsupported(loop->body, true)) return inner;
     }
   }
   return std::nullopt;
@@ -119,7 +136,7 @@ std::vector<Requirement> GlobalSearch::requirements(std::vector<Segment>& segmen
   for (std::size_t k = segments.size(); k-- > 0;) {
     gcl::Block effects = effectsOf(segments[k].block);
     for (auto& r : pending) {
-      budget_.check();
+      budget_.checkClock();
       r.term = wp::wp(effects, r.term, ctx);
     }
     pending.insert(pending.end(), own[k].begin(), own[k].end());
@@ -185,9 +202,10 @@ PlanOutcome GlobalSearch::finish(PlanOutcome::Kind kind, const std::vector<std::
 }  // namespace
 
 std::optional<GlobalUnsupported> globalUnsupported(const OutlineProgram& program) {
-  if (auto found = firstUnsupported(program.body)) return found;
+  if (auto found = firstUnsupported(program.body, false)) return found;
+  // A handler runs at every call it handles, in a loop or not.
   for (const auto& handler : program.handlers)
-    if (auto found = firstUnsupported(handler.body)) return found;
+    if (auto found = firstUnsupported(handler.body, true)) return found;
   return std::nullopt;
 }
 

@@ -35,12 +35,15 @@ namespace tampc::runtime {
 // A construct the global strategy cannot unroll before solving: what it is and where.
 struct GlobalUnsupported {
   std::string construct;  // "a `while exists` loop", for the message
+  std::string why;        // "its iterations depend on the state reached"
   frontend::Span span;
 };
 
 // The first construct of `program` whose unrolling depends on the state reached: a `while
 // exists` (its iterations end when its condition has no solution on that state), or a
-// `foreach` whose set reads the state. Handlers and outline `if`s unroll statically.
+// `foreach` whose set reads the state; or an `if` inside a `foreach` (or a handler), whose
+// regression through every iteration copies the rest of the formula into each branch. Handlers
+// without these, and `if`s outside loops, are planned.
 std::optional<GlobalUnsupported> globalUnsupported(const OutlineProgram& program);
 
 // Plans `program` (which globalUnsupported accepts) by one query; the arguments are those of

@@ -14,7 +14,12 @@ differs is an error too, so the list cannot go stale:
     must exit 2 with E0520;
   - SEARCH_LIMITS: cases whose expected answer is a limit of the incremental search
     (`--max-backtracks`), which the global strategy's one query does not have: global must
-    exit 0 or 1, not 2 or 4.
+    exit 0 or 1, not 2 or 4;
+  - SLOW: cases Z3 takes too long on for a test (the 10- and 20-object worlds: Z3 searches the
+    orders of the objects with no nogoods or least-travel bound): global runs with
+    `--timeout SLOW_SECONDS` and must give the incremental verdict or stop at the time limit
+    (exit 3, "the time limit ran out"), never another answer. Every other case runs with
+    `--timeout CASE_SECONDS`, generous, and must agree.
 
   strategies.py --tampc build/src/cli/tampc [NAME_FILTER]
 """
@@ -34,6 +39,12 @@ UNSUPPORTED = {
 
 SEARCH_LIMITS = {
 }
+
+SLOW = {
+}
+
+CASE_SECONDS = int(os.environ.get("TAMPC_STRATEGIES_SECONDS", "300"))
+SLOW_SECONDS = 3
 
 
 def read(path):
@@ -86,7 +97,14 @@ def optimum(out):
 def compare(tampc, name, env, words):
     """Nothing when the strategies agree as this case requires, else what differs."""
     code_i, out_i, err_i = run(tampc, env, words)
-    code_g, out_g, err_g = run(tampc, env, words + ["--strategy", "global"])
+    limit = SLOW_SECONDS if name in SLOW else CASE_SECONDS
+    limited = [] if "--timeout" in words else ["--timeout", str(limit)]
+    code_g, out_g, err_g = run(tampc, env, words + ["--strategy", "global"] + limited)
+    if name in SLOW:
+        if code_g == 3 and "the time limit ran out" in out_g + err_g:
+            return None
+        if "--optimize" in words and code_g == 0 and code_i == 0 and not optimum(out_g)[1]:
+            return None if optimum(out_g)[0] >= optimum(out_i)[0] else "global's unproved plan is below the optimum"
     if name in UNSUPPORTED:
         if code_g != 2 or "[E0520]" not in err_g:
             return f"listed as unsupported, but global exits {code_g}: {err_g.strip()[:300]}"
@@ -118,7 +136,7 @@ def main():
                 if n not in names and not args.filter]
     for name, env, words in cases:
         difference = compare(args.tampc, name, env, words)
-        print(f"{'FAIL' if difference else 'ok  '} {name}", flush=True)
+        print(f"{'FAIL' if difference else 'ok  '} {name}" + (f": {difference}" if difference else ""), flush=True)
         if difference:
             failures.append(f"{name}: {difference}")
     for failure in failures:

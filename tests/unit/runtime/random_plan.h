@@ -16,6 +16,7 @@
 #include "frontend/frontend.h"
 #include "random_worlds.h"
 #include "runtime/checker.h"
+#include "runtime/global.h"
 #include "runtime/optimize.h"
 #include "runtime/planner_setup.h"
 #include "runtime/replay.h"
@@ -41,6 +42,7 @@ struct RandomPlanRequest {
   Judge judge = Judge::WorldRules;
   runtime::PlanOptions options;
   bool optimize = false;  // `--optimize length` (optimize.h)
+  bool global = false;    // `--strategy global` (global.h)
 };
 
 inline PlannerAnswer planRandomWorld(const RandomWorld& w, RandomPlanRequest r) {
@@ -79,11 +81,12 @@ inline PlannerAnswer planRandomWorld(const RandomWorld& w, RandomPlanRequest r) 
   // A hang is a failure with a message, not a stuck test; the limit is generous (a sanitizer
   // build on a loaded machine), never what decides a verdict.
   r.options.timeoutSeconds = 90;
+  runtime::PlanFunction plan = r.global ? runtime::planGlobal : runtime::planIncremental;
   auto outcome = r.optimize ? runtime::optimizeLength(prepared->program, *prepared->view, prepared->initial,
-                                                      prepared->bindings, r.options, sources)
+                                                      prepared->bindings, r.options, sources, {}, plan)
                                   .outcome
-                            : runtime::planIncremental(prepared->program, *prepared->view, prepared->initial,
-                                                       prepared->bindings, r.options, sources);
+                            : plan(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+                                   r.options, sources);
   answer.kind = outcome.kind;
   answer.nogoods = outcome.stats.nogoods;
   if (outcome.kind != runtime::PlanOutcome::Kind::Found) return answer;
