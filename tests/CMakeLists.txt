@@ -61,6 +61,8 @@ add_test(NAME golden/diagnostic-coverage
 add_test(NAME golden/strategies
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/strategies.py --tampc $<TARGET_FILE:tampc>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Two runs of each of some 150 cases, the global ones mostly in Z3: minutes, not seconds.
+set_tests_properties(golden/strategies PROPERTIES TIMEOUT 3600)
 
 # Differential: `tampc wp --check` and its `--format smt2` script through z3 agree on every
 # shipped program's obligations (tests/differential/wp_smt2_agreement.py). The programs under

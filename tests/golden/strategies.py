@@ -35,12 +35,63 @@ SUITES = ["plan", "optimize", "blame", "examples"]
 SUBCOMMANDS = {"wp", "check", "world", "serve", "parse"}
 
 UNSUPPORTED = {
+    "plan/either_region": "an `if` inside the `foreach`",
+    "plan/if_abort": "an `if` inside the `foreach`",
+    "plan/if_second_branch": "an `if` inside the `foreach`",
+    "plan/kitchen_tp_breakfast": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
+    "plan/kitchen_tp_in_hand": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
+    "plan/kitchen_tp_tidy": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
 }
 
 SEARCH_LIMITS = {
+    "plan/carried_slot_no_backtracks": "--max-backtracks",
+    "plan/pps_unsat_blokiranja_u_masini_no_backtracks": "--max-backtracks",
+    "optimize/gap": "--max-backtracks",
+    "optimize/gap_json": "--max-backtracks",
 }
 
 SLOW = {
+    "plan/ground_memory_budget": "10 or 20 objects",
+    "plan/pps_10blokiranja_10predmeta": "10 or 20 objects",
+    "plan/pps_10blokiranja_20predmeta": "10 or 20 objects",
+    "plan/pps_19mesta_max300": "10 or 20 objects",
+    "plan/pps_2blokiranja_10predmeta": "10 or 20 objects",
+    "plan/pps_2blokiranja_20predmeta": "10 or 20 objects",
+    "plan/pps_2blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/pps_30blokiranja_10predmeta": "10 or 20 objects",
+    "plan/pps_30blokiranja_20predmeta": "10 or 20 objects",
+    "plan/pps_unsat_nema_putanje_do_skladista_json": "10 or 20 objects",
+    "plan/thesis_10blokiranja_10predmeta": "10 or 20 objects",
+    "plan/thesis_10blokiranja_10predmeta_json": "10 or 20 objects",
+    "plan/thesis_10blokiranja_20predmeta": "10 or 20 objects",
+    "plan/thesis_10blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/thesis_19mesta_max300": "10 or 20 objects",
+    "plan/thesis_20blokiranja_10predmeta": "10 or 20 objects",
+    "plan/thesis_20blokiranja_10predmeta_json": "10 or 20 objects",
+    "plan/thesis_20blokiranja_20predmeta": "10 or 20 objects",
+    "plan/thesis_20blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/thesis_2blokiranja_10predmeta": "10 or 20 objects",
+    "plan/thesis_2blokiranja_10predmeta_json": "10 or 20 objects",
+    "plan/thesis_2blokiranja_20predmeta": "10 or 20 objects",
+    "plan/thesis_2blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/thesis_30blokiranja_10predmeta": "10 or 20 objects",
+    "plan/thesis_30blokiranja_10predmeta_json": "10 or 20 objects",
+    "plan/thesis_30blokiranja_20predmeta": "10 or 20 objects",
+    "plan/thesis_30blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/thesis_5blokiranja_10predmeta": "10 or 20 objects",
+    "plan/thesis_5blokiranja_10predmeta_json": "10 or 20 objects",
+    "plan/thesis_5blokiranja_20predmeta": "10 or 20 objects",
+    "plan/thesis_5blokiranja_20predmeta_json": "10 or 20 objects",
+    "plan/thesis_unsat_19mesta_max100": "10 or 20 objects",
+    "plan/thesis_unsat_2blokiranja_10predmeta_max100": "10 or 20 objects",
+    "plan/thesis_unsat_2blokiranja_20predmeta_max100": "10 or 20 objects",
+    "plan/thesis_unsat_2blokiranja_20predmeta_max100_json": "10 or 20 objects",
+    "plan/thesis_unsat_30blokiranja_10predmeta_max100": "10 or 20 objects",
+    "plan/thesis_unsat_30blokiranja_20predmeta_max100": "10 or 20 objects",
+    "plan/thesis_unsat_nema_putanje_do_skladista": "10 or 20 objects",
+    "optimize/pack_process_store_10": "10 or 20 objects",
+    "optimize/pack_process_store_20_json": "10 or 20 objects",
+    "optimize/thesis_10": "10 or 20 objects",
 }
 
 CASE_SECONDS = int(os.environ.get("TAMPC_STRATEGIES_SECONDS", "300"))
