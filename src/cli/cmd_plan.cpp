@@ -120,7 +120,7 @@ int runPlan(const Args& args) {
     if (!prepared) return kExitBadInput;
     if (strategy == "global")
       if (auto unsupported = runtime::globalUnsupported(prepared->program)) {
-        diags.report(frontend::DiagKind::PlanDoLoop /*TEMP E0520*/, unsupported->span,
+        diags.report(frontend::DiagKind::PlanGlobalUnsupported, unsupported->span,
                      fmt::format("`--strategy global` cannot plan {}: {}; use `--strategy incremental`",
                                  unsupported->construct, unsupported->why));
         diags.flush();

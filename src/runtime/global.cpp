@@ -81,7 +81,7 @@ class GlobalSearch {
                const frontend::SourceManager& sources)
       : program_(program), sources_(sources), initial_(initial), solver_(solverOptions(options)),
         queries_(view, bindings), walker_(program, queries_, solver_, sources, options.whileLimit),
-        started_(std::chrono::steady_clock::now()) {
+        timeLimited_(options.timeoutSeconds.has_value()), started_(std::chrono::steady_clock::now()) {
     std::optional<std::chrono::steady_clock::time_point> deadline;
     if (options.timeoutSeconds)
       deadline = started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -117,6 +117,7 @@ class GlobalSearch {
   AssertCache asserts_;
   ProgramWalker walker_;
   PlanStats stats_;
+  bool timeLimited_;
   std::chrono::steady_clock::time_point started_;
   smt::Budget budget_;
 };
@@ -156,7 +157,9 @@ PlanOutcome GlobalSearch::run() {
   ++stats_.queries;
   if (result.status == smt::Status::Unsat) return finish(PlanOutcome::Kind::NoPlan, result.core);
   if (result.status == smt::Status::Unknown) {
-    std::string reason = budget_.expired() ? "the time limit ran out" : result.reason;
+    // Z3's own timeout is cut to the time left, so it may stop a moment before the deadline.
+    bool outOfTime = budget_.expired() || result.reason == "timeout" || result.reason == "canceled";
+    std::string reason = outOfTime && timeLimited_ ? "the time limit ran out" : result.reason;
     return finish(PlanOutcome::Kind::Unknown, {}, reason);
   }
   std::vector<std::pair<std::string, Value>> model;
