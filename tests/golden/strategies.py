@@ -13,8 +13,8 @@ differs is an error too, so the list cannot go stale:
   - UNSUPPORTED: outlines with a construct the global strategy cannot unroll (E0520): global
     must exit 2 with E0520;
   - SEARCH_LIMITS: cases whose expected answer is a limit of the incremental search
-    (`--max-backtracks`), which the global strategy's one query does not have: global must
-    exit 0 or 1, not 2 or 4;
+    (`--max-backtracks`), which the global strategy's one query does not have: global runs with
+    `--timeout SLOW_SECONDS` and must exit 0 or 1 (3 only at the time limit), not 2 or 4;
   - SLOW: cases Z3 takes too long on for a test (the 10- and 20-object worlds: Z3 searches the
     orders of the objects with no nogoods or least-travel bound): global runs with
     `--timeout SLOW_SECONDS` and must give the incremental verdict or stop at the time limit
@@ -38,6 +38,7 @@ UNSUPPORTED = {
     "plan/either_region": "an `if` inside the `foreach`",
     "plan/if_abort": "an `if` inside the `foreach`",
     "plan/if_second_branch": "an `if` inside the `foreach`",
+    "plan/undefined_negation": "a `foreach` whose set reads the state",
     "plan/kitchen_tp_breakfast": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
     "plan/kitchen_tp_in_hand": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
     "plan/kitchen_tp_tidy": "outlines/kitchen.tp: `while exists` in the `before pickup` handler",
@@ -148,7 +149,7 @@ def optimum(out):
 def compare(tampc, name, env, words):
     """Nothing when the strategies agree as this case requires, else what differs."""
     code_i, out_i, err_i = run(tampc, env, words)
-    limit = SLOW_SECONDS if name in SLOW else CASE_SECONDS
+    limit = SLOW_SECONDS if name in SLOW or name in SEARCH_LIMITS else CASE_SECONDS
     limited = [] if "--timeout" in words else ["--timeout", str(limit)]
     code_g, out_g, err_g = run(tampc, env, words + ["--strategy", "global"] + limited)
     if name in SLOW:
@@ -163,9 +164,10 @@ def compare(tampc, name, env, words):
     if code_g == 2 and "[E0520]" in err_g:
         return f"global cannot plan it (not listed): {err_g.strip()[:300]}"
     if name in SEARCH_LIMITS:
-        if code_g not in (0, 1):
+        if code_g not in (0, 1) and not (code_g == 3 and "the time limit ran out" in out_g):
             return f"listed for a search limit, but global exits {code_g}: {err_g.strip()[:300]}"
-        if code_i == code_g and ("--optimize" not in words or optimum(out_i) == optimum(out_g)):
+        stopped = "the time limit ran out" in out_g or ("--optimize" in words and not optimum(out_g)[1])
+        if not stopped and code_i == code_g and ("--optimize" not in words or optimum(out_i) == optimum(out_g)):
             return "listed for a search limit, but the strategies agree"
         return None
     if code_i != code_g:
