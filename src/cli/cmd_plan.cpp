@@ -1,7 +1,7 @@
 // `tampc OUTLINE.tp --domain D --scene S [--bind name=entity] [--max-length N]
 //        [--max-backtracks N] [--emit text|json|html] [-o FILE] [--timeout SEC] [--ground-memory MB]`:
-// plan with the incremental strategy (src/runtime/planner.h), check the plan (replay.h),
-// and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout/memory budget, 4 the
+// plan with the incremental strategy (src/runtime/planner.h) or, with `--strategy global`, by
+// one query of the whole outline (src/runtime/global.h), check the plan (replay.h), and print it. Exit 0 plan, 1 no plan, 2 bad input, 3 unknown/timeout/memory budget, 4 the
 // checker rejected the plan (a bug in tampc, never printed as a plan).
 #include <algorithm>
 #include <charconv>
@@ -12,6 +12,7 @@
 #include "cli/html.h"
 #include "cli/progress.h"
 #include "frontend/frontend.h"
+#include "runtime/global.h"
 #include "runtime/optimize.h"
 #include "runtime/plan_writer.h"
 #include "runtime/replay.h"
@@ -45,14 +46,14 @@ bool numberOption(const Args& args, const char* name, std::optional<T>& out) {
 // with `--stats`.
 runtime::PlanOutcome optimizeLength(const Args& args, const runtime::PreparedOutline& prepared,
                                     const runtime::PlanOptions& options, const frontend::SourceManager& sources,
-                                    ProgressLine& progress) {
+                                    ProgressLine& progress, runtime::PlanFunction plan) {
   bool quiet = args.has("quiet");
   auto report = [&](std::int64_t length, double seconds) {
     progress.erase();
     if (!quiet) std::cerr << fmt::format("tampc: a plan of length {} after {:.3f} s\n", length, seconds);
   };
   auto optimum = runtime::optimizeLength(prepared.program, *prepared.view, prepared.initial, prepared.bindings, options,
-                                         sources, report);
+                                         sources, report, plan);
   if (args.has("stats"))
     std::cerr << fmt::format("tampc: optimize: {} rounds, {} plans, {} proofs\n", optimum.stats.rounds,
                              optimum.stats.plans, optimum.stats.proofs);
@@ -70,8 +71,9 @@ int runPlan(const Args& args) {
   if (format != "text" && format != "json" && format != "html")
     return usage(fmt::format("`--emit {}` is not available; use `text`, `json` or `html`", format)), kExitBadInput;
   std::string strategy = args.value("strategy").value_or("incremental");
-  if (strategy != "incremental")
-    return usage(fmt::format("strategy `{}` is not available; use `incremental`", strategy)), kExitBadInput;
+  if (strategy != "incremental" && strategy != "global")
+    return usage(fmt::format("strategy `{}` is not available; use `incremental` or `global`", strategy)), kExitBadInput;
+  runtime::PlanFunction plan = strategy == "global" ? runtime::planGlobal : runtime::planIncremental;
   std::optional<std::string> optimize = args.value("optimize");
   if (optimize && *optimize != "length")
     return usage(fmt::format("`--optimize {}` is not available; use `length`", *optimize)), kExitBadInput;
@@ -120,15 +122,23 @@ int runPlan(const Args& args) {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();
     if (!prepared) return kExitBadInput;
+    if (strategy == "global")
+      if (auto unsupported = runtime::globalUnsupported(prepared->program)) {
+        diags.report(frontend::DiagKind::PlanGlobalUnsupported, unsupported->span,
+                     fmt::format("`--strategy global` cannot plan {}: {}; use `--strategy incremental`",
+                                 unsupported->construct, unsupported->why));
+        diags.flush();
+        return kExitBadInput;
+      }
     if (optimize) {
       if (!runtime::measuresTravel(prepared->initial))
         return usage(fmt::format("`--optimize length` minimises the stdlib's `traveled`, which outline `{}` "
                                  "does not have (import \"stdlib/tamp.tp\")",
                                  outline->name)),
                kExitBadInput;
-      outcome = optimizeLength(args, *prepared, options, sources, progress);
+      outcome = optimizeLength(args, *prepared, options, sources, progress, plan);
     } else {
-      outcome = runtime::planIncremental(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
+      outcome = plan(prepared->program, *prepared->view, prepared->initial, prepared->bindings,
                                          options, sources);
     }
     progress.erase();
