@@ -88,6 +88,9 @@ expr
   | <assoc=right> expr '==>' expr                                    # impliesExpr
   | expr '<==>' expr                                                 # iffExpr
   | quant=('forall' | 'exists') binders '.' expr                     # quantExpr
+  // `sum i: Int | lo <= i < hi . e` (Gries's ⟨Σ i: lo ≤ i < hi: e⟩), also prod, count, min, max:
+  // the range is an expression, and the builder takes `lo <= i < hi` apart.
+  | quant=('sum' | 'prod' | 'count' | 'min' | 'max') name ':' sort '|' expr '.' expr # rangeQuantExpr
   ;
 
 // Domains and scenes (DESIGN.md §6).
@@ -110,9 +113,11 @@ objectAttr : 'waiting' | name signedInt ;
 
 // Words that are keywords only inside domain and scene blocks stay ordinary names elsewhere:
 // `in`, `base`, `region`, `length`, `blocks` and `crosses` are stdlib functions, `robot` is state.
+// The range quantifiers' words stay names too (`max(a, b)`, a variable `count`).
 name
   : ID | 'in' | 'at' | 'of' | 'region' | 'area' | 'base' | 'slot' | 'path' | 'length'
   | 'crosses' | 'blocks' | 'robot' | 'object' | 'held' | 'waiting'
+  | 'sum' | 'prod' | 'count' | 'min' | 'max'
   ;
 
 OUT      : 'out' ;

@@ -58,6 +58,17 @@ const char* opSpelling(BinaryOp op) {
 
 const char* quantifierSpelling(Quantifier q) { return q == Quantifier::Forall ? "forall" : "exists"; }
 
+const char* rangeOpSpelling(RangeOp op) {
+  switch (op) {
+    case RangeOp::Sum: return "sum";
+    case RangeOp::Prod: return "prod";
+    case RangeOp::Count: return "count";
+    case RangeOp::Min: return "min";
+    case RangeOp::Max: return "max";
+  }
+  return "?";
+}
+
 const char* requireKindSpelling(RequireKind kind) {
   switch (kind) {
     case RequireKind::Final: return "final";
@@ -79,6 +90,10 @@ void forEachChild(const Expr& e, const std::function<void(const Expr&)>& visit) 
           visit(*n.lhs);
           visit(*n.rhs);
         } else if constexpr (std::is_same_v<T, Quantified>) {
+          visit(*n.body);
+        } else if constexpr (std::is_same_v<T, RangeQuantified>) {
+          visit(*n.lo);
+          visit(*n.hi);
           visit(*n.body);
         }
       },

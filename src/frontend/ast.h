@@ -50,10 +50,12 @@ using ExprPtr = std::unique_ptr<Expr>;
 enum class UnaryOp { Not, Neg };
 enum class BinaryOp { Mul, Add, Sub, Eq, Ne, Lt, Le, Gt, Ge, And, Or, Implies, Iff };
 enum class Quantifier { Forall, Exists };
+enum class RangeOp { Sum, Prod, Count, Min, Max };
 
 const char* opSpelling(UnaryOp op);
 const char* opSpelling(BinaryOp op);
 const char* quantifierSpelling(Quantifier q);
+const char* rangeOpSpelling(RangeOp op);
 
 struct Decl;
 
@@ -98,13 +100,15 @@ struct Apply {
 struct Unary { UnaryOp op; ExprPtr operand; };
 struct Binary { BinaryOp op; ExprPtr lhs; ExprPtr rhs; };
 struct Quantified { Quantifier quantifier; std::vector<Binder> binders; ExprPtr body; };
+// `sum i: Int | lo <= i < hi . body`: i is bound in body only (lo and hi may not mention it).
+struct RangeQuantified { RangeOp op; Binder var; ExprPtr lo; ExprPtr hi; ExprPtr body; };
 struct ErrorExpr {};  // stands in for text that did not parse, so later phases stay quiet
 
 struct Expr {
   Span span;
   Sort sort;  // set by the checker
   std::variant<IntLiteral, BoolLiteral, NoneLiteral, HoleRef, NameRef, Apply, Unary, Binary,
-               Quantified, ErrorExpr>
+               Quantified, ErrorExpr, RangeQuantified>
       node;
 };
 

@@ -3,6 +3,7 @@
 // reports what the grammar cannot express: integer overflow, malformed `:=` targets, `require`
 // kinds, and `require`/handlers outside an outline body.
 #include <charconv>
+#include <map>
 
 #include "frontend/parse_tree.h"
 
@@ -475,7 +476,31 @@ ExprPtr AstBuilder::buildExpr(P::ExprContext& ctx) {
     Quantifier q = c->quant->getText() == "forall" ? Quantifier::Forall : Quantifier::Exists;
     return makeExpr(where, Quantified{q, buildBinders(*c->binders()), buildExpr(*c->expr())});
   }
+  if (auto* c = dynamic_cast<P::RangeQuantExprContext*>(&ctx)) return buildRange(*c);
   return makeExpr(where, ErrorExpr{});
+}
+
+// `sum i: Int | lo <= i < hi . e`: the range parses as the expression `(lo <= i) < hi` (a sort
+// error anywhere else), which is taken apart here; any other range is refused.
+ExprPtr AstBuilder::buildRange(P::RangeQuantExprContext& ctx) {
+  static const std::map<std::string, RangeOp> kOps = {{"sum", RangeOp::Sum}, {"prod", RangeOp::Prod},
+                                                      {"count", RangeOp::Count}, {"min", RangeOp::Min},
+                                                      {"max", RangeOp::Max}};
+  RangeOp op = kOps.at(ctx.quant->getText());
+  Binder var{ctx.name()->getText(), false, buildSort(*ctx.sort()), span(*ctx.name())};
+  ExprPtr range = buildExpr(*ctx.expr(0));
+  ExprPtr body = buildExpr(*ctx.expr(1));
+  auto* outer = std::get_if<Binary>(&range->node);
+  auto* inner = outer && outer->op == BinaryOp::Lt ? std::get_if<Binary>(&outer->lhs->node) : nullptr;
+  auto* name = inner && inner->op == BinaryOp::Le ? std::get_if<NameRef>(&inner->rhs->node) : nullptr;
+  if (name == nullptr || name->initial || name->name != var.name) {
+    diags_.error(DiagKind::BadRange, range->span,
+                 "the range of `{}` must be `lo <= {} < hi`, with `{}` the variable it binds", rangeOpSpelling(op),
+                 var.name, var.name);
+    return makeExpr(span(ctx), ErrorExpr{});
+  }
+  return makeExpr(span(ctx), RangeQuantified{op, std::move(var), std::move(inner->lhs), std::move(outer->rhs),
+                                             std::move(body)});
 }
 
 // ---------------------------------------------------------------------------------------------

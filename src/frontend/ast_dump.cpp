@@ -244,6 +244,12 @@ class Dumper {
             line(depth, quantifierSpelling(node.quantifier), e.span);
             binders(depth + 1, node.binders);
             expr(depth + 1, *node.body);
+          } else if constexpr (std::is_same_v<T, RangeQuantified>) {
+            line(depth, rangeOpSpelling(node.op), e.span);
+            binders(depth + 1, std::vector<Binder>{node.var});
+            expr(depth + 1, *node.lo);
+            expr(depth + 1, *node.hi);
+            expr(depth + 1, *node.body);
           } else {
             line(depth, "error", e.span);
           }

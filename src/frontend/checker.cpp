@@ -56,6 +56,11 @@ void collectHoles(const Expr& expr, std::set<std::string>& names) {
           collectHoles(*node.lhs, names);
           collectHoles(*node.rhs, names);
         } else if constexpr (std::is_same_v<T, Quantified>) collectHoles(*node.body, names);
+        else if constexpr (std::is_same_v<T, RangeQuantified>) {
+          collectHoles(*node.lo, names);
+          collectHoles(*node.hi, names);
+          collectHoles(*node.body, names);
+        }
       },
       expr.node);
 }

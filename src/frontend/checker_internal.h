@@ -180,6 +180,7 @@ class Checker {
   Sort inferSort(Expr& expr);
   Sort unknownHoleSort(Expr& expr);
   Sort sortOf(Expr&, Quantified& quantified, const Expect&);
+  Sort sortOf(Expr&, RangeQuantified& range, const Expect&);  // checker_range.cpp
 
   Unit& unit_;
   Diagnostics& diags_;

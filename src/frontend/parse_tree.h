@@ -62,6 +62,7 @@ class AstBuilder {
   ast::GuardedCommand buildGuarded(P::GuardedCommandContext& ctx);
   std::optional<ast::LValue> buildLValue(ast::ExprPtr expr);
   ast::Binder buildBinder(P::BinderContext& ctx);
+  ast::ExprPtr buildRange(P::RangeQuantExprContext& ctx);
 
   std::int64_t buildInt(antlr4::Token* digits, bool negative, Span where);
   std::int64_t buildSignedInt(P::SignedIntContext& ctx);

@@ -67,13 +67,14 @@ class NestingScanner {
     for (const char* t : {"*", "+", "-", "==", "!=", "<", "<=", ">", ">=", "&&", "||", "<==>"})
       leftAssociative_.insert(kinds.type(t));
     for (const char* t : {"(", "{", "if", "do", "!", "-", "*", "+", "==", "!=", "<", "<=", ">", ">=", "&&",
-                          "||", "==>", "<==>", "forall", "exists", "."})
+                          "||", "==>", "<==>", "forall", "exists", ".", "|"})
       operandNext_.insert(kinds.type(t));
     operandNext_.insert(separators_.begin(), separators_.end());
     minus_ = kinds.type("-");
     brace_ = kinds.type("{");
     not_ = kinds.type("!");
     implies_ = kinds.type("==>");
+    rangeBar_ = kinds.type("|");
     dot_ = kinds.type(".");
     comma_ = kinds.type(",");
     quantifiers_ = {kinds.type("forall"), kinds.type("exists")};
@@ -106,7 +107,7 @@ class NestingScanner {
       level.inBinders = true;
     } else if (type == dot_) {
       level.inBinders = false;
-    } else if (type == implies_) {
+    } else if (type == implies_ || type == rangeBar_) {  // `sum i: Int | ...` runs to the end, as `==>`
       endOperand(level);
       ++level.open;
       ++depth_;
@@ -140,7 +141,7 @@ class NestingScanner {
   }
 
   std::set<std::size_t> opens_, closes_, separators_, leftAssociative_, operandNext_, quantifiers_;
-  std::size_t minus_ = 0, brace_ = 0, not_ = 0, implies_ = 0, dot_ = 0, comma_ = 0;
+  std::size_t minus_ = 0, brace_ = 0, not_ = 0, implies_ = 0, dot_ = 0, comma_ = 0, rangeBar_ = 0;
   std::vector<Level> levels_{Level{}};
   bool expectOperand_ = true;
   std::size_t depth_ = 0;  // open brackets + prefix operators, quantifiers and `==>` at every level
@@ -240,12 +241,12 @@ class SyntaxErrorListener : public antlr4::BaseErrorListener {
     if (integer && hole) {
       items.push_back("an expression");
       integer = hole = name = false;
-      take({"(", "!", "-", "true", "false", "none", "forall", "exists"});
+      take({"(", "!", "-", "true", "false", "none", "forall", "exists", "sum", "prod", "count", "min", "max"});
     }
     if (name) {
       items.push_back("a name");
       take({"in", "at", "of", "region", "area", "base", "slot", "path", "length", "crosses",
-            "blocks", "robot", "object", "held", "waiting"});
+            "blocks", "robot", "object", "held", "waiting", "sum", "prod", "count", "min", "max"});
     }
     if (integer) items.push_back("an integer");
     if (hole) items.push_back("a `?hole`");

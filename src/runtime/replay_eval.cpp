@@ -103,6 +103,8 @@ std::vector<std::string> unjudgeable(const ast::Expr& expr) {
             for (const auto& b : n.binders)
               if (b.sort.sort.base == BaseSort::Int)
                 note(fmt::format("its quantifier over `{}: Int` has no finite range", b.name));
+          } else if constexpr (std::is_same_v<T, ast::RangeQuantified>) {
+            note(fmt::format("its `{}` over `{}: Int` has no finite range", ast::rangeOpSpelling(n.op), n.var.name));
           } else if constexpr (std::is_same_v<T, ast::ErrorExpr>) {
             note("it did not pass the frontend's checks");
           }
@@ -235,6 +237,8 @@ CheckValue ExprEvaluator::evaluate(const ast::Expr& expr, const ReplayState& sta
               [&] { return evaluate(*n.body, state, env); });
           env.locals.resize(mark);
           return result;
+        } else if constexpr (std::is_same_v<T, ast::RangeQuantified>) {
+          return CheckValue::undefined();  // rejected by `unjudgeable`
         } else {
           static_assert(std::is_same_v<T, ast::ErrorExpr>);
           return CheckValue::undefined();  // rejected by `unjudgeable`

@@ -3,6 +3,8 @@
 #include <set>
 #include <tuple>
 
+#include "wp/range.h"
+
 namespace tampc::runtime {
 
 namespace gcl = wp::gcl;
@@ -52,6 +54,15 @@ class SupportCheck {
         case wp::Kind::Exists:
           for (const auto& b : s.binders()) intBinder(b, span);
           break;
+        case wp::Kind::Sum:
+        case wp::Kind::Prod:
+        case wp::Kind::Count:
+        case wp::Kind::Min:
+        case wp::Kind::Max:
+          // Its bounds are terms of the state, not a finite sort the grounder could expand.
+          report(DiagKind::PlanInfiniteQuantifier, span, wp::rangeSpelling(s.kind()),
+                 "a `{}` over a range of `Int` cannot be expanded: the planner grounds only world sorts");
+          return false;
         default: break;
       }
       return true;

@@ -22,8 +22,9 @@ std::vector<wp::Term> shownTerms(const wp::Term& claim) {
   for (const auto& v : wp::freeVars(claim)) addUnique(names, wp::var(v.name, v.sort));
   for (const auto& h : wp::holes(claim)) addUnique(names, wp::hole(h.name, h.sort));
   wp::walk(claim, [&](const wp::Term& t) {
-    if (t.kind() == wp::Kind::Forall || t.kind() == wp::Kind::Exists) return false;
-    if (t.kind() == wp::Kind::App) addUnique(t.arity() == 0 ? names : applications, t);
+    if (wp::isBinding(t.kind())) return false;  // a range quantifier's Lambda binds its i too
+    // A sum's value in the state, beside the applications (wp/range.h).
+    if (t.kind() == wp::Kind::App || wp::isRangeQuantifier(t.kind())) addUnique(t.arity() == 0 ? names : applications, t);
     return true;
   });
   names.insert(names.end(), applications.begin(), applications.end());
@@ -108,7 +109,10 @@ ValidityResult ValidityChecker::check(const wp::Term& claim) {
       if (answer.values[n + 2 * i] == "false") value = "undefined";
       else if (answer.values[n + 2 * i + 1] == "true") value = "none";
     }
-    result.counterexample.push_back({wp::print(shown[i]), std::move(value)});
+    // `(sum j: Int | 0 <= j < k . a(j)) = 3`: the body would run on into ` = 3`.
+    std::string term = wp::print(shown[i]);
+    if (wp::isRangeQuantifier(shown[i].kind())) term = "(" + term + ")";
+    result.counterexample.push_back({std::move(term), std::move(value)});
   }
   return result;
 }

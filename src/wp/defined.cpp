@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "frontend/builtins.h"
+#include "wp/range.h"
+#include "wp/subst.h"
 
 namespace tampc::wp {
 
@@ -83,7 +85,7 @@ class Explicit {
     for (const auto& v : freeVars(f)) known(var(v.name, v.sort));
     for (const auto& h : holes(f)) known(hole(h.name, h.sort));
     walk(f, [&](const Term& t) {
-      if (t.kind() == Kind::Forall || t.kind() == Kind::Exists) return false;
+      if (isBinding(t.kind())) return false;
       if (t.kind() == Kind::App && (t.arity() == 0 || t.sort().base == BaseSort::Int)) known(t);
       return true;
     });
@@ -133,6 +135,7 @@ class Explicit {
         if (range.isTrue()) return withArgs(f, {body});
         return quantified(f.kind(), f.binders(), f.kind() == Kind::Forall ? implies(range, body) : mkAnd(range, body));
       }
+      case Kind::Lambda: return withArgs(f, {formula(f.body())});  // the body of a `count`
       default: return f;
     }
   }
@@ -206,8 +209,29 @@ class Explicit {
         }
         return conjunction(std::move(parts));
       }
+      case Kind::Sum: case Kind::Prod: case Kind::Count: case Kind::Min: case Kind::Max: return rangeDefined(t);
       default: return trueTerm();
     }
+  }
+
+  // A range quantifier has a value where its bounds do, its body does at every i of the range,
+  // and (min, max) the range is not empty; with Machine arithmetic also where every partial
+  // sum, product or count, from lo up to each x <= hi, fits in 64 bits (the fold of wp/range.h).
+  Term rangeDefined(const Term& t) {
+    Term r = value(t);
+    std::vector<Term> parts{defined(t.arg(0)), defined(t.arg(1))};
+    if (t.kind() == Kind::Min || t.kind() == Kind::Max) parts.push_back(compare(Kind::Lt, r.arg(0), r.arg(1)));
+    Term body = defined(rangeBody(t));
+    if (!body.isTrue()) parts.push_back(forallInRange(r, body));
+    if (machine_ && t.kind() != Kind::Min && t.kind() != Kind::Max) {
+      std::vector<std::string> taken;
+      for (const auto& v : freeVars(r)) taken.push_back(v.name);
+      Term x = var(freshName("x", taken), intSort());
+      Term upTo = withArgs(r, {r.arg(0), x, r.arg(2)});
+      parts.push_back(forall({Binder{x.name(), intSort()}},
+                             implies(mkAnd(compare(Kind::Lt, r.arg(0), x), compare(Kind::Le, x, r.arg(1))), inRange(upTo))));
+    }
+    return conjunction(std::move(parts));
   }
 
   bool machine_;

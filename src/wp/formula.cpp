@@ -189,14 +189,21 @@ Term mul(Term a, Term b) { return mul(std::vector<Term>{std::move(a), std::move(
 Term neg(Term a) { return makeTerm(node(Kind::Neg, intSort(), std::vector<Term>{std::move(a)})); }
 
 Term quantified(Kind q, std::vector<Binder> binders, Term body) {
-  require(q == Kind::Forall || q == Kind::Exists, "quantified: not a quantifier");
+  require(isBinding(q), "quantified: not a quantifier");
   if (binders.empty()) return body;
-  TermNode n = node(q, boolSort(), std::vector<Term>{std::move(body)});
+  Sort sort = q == Kind::Lambda ? body.sort() : boolSort();
+  TermNode n = node(q, sort, std::vector<Term>{std::move(body)});
   n.binders = std::move(binders);
   return makeTerm(std::move(n));
 }
 Term forall(std::vector<Binder> binders, Term body) { return quantified(Kind::Forall, std::move(binders), std::move(body)); }
 Term exists(std::vector<Binder> binders, Term body) { return quantified(Kind::Exists, std::move(binders), std::move(body)); }
+
+Term rangeQuantifier(Kind q, Term lo, Term hi, Binder i, Term body) {
+  require(isRangeQuantifier(q), "rangeQuantifier: not a range quantifier");
+  Term lambda = quantified(Kind::Lambda, {std::move(i)}, std::move(body));
+  return makeTerm(node(q, intSort(), std::vector<Term>{std::move(lo), std::move(hi), std::move(lambda)}));
+}
 
 Term withArgs(const Term& t, std::vector<Term> args) {
   const TermNode& n = *t.node();
@@ -207,6 +214,7 @@ Term withArgs(const Term& t, std::vector<Term> args) {
   TermNode copy = n;
   copy.args = std::move(args);
   if (copy.kind == Kind::Ite && copy.sort.base == BaseSort::None) copy.sort = copy.args[2].sort();
+  if (copy.kind == Kind::Lambda) copy.sort = copy.args[0].sort();
   return makeTerm(std::move(copy));
 }
 
@@ -235,7 +243,8 @@ void collectFree(const Term& t, Kind wanted, std::vector<std::string>& bound, st
       }
       return;
     case Kind::Forall:
-    case Kind::Exists: {
+    case Kind::Exists:
+    case Kind::Lambda: {
       // Holes are never bound by quantifiers; only variables are.
       std::size_t mark = bound.size();
       if (wanted == Kind::Var)

@@ -42,7 +42,16 @@ enum class Kind : std::uint8_t {
   Eq, Ne, Lt, Le, Gt, Ge,           // binary comparisons (Eq/Ne at any sort)
   Add, Sub, Mul, Neg,               // Int arithmetic; Add and Mul are n-ary, Sub binary
   Forall, Exists,                   // binders() bound in args[0]
+  // Gries's ⟨Σ i: lo ≤ i < hi: E⟩ (wp/range.h): a range quantifier has args lo, hi and a Lambda,
+  // whose one Int binder is bound in its body (args[0]) and nowhere else; the sort of a Lambda
+  // is its body's, it stands only as a range quantifier's third argument.
+  Lambda,
+  Sum, Prod, Count, Min, Max,       // Int; Count's body is Bool, the others' Int
 };
+
+inline bool isRangeQuantifier(Kind k) { return k >= Kind::Sum && k <= Kind::Max; }
+// A node whose binders() are bound in its args[0]: Forall, Exists, Lambda.
+inline bool isBinding(Kind k) { return k == Kind::Forall || k == Kind::Exists || k == Kind::Lambda; }
 
 enum class SymbolKind : std::uint8_t { State, Function, Builtin };
 
@@ -76,8 +85,8 @@ class Term {
   const std::string& name() const;         // Var, Hole, App
   SymbolKind symbol() const;               // App
   int builtin() const;                     // App with SymbolKind::Builtin: a frontend::Builtin
-  const std::vector<Binder>& binders() const;  // Forall, Exists
-  const Term& body() const { return arg(0); }  // Forall, Exists
+  const std::vector<Binder>& binders() const;  // Forall, Exists, Lambda
+  const Term& body() const { return arg(0); }  // Forall, Exists, Lambda
 
   std::size_t hash() const;
   // The longest path to a leaf (a leaf is 1) and the node count of the tree with shared nodes
@@ -162,9 +171,12 @@ Term sub(Term a, Term b);
 Term mul(std::vector<Term> args);
 Term mul(Term a, Term b);
 Term neg(Term a);
-Term quantified(Kind q, std::vector<Binder> binders, Term body);  // q is Forall or Exists
+Term quantified(Kind q, std::vector<Binder> binders, Term body);  // q is Forall, Exists or Lambda
 Term forall(std::vector<Binder> binders, Term body);
 Term exists(std::vector<Binder> binders, Term body);
+// `sum i: Int | lo <= i < hi . body` for q = Sum (and Prod, Count, Min, Max): args lo, hi and
+// the Lambda of `i` over body.
+Term rangeQuantifier(Kind q, Term lo, Term hi, Binder i, Term body);
 // Same kind, sort and payload as `t`, new arguments (the generic rewriting step).
 Term withArgs(const Term& t, std::vector<Term> args);
 

@@ -291,6 +291,16 @@ class Lowerer {
                       std::move(body));
   }
 
+  // The bounds are read outside the variable's scope, the body inside it (wp/range.h).
+  Term lower(const ast::Expr&, const ast::RangeQuantified& r, Sort) {
+    static const Kind kinds[] = {Kind::Sum, Kind::Prod, Kind::Count, Kind::Min, Kind::Max};
+    Term lo = expr(*r.lo, intSort()), hi = expr(*r.hi, intSort());
+    std::vector<Binder> binders = bind({r.var});
+    Term body = expr(*r.body, r.op == ast::RangeOp::Count ? boolSort() : intSort());
+    unbind(binders.size());
+    return rangeQuantifier(kinds[static_cast<int>(r.op)], std::move(lo), std::move(hi), binders.front(), std::move(body));
+  }
+
   // -------------------------------------------------------------------------------------------
   // Statements
 

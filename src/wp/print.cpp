@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "frontend/ast.h"
+#include "wp/range.h"
 
 namespace tampc::wp {
 
@@ -173,8 +174,37 @@ class Printer {
         const char* q = t.kind() == Kind::Forall ? sp_.forallOp : sp_.existsOp;
         return q + binders(t.binders()) + (format_ == Format::Latex ? ".\\; " : ". ") + term(t.body(), kQuant);
       }
+      case Kind::Lambda: return term(t.body(), kQuant);  // only inside a range quantifier
+      case Kind::Sum:
+      case Kind::Prod:
+      case Kind::Count:
+      case Kind::Min:
+      case Kind::Max: return range(t, prec);
     }
     return "";
+  }
+
+  // Text: `sum i: Int | lo <= i < hi . e`, whose body reaches as far as a quantifier's. Unicode
+  // and LaTeX: Gries's ⟨Σ i: lo ≤ i < hi: e⟩, which its brackets delimit.
+  std::string range(const Term& t, int& prec) const {
+    const Binder& i = rangeBinder(t);
+    std::string lo = term(t.arg(0), kCmp + 1), hi = term(t.arg(1), kCmp + 1), body = term(rangeBody(t), kQuant);
+    const char* word = rangeSpelling(t.kind());
+    if (format_ == Format::Text) {
+      prec = kQuant;
+      return std::string(word) + " " + i.name + ": " + sortText(i.sort) + " | " + lo + " <= " + i.name + " < " + hi +
+             " . " + body;
+    }
+    std::string symbol = word;
+    switch (t.kind()) {
+      case Kind::Sum: symbol = format_ == Format::Latex ? "\\Sigma" : "Σ"; break;
+      case Kind::Prod: symbol = format_ == Format::Latex ? "\\Pi" : "Π"; break;
+      case Kind::Count: symbol = format_ == Format::Latex ? "\\#" : "#"; break;
+      default: if (format_ == Format::Latex) symbol = std::string("\\") + word;
+    }
+    if (format_ == Format::Unicode) return "⟨" + symbol + " " + i.name + ": " + lo + " ≤ " + i.name + " < " + hi + ": " + body + "⟩";
+    return "\\langle " + symbol + " " + name(i.name) + "\\colon " + lo + " \\leq " + name(i.name) + " < " + hi + "\\colon " +
+           body + " \\rangle";
   }
 
   Format format_;

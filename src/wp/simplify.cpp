@@ -6,6 +6,7 @@
 
 #include "wp/arith.h"
 #include "wp/defined.h"
+#include "wp/range.h"
 
 namespace tampc::wp {
 
@@ -206,7 +207,7 @@ Term assume(const Term& t, const Term& known, const std::vector<NameSort>& known
   if (sameAtom(t, known)) return trueTerm();
   if (excludes(t, known)) return falseTerm();
   if (t.args().empty() || (!t.isBool() && t.kind() != Kind::Ite)) return t;
-  if (t.kind() == Kind::Forall || t.kind() == Kind::Exists)
+  if (isBinding(t.kind()))
     for (const auto& b : t.binders())
       for (const auto& v : knownVars)
         if (v.name == b.name) return t;
@@ -334,6 +335,22 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       if (t.kind() == Kind::Forall && body.isTrue()) return trueTerm();
       if (t.kind() == Kind::Exists && body.isFalse()) return falseTerm();
       return withArgs(t, std::move(args));
+    }
+    case Kind::Sum:
+    case Kind::Prod:
+    case Kind::Count:
+    case Kind::Min:
+    case Kind::Max: {
+      // Literal bounds: an empty range's sum, product or count (min and max have no value
+      // there, so they stay), and a one-point range's element (not for count, whose element
+      // is no Int term).
+      Term r = withArgs(t, std::move(args));
+      if (r.arg(0).kind() != Kind::IntConst || r.arg(1).kind() != Kind::IntConst) return r;
+      std::int64_t lo = r.arg(0).intValue(), hi = r.arg(1).intValue();
+      bool extreme = t.kind() == Kind::Min || t.kind() == Kind::Max;
+      if (hi <= lo && !extreme) return intConst(t.kind() == Kind::Prod ? 1 : 0);
+      if (lo < hi && hi - 1 == lo && t.kind() != Kind::Count) return simplify(rangeBodyAt(r, r.arg(0)));
+      return r;
     }
     default: return withArgs(t, std::move(args));
   }

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <set>
+#include <stdexcept>
 
 #include "wp/defined.h"
+#include "wp/range.h"
 
 namespace tampc::wp {
 
@@ -68,6 +70,11 @@ struct Declarations {
 
   void collect(const Term& t) {
     for (const auto& v : freeVars(t)) fun(symbol(v.name), {}, v.sort);
+    collectSymbols(t);
+  }
+
+  // What `t` applies (and its holes), not its free variables: a definition's are its parameters.
+  void collectSymbols(const Term& t) {
     for (const auto& h : holes(t)) fun(symbol("?" + h.name), {}, h.sort);
     walk(t, [&](const Term& s) {
       if (s.kind() == Kind::App) {
@@ -121,6 +128,14 @@ std::string smt2Term(const Term& t) {
         out += (i > 0 ? " (" : "(") + symbol(t.binders()[i].name) + " " + smtSort(t.binders()[i].sort) + ")";
       return out + ") " + smt2Term(t.body()) + ")";
     }
+    case Kind::Lambda:
+    case Kind::Sum:
+    case Kind::Prod:
+    case Kind::Count:
+    case Kind::Min:
+    case Kind::Max:
+      // smt2Script replaces them by calls of their functions (wp/range.h) before printing.
+      throw std::logic_error("smt2Term: a range quantifier outside smt2Script");
   }
   return "";
 }
@@ -138,14 +153,28 @@ std::string smt2Script(const std::vector<Term>& givenAxioms, const std::vector<N
     if (!facts.isTrue()) encoded = f.mode == Smt2Mode::Valid ? implies(facts, encoded) : mkAnd(facts, encoded);
     f.formula = encoded;
   }
+  // Range quantifiers become calls of recursive functions, the same that --check defines.
+  RangeFunctions ranges;
+  for (auto& a : axioms) a = ranges.abstract(a);
+  for (auto& f : formulas) f.formula = ranges.abstract(f.formula);
   Declarations decls;
+  for (const auto& d : ranges.definitions()) decls.seen.insert(symbol(d.name));
   for (const auto& a : axioms) decls.collect(a);
   for (const auto& f : formulas) decls.collect(f.formula);
+  for (const auto& d : ranges.definitions()) {
+    for (const auto& p : d.params) decls.sort(p.sort);
+    decls.collectSymbols(d.body);
+  }
 
   std::string out;
   if (!comment.empty()) out += "; " + comment + "\n";
   for (const auto& s : decls.sorts) out += "(declare-sort " + s + " 0)\n";
   for (const auto& line : decls.lines) out += line + "\n";
+  for (const auto& d : ranges.definitions()) {
+    std::string params;
+    for (const auto& p : d.params) params += (params.empty() ? "(" : " (") + symbol(p.name) + " " + smtSort(p.sort) + ")";
+    out += "(define-fun-rec " + symbol(d.name) + " (" + params + ") " + smtSort(d.result) + " " + smt2Term(d.body) + ")\n";
+  }
   for (const auto& a : axioms) out += "(assert " + smt2Term(a) + ")\n";
   for (const auto& f : formulas) out += "(define-fun " + symbol(f.name) + " () Bool " + smt2Term(f.formula) + ")\n";
   if (formulas.size() == 1 && formulas.front().mode == Smt2Mode::Satisfiable)

@@ -18,7 +18,8 @@ void collectNames(const Term& t, std::vector<std::string>& bound, std::vector<st
         out.push_back(t.name());
       return;
     case Kind::Forall:
-    case Kind::Exists: {
+    case Kind::Exists:
+    case Kind::Lambda: {
       std::size_t mark = bound.size();
       for (const auto& b : t.binders()) bound.push_back(b.name);
       collectNames(t.body(), bound, out);
@@ -137,7 +138,8 @@ Term Substitution::apply(const Term& t, const std::unordered_map<std::string, Te
       return withArgs(t, std::move(args));
     }
     case Kind::Forall:
-    case Kind::Exists: {
+    case Kind::Exists:
+    case Kind::Lambda: {  // a range quantifier's bounds are ordinary arguments, its Lambda binds
       const Term& body = t.body();
       bool captures = false, shadows = false;
       for (const auto& b : t.binders()) {

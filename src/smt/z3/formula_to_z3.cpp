@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "wp/range.h"
+
 namespace tampc::smt {
 
 using wp::BaseSort;
@@ -19,6 +21,37 @@ struct FormulaToZ3::Impl {
   std::map<std::string, z3::func_decl> functions;  // by name (and arity, which names imply)
   // Bound variables in scope, innermost last.
   std::vector<std::pair<std::string, z3::expr>> bound;
+  // Range quantifiers are calls of recursive functions (wp/range.h, as the smt2 script).
+  wp::RangeFunctions ranges;
+  std::size_t rangesDefined = 0;
+
+  z3::expr translateTop(const Term& t) {
+    Term plain = ranges.abstract(t);
+    defineRanges();
+    return translate(plain);
+  }
+
+  // Each new definition as a Z3 recursive function; its body may call it and earlier ones.
+  void defineRanges() {
+    const auto& defs = ranges.definitions();
+    for (; rangesDefined < defs.size(); ++rangesDefined) {
+      const wp::RangeDefinition& d = defs[rangesDefined];
+      std::vector<z3::sort> domain;
+      for (const auto& p : d.params) domain.push_back(sortOf(p.sort));
+      z3::func_decl f = ctx.recfun(d.name.c_str(), static_cast<unsigned>(domain.size()), domain.data(), sortOf(d.result));
+      functions.emplace(d.name + "/" + std::to_string(d.params.size()), f);
+      z3::expr_vector formals(ctx);
+      std::size_t mark = bound.size();
+      for (const auto& p : d.params) {
+        z3::expr v = ctx.constant(fresh(p.name).c_str(), sortOf(p.sort));
+        formals.push_back(v);
+        bound.emplace_back(p.name, v);
+      }
+      z3::expr body = translate(d.body);
+      while (bound.size() > mark) bound.pop_back();
+      ctx.recdef(f, formals, body);
+    }
+  }
 
   z3::sort sortOf(wp::Sort s) {
     switch (s.base) {
@@ -125,6 +158,12 @@ struct FormulaToZ3::Impl {
         while (bound.size() > mark) bound.pop_back();
         return t.kind() == Kind::Forall ? z3::forall(vars, body) : z3::exists(vars, body);
       }
+      case Kind::Lambda:
+      case Kind::Sum:
+      case Kind::Prod:
+      case Kind::Count:
+      case Kind::Min:
+      case Kind::Max: break;  // translateTop made them calls
     }
     throw std::logic_error("unknown term kind");
   }
@@ -135,7 +174,7 @@ struct FormulaToZ3::Impl {
 
 FormulaToZ3::FormulaToZ3(z3::context& context) : impl_(std::make_unique<Impl>(context)) {}
 FormulaToZ3::~FormulaToZ3() = default;
-z3::expr FormulaToZ3::translate(const wp::Term& t) { return impl_->translate(t); }
+z3::expr FormulaToZ3::translate(const wp::Term& t) { return impl_->translateTop(t); }
 z3::sort FormulaToZ3::sortOf(wp::Sort sort) { return impl_->sortOf(sort); }
 
 }  // namespace tampc::smt

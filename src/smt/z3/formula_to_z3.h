@@ -8,7 +8,8 @@
 // (so `s != none` for a plain Slot s is not known to Z3: counterexamples may then be spurious,
 // never a wrong `valid`). Variables, holes (`?name`), state symbols, user functions and world
 // builtins are uninterpreted constants and functions; quantifiers become Z3 quantifiers with
-// Z3's own patterns (E-matching) and model-based instantiation.
+// Z3's own patterns (E-matching) and model-based instantiation. A range quantifier (`sum`,
+// `max`, ...) is a call of a Z3 recursive function, one per shape, defined as wp/range.h says.
 #include <map>
 #include <memory>
 #include <string>
