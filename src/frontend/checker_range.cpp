@@ -4,7 +4,7 @@
 // Expects: the builder has taken the range apart into lo and hi. Guarantees: i is an `Int`
 // (E0240 otherwise), lo and hi are `Int` and do not mention i (E0240: they are read outside its
 // scope, so `i` there would be some other i), the body is `Int` (`Bool` for count) with i in
-// scope, and the expression is `Int`.
+// scope, and the expression is `Int` (Error after an error in the body).
 #include <functional>
 #include <string>
 
@@ -51,13 +51,14 @@ Sort Checker::sortOf(Expr&, RangeQuantified& range, const Expect&) {
   std::size_t mark = locals_.size();
   locals_.push_back(Local{range.var.name, kIntSort, range.var.span});
   bool count = range.op == RangeOp::Count;
-  checkExpr(*range.body,
+  Sort body = checkExpr(*range.body,
             Expect{count ? kBoolSort : kIntSort, false,
                    fmt::format("the body of `{}` (it reaches as far as it can: put the whole `{}` in parentheses "
                                "to end it sooner)",
                                word, word)});
   locals_.resize(mark);
-  return kIntSort;
+  // A body of the wrong sort is one mistake: the sum then fits where it stands.
+  return body.base == BaseSort::Error ? kErrorSort : kIntSort;
 }
 
 }  // namespace tampc::frontend::check_detail

@@ -190,6 +190,8 @@ GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
     case Kind::Neg: return negate(eval(t.arg(0), env));
     case Kind::Forall:
     case Kind::Exists: return quantifier(t, env);
+    case Kind::Lambda: case Kind::Sum: case Kind::Prod: case Kind::Count: case Kind::Min: case Kind::Max:
+      break;  // never in an outline the planner ran (runtime/supported.h refuses them, E0507)
   }
   return GoalValue::undefined();
 }

@@ -306,6 +306,8 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
       if (!finite) break;
       return quantifierValue(t, env);
     }
+    case Kind::Lambda: case Kind::Sum: case Kind::Prod: case Kind::Count: case Kind::Min: case Kind::Max:
+      break;  // ground() refuses them
   }
   // What has no value here (an open hole or cell, a function without a definition): grounding
   // reports it precisely.
@@ -500,6 +502,9 @@ GId GroundQuery::ground(const Term& t, Env& env) {
     case Kind::Add: case Kind::Mul: case Kind::Sub: case Kind::Neg: return groundArithmetic(t, env);
     case Kind::Forall:
     case Kind::Exists: return groundQuantifier(t, env);
+    case Kind::Lambda: case Kind::Sum: case Kind::Prod: case Kind::Count: case Kind::Min: case Kind::Max:
+      // A range of Int does not ground; runtime/supported.h refuses it before the search (E0507).
+      throw GroundError("a `sum`, `prod`, `count`, `min` or `max` over a range of Int");
   }
   throw GroundError("unknown term kind");
 }
