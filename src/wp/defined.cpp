@@ -226,6 +226,7 @@ class Explicit {
     if (machine_ && t.kind() != Kind::Min && t.kind() != Kind::Max) {
       std::vector<std::string> taken;
       for (const auto& v : freeVars(r)) taken.push_back(v.name);
+      taken.push_back(rangeBinder(r).name);  // so that the printed range still reads right
       Term x = var(freshName("x", taken), intSort());
       Term upTo = withArgs(r, {r.arg(0), x, r.arg(2)});
       parts.push_back(forall({Binder{x.name(), intSort()}},

@@ -61,6 +61,22 @@ std::vector<std::string> updateFreeNames(const StateUpdate& u) {
   return out;
 }
 
+// A range quantifier whose bounds came to mention its variable i (`sum j: Int | 0 <= j < n . e`
+// after n := j + 1) is still right as a term, since the bounds are outside i's scope, but would
+// print as `0 <= j < j + 1`, which reads back otherwise: i is renamed apart from the bounds.
+Term separateRange(const Term& r) {
+  const Term& lambda = r.arg(2);
+  const std::string& i = lambda.binders().front().name;
+  std::vector<std::string> bounds = freeNames(r.arg(0));
+  for (auto& n : freeNames(r.arg(1))) bounds.push_back(std::move(n));
+  if (!contains(bounds, i)) return r;
+  std::vector<std::string> taken = bounds;
+  for (auto& n : freeNames(lambda.body())) taken.push_back(std::move(n));
+  Binder renamed{freshName(i, taken), lambda.binders().front().sort};
+  Term body = substituteVar(lambda.body(), i, var(renamed.name, renamed.sort));
+  return withArgs(r, {r.arg(0), r.arg(1), quantified(Kind::Lambda, {renamed}, std::move(body))});
+}
+
 }  // namespace
 
 std::string freshName(const std::string& base, const std::vector<std::string>& taken) {
@@ -206,7 +222,8 @@ Term Substitution::apply(const Term& t, const std::unordered_map<std::string, Te
       std::vector<Term> args;
       args.reserve(t.arity());
       for (const auto& a : t.args()) args.push_back(apply(a, vars));
-      return withArgs(t, std::move(args));
+      Term out = withArgs(t, std::move(args));
+      return isRangeQuantifier(t.kind()) && out != t ? separateRange(out) : out;
     }
   }
 }

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -176,4 +177,42 @@ TEST_CASE("the SMT-LIB script defines each shape once as a recursive function") 
   CHECK(script.find("sum.2") == std::string::npos);
   CHECK(script.find("(<= (sum.1 0 k) (sum.1 0 (+ k 1)))") != std::string::npos);
   CHECK(script.find("(declare-fun a (Int) Int)") < script.find("define-fun-rec"));
+}
+
+TEST_CASE("the simplifier keeps the meaning of range quantifiers (random terms, both arithmetics)") {
+  std::mt19937 rng(20261218);
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  auto bound = [&]() -> Term {
+    switch (pick(5)) {
+      case 0: return intConst(pick(4) - 1);
+      case 1: return iv("x");
+      case 2: return add(iv("x"), intConst(1));
+      case 3: return add(intConst(1), intConst(pick(2)));
+      default: return sub(intConst(2), intConst(1));
+    }
+  };
+  const Kind kinds[] = {Kind::Sum, Kind::Prod, Kind::Count, Kind::Min, Kind::Max};
+  int changed = 0, decided = 0;
+  for (auto arithmetic : {Arithmetic::Mathematical, Arithmetic::Machine}) {
+    smt::ValidityChecker checker(5000, arithmetic);
+    for (int i = 0; i < 40; ++i) {
+      Kind k = kinds[pick(5)];
+      Term j = iv("j");
+      Term body = k == Kind::Count ? compare(Kind::Gt, aOf(j), iv("y"))
+                  : pick(2)        ? add(aOf(j), intConst(pick(3)))
+                                   : mul(j, iv("y"));
+      Term lo = bound();  // one at a time: the order of a call's arguments is the compiler's
+      Term hi = bound();
+      Term r = rangeQuantifier(k, lo, hi, {"j", intSort()}, body);
+      Term f = compare(pick(2) ? Kind::Eq : Kind::Le, r, iv("z"));
+      Term s = simplify(f);
+      changed += s != f;
+      INFO("formula: " << print(f) << "  simplified: " << print(s));
+      auto result = checker.equivalent(f, s);
+      CHECK(result.verdict != smt::Verdict::Fails);
+      decided += result.verdict == smt::Verdict::Valid;
+    }
+  }
+  CHECK(changed > 20);
+  CHECK(decided > 70);
 }
