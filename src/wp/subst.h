@@ -4,8 +4,8 @@
 // A Substitution maps variables and holes (by name) to terms, and state symbols to updates. It is
 // applied in one pass, so `x, y := y, x` swaps (each replacement is taken in the state before the
 // assignment, none is substituted again). Under a quantifier (or a range quantifier's Lambda,
-// wp/range.h), a binder that shadows a mapped name
-// hides it, and a binder that would capture a free variable of some replacement is renamed.
+// wp/range.h), a binder that shadows a mapped name hides it, and a binder that would capture a
+// free variable of some replacement is renamed.
 #include <string>
 #include <unordered_map>
 #include <vector>
