@@ -20,6 +20,7 @@ decl
   | 'action' name '(' params? ')' requiresClause* block                # actionDecl
   | 'outline' name '(' params? ')' block                               # outlineDecl
   | 'program' name '(' params? ')' requiresClause* ensuresClause* block # programDecl
+  | 'procedure' name '(' args=params? ')' ('returns' '(' results=params ')')? requiresClause* ensuresClause* block # procedureDecl
   | 'domain' name '{' domainItem* '}'                                  # domainDecl
   | 'scene' name 'of' name '{' sceneItem* '}'                            # sceneDecl
   ;
@@ -38,7 +39,8 @@ ensuresClause  : 'ensures' expr ;
 // statement that goes on is never a question of how far the next one reaches. Accepting simple
 // statements side by side instead would make `f (x)` and `a -b` ambiguous (one statement or two?),
 // which ANTLR resolves only by looking ahead to the end of the next statement, at a cost that
-// dominated parsing.
+// dominated parsing. An intermediate assertion `{P}` is a compound statement: no statement or
+// expression starts with `{`, so it keeps every decision LL(1), and it ends with `}`.
 block    : '{' stmtList '}' ;
 stmtList : (compoundStmt | ';')* (simpleStmt (';' compoundStmt* simpleStmt?)*)? ;
 
@@ -48,6 +50,7 @@ compoundStmt
   | when=('before' | 'after') name '(' patterns? ')' block                  # handlerStmt
   | 'if' guardedCommand ('[]' guardedCommand)* 'fi'                  # ifStmt
   | 'do' expr loopAnnotation* '->' stmtList ('[]' guardedCommand)* 'od' # doStmt
+  | '{' expr '}'                                                     # assertionStmt
   ;
 
 // `x := e`, `x, y := e, f`, `forall x: S. c ==> f(x) := e` (the quantifier's body extends to
@@ -57,6 +60,7 @@ simpleStmt
   : 'skip'                                                           # skipStmt
   | 'abort'                                                          # abortStmt
   | 'require' name expr                                              # requireStmt
+  | 'assert' expr                                                    # assertStmt
   | expr (',' expr)* (assign=':=' expr (',' expr)* | 'where' expr)?  # exprStmt
   ;
 

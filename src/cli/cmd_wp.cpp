@@ -101,7 +101,7 @@ class Driver {
         plain(o.pieces[i].title, "wp." + o.name + "." + std::to_string(i + 1), o.pieces[i].body, o.pieces[i].post);
     }
     for (const auto& p : unit.programs) {
-      report_.heading("program", p.signature);
+      report_.heading(p.procedure ? "procedure" : "program", p.signature);
       std::string prefix = unit.programs.size() > 1 ? p.name + "." : "";
       auto obligations = wp::programObligations(p.spec, steps_, format_, form_);
       if (!printable(p, obligations)) continue;

@@ -66,6 +66,7 @@ enum class RefKind {
   Predicate,  // predicate definition (a macro over its body)
   Function,   // user function, defined or uninterpreted
   Builtin,    // world function: base, in, blocks, size, route, length, ...
+  Procedure,  // a teaching procedure, called as the whole right side of `x, y := p(a)`
 };
 
 struct Binder {
@@ -151,10 +152,13 @@ struct Do {
 };
 struct Foreach { Binder var; ExprPtr where; Block body; };  // where may be null
 struct WhileExists { std::vector<Binder> holes; ExprPtr condition; Block body; };
+// `assert P` (intermediate false): P must hold here, a proof obligation of its own; and Gries's
+// intermediate assertion `{P}` (intermediate true): a cut, what follows is proved from P alone.
+struct Assert { ExprPtr condition; bool intermediate = false; };
 
 struct Stmt {
   Span span;
-  std::variant<Skip, Abort, Assign, ForallUpdate, Call, If, Do, Foreach, WhileExists> node;
+  std::variant<Skip, Abort, Assign, ForallUpdate, Call, If, Do, Foreach, WhileExists, Assert> node;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -203,6 +207,11 @@ struct ProgramDecl {
   std::vector<ExprPtr> preconditions;   // `requires`, conjoined
   std::vector<ExprPtr> postconditions;  // `ensures`, conjoined
   Block body;
+  // `procedure p(params) returns (results) requires ... ensures ... { body }`: a program with
+  // results that other programs call (`x, y := p(a, b)`); its parameters are values it may not
+  // assign, so its `ensures` speaks of the arguments as they were at the call.
+  bool procedure = false;
+  std::vector<Param> results;
 };
 
 // Domains and scenes (DESIGN.md §6); the world loader gives them meaning.

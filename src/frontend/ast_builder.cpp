@@ -91,6 +91,9 @@ DeclPtr AstBuilder::buildDecl(P::DeclContext& ctx) {
   } else if (auto* c = dynamic_cast<P::ProgramDeclContext*>(&ctx)) {
     named(c->name());
     decl->node = buildProgram(*c);
+  } else if (auto* c = dynamic_cast<P::ProcedureDeclContext*>(&ctx)) {
+    named(c->name());
+    decl->node = buildProcedure(*c);
   } else if (auto* c = dynamic_cast<P::DomainDeclContext*>(&ctx)) {
     named(c->name());
     decl->node = buildDomain(*c);
@@ -156,6 +159,17 @@ ProgramDecl AstBuilder::buildProgram(P::ProgramDeclContext& ctx) {
   for (auto* clause : ctx.ensuresClause()) program.postconditions.push_back(buildExpr(*clause->expr()));
   program.body = buildStmtList(*ctx.block()->stmtList(), nullptr);
   return program;
+}
+
+ProgramDecl AstBuilder::buildProcedure(P::ProcedureDeclContext& ctx) {
+  ProgramDecl procedure;
+  procedure.procedure = true;
+  procedure.params = buildParams(ctx.args);
+  procedure.results = buildParams(ctx.results);
+  for (auto* clause : ctx.requiresClause()) procedure.preconditions.push_back(buildExpr(*clause->expr()));
+  for (auto* clause : ctx.ensuresClause()) procedure.postconditions.push_back(buildExpr(*clause->expr()));
+  procedure.body = buildStmtList(*ctx.block()->stmtList(), nullptr);
+  return procedure;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -229,6 +243,8 @@ StmtPtr AstBuilder::buildCompound(P::CompoundStmtContext& ctx, OutlineDecl* outl
     for (auto* gc : c->guardedCommand()) node.branches.push_back(buildGuarded(*gc));
     return makeStmt(where, std::move(node));
   }
+  if (auto* c = dynamic_cast<P::AssertionStmtContext*>(&ctx))
+    return makeStmt(where, Assert{buildExpr(*c->expr()), true});
   if (auto* c = dynamic_cast<P::DoStmtContext*>(&ctx)) {
     Do node;
     Span first = Span::cover(span(*c->expr()), span(*c->stmtList()));
@@ -302,6 +318,7 @@ StmtPtr AstBuilder::buildSimple(P::SimpleStmtContext& ctx, OutlineDecl* outline)
     outline->requirements.push_back(Requirement{*parsed, buildExpr(*c->expr()), where});
     return nullptr;
   }
+  if (auto* c = dynamic_cast<P::AssertStmtContext*>(&ctx)) return makeStmt(where, Assert{buildExpr(*c->expr()), false});
   auto* c = dynamic_cast<P::ExprStmtContext*>(&ctx);
   if (c == nullptr) return nullptr;
   // The children are `e, e, ... := e, e, ...` or `e where c` or `e`.
@@ -367,7 +384,10 @@ StmtPtr AstBuilder::buildAssignment(Span where, const std::vector<P::ExprContext
   }
   for (auto* e : values) node.values.push_back(buildExpr(*e));
   if (!valid) return nullptr;
-  if (node.targets.size() != node.values.size()) {
+  // `q, r := divide(a, b)` may call a procedure with two results: the checker, which knows what
+  // `divide` is, reports the mismatch when it does not.
+  bool maybeProcedure = node.values.size() == 1 && std::holds_alternative<Apply>(node.values[0]->node);
+  if (node.targets.size() != node.values.size() && !maybeProcedure) {
     diags_.error(DiagKind::WrongArity, where, "{} target{} but {} value{} in a concurrent assignment",
                  node.targets.size(), node.targets.size() == 1 ? "" : "s", node.values.size(),
                  node.values.size() == 1 ? "" : "s");

@@ -95,8 +95,12 @@ class Dumper {
     block(depth + 2, node.body);
   }
   void declNode(int depth, const Decl& d, const ProgramDecl& node) {
-    line(depth, fmt::format("program {}", d.name), d.span);
+    line(depth, fmt::format("{} {}", node.procedure ? "procedure" : "program", d.name), d.span);
     params(depth + 1, node.params);
+    if (node.procedure) {
+      line(depth + 1, "returns", {});
+      params(depth + 2, node.results);
+    }
     for (const auto& r : node.preconditions) {
       line(depth + 1, "requires", {});
       expr(depth + 2, *r);
@@ -211,6 +215,9 @@ class Dumper {
             binders(depth + 1, node.holes);
             expr(depth + 1, *node.condition);
             block(depth + 1, node.body);
+          } else if constexpr (std::is_same_v<T, Assert>) {
+            line(depth, node.intermediate ? "assertion" : "assert", s.span);
+            expr(depth + 1, *node.condition);
           }
         },
         s.node);

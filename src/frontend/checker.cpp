@@ -73,7 +73,7 @@ const char* declKindName(const Decl& decl) {
         else if constexpr (std::is_same_v<T, AxiomDecl>) return "an axiom";
         else if constexpr (std::is_same_v<T, ActionDecl>) return "an action";
         else if constexpr (std::is_same_v<T, OutlineDecl>) return "an outline";
-        else if constexpr (std::is_same_v<T, ProgramDecl>) return "a program";
+        else if constexpr (std::is_same_v<T, ProgramDecl>) return node.procedure ? "a procedure" : "a program";
         else if constexpr (std::is_same_v<T, DomainDecl>) return "a domain";
         else return "a scene";
       },
@@ -187,6 +187,7 @@ void Checker::checkDeclNode(Decl&, OutlineDecl& outline) {
 }
 
 void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
+  if (program.procedure) return checkProcedure(program);
   declareParams(program.params, "a program");
   declareProgramVariables(program.body);
   forbidHoles("a program");

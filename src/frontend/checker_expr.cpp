@@ -212,6 +212,14 @@ Sort Checker::sortOf(Expr& expr, Apply& apply, const Expect& expect) {
     diags_.note(decl.nameSpan, "`{}` is declared here", apply.callee);
     return checkArgsLoosely();
   }
+  if (const auto* procedure = std::get_if<ProgramDecl>(&decl.node); procedure && procedure->procedure) {
+    diags_.error(DiagKind::NotCallable, apply.calleeSpan,
+                 "`{}` is a procedure; it is called as the whole right side of an assignment of its results, "
+                 "`x := {}(...)`, not inside an expression",
+                 apply.callee, apply.callee);
+    diags_.note(decl.nameSpan, "`{}` is declared here", apply.callee);
+    return checkArgsLoosely();
+  }
   notAValue(expr.span, apply.callee, decl);
   return checkArgsLoosely();
 }

@@ -120,6 +120,7 @@ class Checker {
   void checkDeclNode(Decl& decl, ActionDecl& action);
   void checkDeclNode(Decl&, OutlineDecl& outline);
   void checkDeclNode(Decl&, ProgramDecl& program);
+  void checkProcedure(ProgramDecl& procedure);  // checker_procedure.cpp
   void declareParams(std::vector<Param>& params, const char* owner);
   bool noteDuplicate(std::map<std::string, Span>& seen, const std::string& name, Span span, const char* what);
   Sort resolveSort(SortRef& ref, const char* plainOnly);
@@ -153,6 +154,11 @@ class Checker {
   void checkGuarded(GuardedCommand& branch, BlockKind kind);
   void checkStmt(Foreach& loop, BlockKind kind);
   void checkStmt(WhileExists& loop, BlockKind kind);
+  void checkStmt(Assert& assertion, BlockKind);
+
+  // Procedures and their calls (checker_procedure.cpp)
+  const ProgramDecl* calledProcedure(const Expr& value);
+  void checkProcedureCall(Assign& assign, BlockKind kind);
 
   // Expressions (checker_expr.cpp)
   static std::vector<Sort> stateParamSorts(const StateDecl& state);
@@ -195,6 +201,7 @@ class Checker {
   // (empty while its handlers are checked: calls inside handlers trigger none).
   int outlineIfDepth_ = 0;
   std::map<std::string, Span> handledActions_;
+  const ProgramDecl* procedure_ = nullptr;  // the procedure whose body is being checked
 };
 
 }  // namespace tampc::frontend::check_detail

@@ -21,7 +21,8 @@ const char* blockDescription(BlockKind kind) {
     case BlockKind::Outline:
       return "an outline, which holds action calls, `skip`, `abort`, `if`, `foreach` and `while exists` loops";
     case BlockKind::Program:
-      return "a program, which holds `skip`, `abort`, assignments, `if` and `do`";
+      return "a program, which holds `skip`, `abort`, assignments, procedure calls, `assert`, `if`, `do` and "
+             "intermediate assertions `{P}`";
   }
   return "";
 }
@@ -38,6 +39,7 @@ const char* stmtDescription(const Stmt& stmt) {
         else if constexpr (std::is_same_v<T, If>) return "`if`";
         else if constexpr (std::is_same_v<T, Do>) return "`do`";
         else if constexpr (std::is_same_v<T, Foreach>) return "`foreach`";
+        else if constexpr (std::is_same_v<T, Assert>) return node.intermediate ? "an intermediate assertion `{P}`" : "`assert`";
         else return "`while exists`";
       },
       stmt.node);
@@ -52,8 +54,8 @@ bool allowedIn(const Stmt& stmt, BlockKind kind) {
         else if constexpr (std::is_same_v<T, Call> || std::is_same_v<T, Foreach> ||
                            std::is_same_v<T, WhileExists>)
           return kind == BlockKind::Outline;
-        else if constexpr (std::is_same_v<T, Do>)
-          return kind == BlockKind::Program;
+        else if constexpr (std::is_same_v<T, Do> || std::is_same_v<T, Assert>)
+          return kind == BlockKind::Program;  // an outline says what must hold with `require` and `where`
         else
           return kind == BlockKind::Program || kind == BlockKind::Outline;  // skip, abort, if
       },
@@ -84,6 +86,13 @@ void Checker::checkBlock(Block& block, BlockKind kind) {
 }
 
 void Checker::checkStmt(Assign& assign, BlockKind kind) {
+  if (assign.values.size() == 1 && calledProcedure(*assign.values.front())) return checkProcedureCall(assign, kind);
+  if (assign.targets.size() != assign.values.size()) {  // the builder let `x, y := f(a)` through for this
+    diags_.error(DiagKind::WrongArity, assign.targets.front().span, "{} targets but {} value in a concurrent assignment",
+                 assign.targets.size(), assign.values.size());
+    for (auto& value : assign.values) checkExpr(*value, Expect{kErrorSort, false, ""});
+    return;
+  }
   std::map<std::string, Span> plainTargets;
   for (std::size_t i = 0; i < assign.targets.size() && i < assign.values.size(); ++i) {
     LValue& target = assign.targets[i];
@@ -124,7 +133,12 @@ Sort Checker::checkTarget(LValue& target, BlockKind kind) {
       }
       return local->sort;
     }
-    if (kind == BlockKind::Program)
+    if (procedure_ != nullptr)
+      diags_.error(DiagKind::AssignToNonState, target.span,
+                   "`{}` is a parameter of the procedure, the value it is called with; assign a result or a "
+                   "local variable instead",
+                   target.name);
+    else if (kind == BlockKind::Program)
       diags_.error(DiagKind::AssignToNonState, target.span,
                    "`{}` is a parameter of the program, a fixed input; assign a program variable instead",
                    target.name);
@@ -149,6 +163,12 @@ Sort Checker::checkTarget(LValue& target, BlockKind kind) {
     return checkArgsLoosely();
   }
   target.decl = global->decl;
+  if (procedure_ != nullptr) {
+    diags_.error(DiagKind::ProcedureAssignsState, target.span,
+                 "a procedure changes only its results and local variables, and `{}` is state; make it a result",
+                 target.name);
+    diags_.note(global->decl->nameSpan, "`{}` is declared here", target.name);
+  }
   checkArguments(target.name, target.span, target.args, stateParamSorts(*state), "state function");
   return state->result.sort;
 }
@@ -202,6 +222,11 @@ void Checker::checkStmt(Do& node, BlockKind kind) {
   if (node.invariant) checkExpr(*node.invariant, Expect{kBoolSort, false, "a loop invariant"});
   if (node.bound) checkExpr(*node.bound, Expect{kIntSort, false, "a `decreases` bound"});
   for (auto& branch : node.branches) checkGuarded(branch, kind);
+}
+
+void Checker::checkStmt(Assert& assertion, BlockKind) {
+  checkExpr(*assertion.condition,
+            Expect{kBoolSort, false, assertion.intermediate ? "an intermediate assertion" : "an `assert`"});
 }
 
 void Checker::checkGuarded(GuardedCommand& branch, BlockKind kind) {

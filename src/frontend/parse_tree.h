@@ -49,6 +49,7 @@ class AstBuilder {
   ast::ActionDecl buildAction(P::ActionDeclContext& ctx);
   ast::OutlineDecl buildOutline(P::OutlineDeclContext& ctx);
   ast::ProgramDecl buildProgram(P::ProgramDeclContext& ctx);
+  ast::ProgramDecl buildProcedure(P::ProcedureDeclContext& ctx);
   ast::DomainDecl buildDomain(P::DomainDeclContext& ctx);
   ast::SceneDecl buildScene(P::SceneDeclContext& ctx);
 

@@ -52,12 +52,38 @@ struct ForallUpdate {
 // C ⇒ R would let the planner satisfy R by picking holes that violate C.)
 // Element: the membership of a foreach iteration's element (the runtime's prologue); Final:
 // `require final`, asserted once after the outline's last step.
-enum class AssertKind { Requires, Where, Always, Path, LoopCondition, Element, Final };
+// Check: a teaching program's `assert P`, or the precondition of a procedure at a call. Its
+// `obligation` names the proof obligation of its own that says P holds there (obligations.h);
+// where that obligation is made, wp reads it as an assumption, P ⇒ R, and elsewhere as P ∧ R.
+enum class AssertKind { Requires, Where, Always, Path, LoopCondition, Element, Final, Check };
 struct Assert {
   AssertKind kind;
   Term condition;
   std::string origin;  // e.g. "requires of `pickup`", for messages and --steps
+  std::string obligation = {};  // Check: `assert2`, `call1`; its description is `origin`
   bool operator==(const Assert&) const = default;
+};
+
+// Gries's intermediate assertion `{P}` in a teaching program: a cut. wp(cut, R) = P, and the
+// obligation `name`, P ⇒ R, says that what follows holds from P alone (obligations.h).
+struct Cut {
+  Term condition;
+  std::string name;  // `assertion1`
+  bool operator==(const Cut&) const = default;
+};
+
+// The call `x, y := p(e1, e2)` of a procedure after its precondition (an Assert Check): the
+// targets get values of which only the contract's `ensures` is known,
+//   wp = ∀ x', y'. post ⇒ R[x, y := x', y'],
+// with `post` the `ensures` with the parameters replaced by the arguments (read before the
+// call) and the results by the variables of `results`, names nothing else in `post` uses.
+struct Havoc {
+  std::string procedure;
+  std::vector<Term> args;     // as called, for printing
+  std::vector<Term> targets;  // program variables, distinct
+  std::vector<Binder> results;
+  Term post;
+  bool operator==(const Havoc&) const = default;
 };
 
 // New unknowns come into scope (an action's `out` holes at a call); wp leaves them free.
@@ -112,7 +138,7 @@ struct Do {
 
 struct Command {
   Span span;
-  std::variant<Skip, Abort, Assign, ForallUpdate, Assert, HoleIntro, Call, If, Do> node;
+  std::variant<Skip, Abort, Assign, ForallUpdate, Assert, HoleIntro, Call, If, Do, Cut, Havoc> node;
   // Structural, spans included: equal blocks have equal wp, asserts and messages.
   bool operator==(const Command&) const = default;
 };

@@ -60,7 +60,18 @@ class Lowerer {
 
   LoweredProgram program(const ast::Decl& decl, const ast::ProgramDecl& p) {
     doIndex_ = 0;
+    assertIndex_ = 0;
+    cutIndex_ = 0;
+    callIndex_ = 0;
+    resultSorts_.clear();
+    for (const auto& r : p.results) resultSorts_[r.name] = r.sort.sort;
     LoweredProgram out{decl.name, signature(decl.name, p.params), {}};
+    if (p.procedure) {
+      out.procedure = true;
+      std::string results;
+      for (const auto& r : p.results) results += (results.empty() ? "" : ", ") + paramText(r);
+      if (!p.results.empty()) out.signature += " returns (" + results + ")";
+    }
     std::vector<Term> pre, post;
     for (const auto& c : p.preconditions) pre.push_back(expr(*c, Sort{BaseSort::Bool, false}));
     for (const auto& c : p.postconditions) post.push_back(expr(*c, Sort{BaseSort::Bool, false}));
@@ -302,7 +313,10 @@ class Lowerer {
 
   Term target(const ast::LValue& lv) {
     const auto* state = lv.decl ? std::get_if<ast::StateDecl>(&lv.decl->node) : nullptr;
-    if (state == nullptr) return var(lv.name, Sort{BaseSort::Int, false});  // a program variable
+    if (state == nullptr) {  // a program variable; a procedure's results have their declared sorts
+      auto result = resultSorts_.find(lv.name);
+      return var(lv.name, result != resultSorts_.end() ? result->second : Sort{BaseSort::Int, false});
+    }
     std::vector<Term> args;
     for (std::size_t i = 0; i < lv.args.size(); ++i)
       args.push_back(expr(*lv.args[i], i < state->argSorts.size() ? state->argSorts[i].sort : noneSort()));
@@ -323,6 +337,9 @@ class Lowerer {
   void lowerStmt(const ast::Stmt& s, const ast::Abort&, gcl::Block& out) { out.push_back({s.span, gcl::Abort{}}); }
 
   void lowerStmt(const ast::Stmt& s, const ast::Assign& a, gcl::Block& out) {
+    if (const auto* call = a.values.size() == 1 ? std::get_if<ast::Apply>(&a.values.front()->node) : nullptr;
+        call != nullptr && call->ref == ast::RefKind::Procedure)
+      return procedureCall(s, a, *call, out);
     gcl::Assign g;
     for (std::size_t i = 0; i < a.targets.size(); ++i) {
       g.targets.push_back(target(a.targets[i]));
@@ -449,6 +466,57 @@ class Lowerer {
     for (const auto& r : always_)
       call.body.push_back({r.span, gcl::Assert{gcl::AssertKind::Always, r.term, "`require always`"}});
     out.push_back({s.span, std::move(call)});
+  }
+
+  void lowerStmt(const ast::Stmt& s, const ast::Assert& a, gcl::Block& out) {
+    Term condition = expr(*a.condition, Sort{BaseSort::Bool, false});
+    if (a.intermediate) {
+      out.push_back({s.span, gcl::Cut{condition, "assertion" + std::to_string(++cutIndex_)}});
+      return;
+    }
+    out.push_back({s.span, gcl::Assert{gcl::AssertKind::Check, condition, "the assertion holds where it stands",
+                                       "assert" + std::to_string(++assertIndex_)}});
+  }
+
+  // `x, y := p(e1, e2)`: p's precondition at the arguments, an assert with its own obligation,
+  // then x and y get values of which p's `ensures` at the arguments is all that is known. The
+  // contract is read with the parameters bound to the arguments (terms of the caller's state
+  // before the call) and the results to placeholders no name of the caller's takes.
+  void procedureCall(const ast::Stmt& s, const ast::Assign& a, const ast::Apply& call, gcl::Block& out) {
+    const auto& p = std::get<ast::ProgramDecl>(call.decl->node);
+    gcl::Havoc havoc;
+    havoc.procedure = call.callee;
+    for (std::size_t i = 0; i < call.args.size() && i < p.params.size(); ++i)
+      havoc.args.push_back(expr(*call.args[i], p.params[i].sort.sort));
+    std::vector<std::string> taken;
+    for (const auto& arg : havoc.args)
+      for (const auto& v : freeVars(arg)) taken.push_back(v.name);
+    for (const auto& t : a.targets) taken.push_back(t.name);
+    for (const auto& r : p.results) taken.push_back(r.name);
+    for (const auto& q : p.params) taken.push_back(q.name);
+    std::vector<std::pair<std::string, Term>> saved;
+    std::swap(saved, env_);
+    for (std::size_t i = 0; i < havoc.args.size(); ++i) env_.emplace_back(p.params[i].name, havoc.args[i]);
+    Term pre = mkAnd(lowerAll(p.preconditions));
+    for (std::size_t i = 0; i < p.results.size() && i < a.targets.size(); ++i) {
+      std::string placeholder = freshName(p.results[i].name, taken);
+      taken.push_back(placeholder);
+      havoc.results.push_back(Binder{placeholder, p.results[i].sort.sort});
+      havoc.targets.push_back(var(a.targets[i].name, p.results[i].sort.sort));
+      env_.emplace_back(p.results[i].name, var(placeholder, p.results[i].sort.sort));
+    }
+    havoc.post = mkAnd(lowerAll(p.postconditions));
+    env_ = std::move(saved);
+    std::string name = "call" + std::to_string(++callIndex_);
+    out.push_back({s.span, gcl::Assert{gcl::AssertKind::Check, pre,
+                                       "the arguments meet the precondition of `" + call.callee + "`", name}});
+    out.push_back({s.span, std::move(havoc)});
+  }
+
+  std::vector<Term> lowerAll(const std::vector<ast::ExprPtr>& conditions) {
+    std::vector<Term> out;
+    for (const auto& c : conditions) out.push_back(expr(*c, Sort{BaseSort::Bool, false}));
+    return out;
   }
 
   void lowerStmt(const ast::Stmt&, const ast::Foreach&, gcl::Block&) {
@@ -595,6 +663,10 @@ class Lowerer {
   std::vector<Condition> always_;
   std::vector<Condition> paths_;
   int doIndex_ = 0;
+  int assertIndex_ = 0;  // a program's `assert`s, intermediate assertions and procedure calls so far,
+  int cutIndex_ = 0;     // which name their obligations
+  int callIndex_ = 0;
+  std::map<std::string, Sort> resultSorts_;  // the results of the procedure being lowered
   int loopIndex_ = 0;
   int ifIndex_ = 0;         // the outline's `if`s so far, which name their choice holes
   bool inOutline_ = false;  // an `if` here is the solver's choice, not Dijkstra's
@@ -612,7 +684,7 @@ LoweredUnit lowerUnit(const ast::Unit& unit, frontend::Diagnostics& diags) {
   for (const auto& decl : unit.root().decls) {
     if (const auto* a = std::get_if<ast::ActionDecl>(&decl->node)) out.actions.push_back(lowerer.action(*decl, *a));
     else if (const auto* o = std::get_if<ast::OutlineDecl>(&decl->node)) out.outlines.push_back(lowerer.outline(*decl, *o));
-    else if (const auto* p = std::get_if<ast::ProgramDecl>(&decl->node)) out.programs.push_back(lowerer.program(*decl, *p));
+    else if (const auto* p = std::get_if<ast::ProgramDecl>(&decl->node)) out.programs.push_back(lowerer.program(*decl, *p));  // and procedures
   }
   return out;
 }

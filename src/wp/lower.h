@@ -12,7 +12,11 @@
 //   A piece never contains a loop. Handlers are not inlined at calls; the runtime runs them.
 //   The pieces come with the outline's statement tree, params, handlers and `require final`
 //   (outline.h says what that tree guarantees), so the runtime needs nothing of the AST.
-// - Programs keep their `do` loops (with invariant and bound) for obligations.h.
+// - Programs keep their `do` loops (with invariant and bound) for obligations.h; `assert P` is
+//   an Assert Check named `assertK`, `{P}` a Cut named `assertionK`, and a procedure call
+//   `x := p(e)` the assert of p's precondition at the arguments (`callK`), then a Havoc of x by
+//   p's `ensures`. Procedures are lowered as programs (their body's obligations), in source order
+//   with the programs.
 // Constructs that cannot be lowered are reported as E04xx and left out.
 #include <string>
 #include <vector>
@@ -36,6 +40,7 @@ struct LoweredProgram {
   std::string name;
   std::string signature;
   ProgramSpec spec;
+  bool procedure = false;  // a procedure: its obligations are its body's, checked once
 };
 
 struct LoweredUnit {

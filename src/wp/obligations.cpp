@@ -1,6 +1,8 @@
 #include "wp/obligations.h"
 
 #include <algorithm>
+#include <map>
+#include <string>
 
 #include "wp/limits.h"
 #include "wp/passive.h"
@@ -33,8 +35,11 @@ class Builder {
     WpContext ctx = parent_;  // the same form and limits
     ctx.steps = parent_.steps != nullptr ? &o.steps : nullptr;
     ctx.obligations = &nested_;
+    std::vector<PendingAssert> asserts;  // those of `block` that reach its start are claims from `hypothesis`
+    ctx.asserts = &asserts;
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
+    for (auto& a : asserts) closeAssert(a, hypothesis, a.formula, ctx);
     return o;
   }
 
@@ -71,10 +76,14 @@ void preserve(Builder& builder, const std::string& name, const Term& hypothesis,
   out.push_back(builder.make(name, equation, "the body keeps the invariant", hypothesis, body, invariant, span));
 }
 
-// Obligations of this loop get its index; those of loops nested in it keep theirs.
-void markLoop(std::vector<Obligation>& out, std::size_t first, int index) {
-  for (std::size_t i = first; i < out.size(); ++i)
-    if (out[i].loop == 0) out[i].loop = index;
+// Obligations of this loop get its index and its place; those of loops nested in it keep theirs,
+// and those of its asserts and intermediate assertions keep their places.
+void markLoop(std::vector<Obligation>& out, std::size_t first, int index, Span loopSpan) {
+  for (std::size_t i = first; i < out.size(); ++i) {
+    if (out[i].loop != 0) continue;
+    out[i].loop = index;
+    if (out[i].position == 0) out[i].position = loopSpan.begin;
+  }
 }
 
 // The targets the block may assign, each once: program variables, state variables and state
@@ -92,7 +101,7 @@ void assignedTargets(const gcl::Block& block, std::vector<Term>& out) {
     std::visit(
         [&](const auto& n) {
           using T = std::decay_t<decltype(n)>;
-          if constexpr (std::is_same_v<T, gcl::Assign>) {
+          if constexpr (std::is_same_v<T, gcl::Assign> || std::is_same_v<T, gcl::Havoc>) {
             for (const auto& t : n.targets) add(t);
           } else if constexpr (std::is_same_v<T, gcl::ForallUpdate>) {
             add(n.target);
@@ -168,7 +177,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   }
 
   if (loop.bound.isNull()) {
-    markLoop(out, first, loop.index);
+    markLoop(out, first, loop.index, loopSpan);
     return;
   }
   Span boundSpan = loop.boundSpan.valid() ? loop.boundSpan : loopSpan;
@@ -184,33 +193,83 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   Term t0 = var(freshName("t0", taken), intSort());
   gcl::Block decrease{gcl::Command{boundSpan, gcl::Assign{{t0}, {t}}}, gcl::Command{loopSpan, gcl::If{loop.branches}}};
   WpContext framing = context;
-  framing.frameLoops = true;
+  framing.frameLoops = true;  // and the asserts of the body are assumed: `preserve` proves them
   Builder decreaseBuilder(framing, out);
   out.push_back(decreaseBuilder.make(prefix + ".decrease", "2.65", "every iteration decreases the bound", pAndBB,
                                      decrease, compare(Kind::Lt, t, t0), boundSpan));
-  markLoop(out, first, loop.index);
+  markLoop(out, first, loop.index, loopSpan);
+}
+
+void closeAssert(PendingAssert& p, const Term& hypothesis, const Term& formula, WpContext& context) {
+  ++p.closed;
+  if (context.obligations == nullptr) return;
+  Term claim = context.simplify ? claimOf(hypothesis, formula) : implies(hypothesis, formula);
+  Obligation o{p.name, "", p.description, claim, p.span, {}, 0};
+  o.position = p.span.begin;
+  context.obligations->push_back(std::move(o));
+}
+
+void addCutObligation(const gcl::Cut& cut, Span span, const Term& post, WpContext& context) {
+  Obligation o{cut.name, "", "what follows the intermediate assertion holds from it", Term{}, span, {}, 0};
+  o.formula = context.simplify ? claimOf(cut.condition, post) : implies(cut.condition, post);
+  o.position = span.begin;
+  context.obligations->push_back(std::move(o));
 }
 
 namespace {
+
+// What the first obligation leads to: the first loops and intermediate assertions on the paths
+// from the start (none: it is `post`).
+void firstCuts(const gcl::Block& block, bool& loop, bool& assertion) {
+  for (const auto& c : block) {
+    if (std::holds_alternative<gcl::Do>(c.node)) {
+      loop = true;
+      return;
+    }
+    if (std::holds_alternative<gcl::Cut>(c.node)) {
+      assertion = true;
+      return;
+    }
+    if (const auto* i = std::get_if<gcl::If>(&c.node))
+      for (const auto& b : i->branches) firstCuts(b.body, loop, assertion);
+  }
+}
+
+// An assert carried to two cuts (a loop in one branch, the start in another) has two claims:
+// the second is `assert1.2`, so that every name is one obligation (smt2 defines them by name).
+void uniqueNames(std::vector<Obligation>& out) {
+  std::map<std::string, int> seen;
+  for (auto& o : out)
+    if (int n = ++seen[o.name]; n > 1) o.name += "." + std::to_string(n);
+}
 
 std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx) {
   std::vector<Obligation> loops;
   std::vector<Step> steps;
   if (ctx.steps != nullptr) ctx.steps = &steps;
   ctx.obligations = &loops;
+  std::vector<PendingAssert> asserts;
+  ctx.asserts = &asserts;
   Term entry = wp(program.body, program.post, ctx);
-  bool hasLoop = !loops.empty();
-  Obligation first{hasLoop ? "init" : "post", hasLoop ? "2.52" : "2.5",
-                   hasLoop ? "the precondition establishes the first loop's invariant"
-                           : "the precondition guarantees the postcondition",
+  for (auto& a : asserts) closeAssert(a, program.pre, a.formula, ctx);
+  bool loop = false, assertion = false;
+  firstCuts(program.body, loop, assertion);
+  bool cut = loop || assertion;
+  Obligation first{cut ? "init" : "post", cut ? "2.52" : "2.5",
+                   !cut        ? "the precondition guarantees the postcondition"
+                   : !assertion ? "the precondition establishes the first loop's invariant"
+                   : !loop      ? "the precondition establishes the first intermediate assertion"
+                                : "the precondition establishes the first loop's invariant or intermediate assertion",
                    ctx.simplify ? claimOf(program.pre, entry) : implies(program.pre, entry),
                    program.preSpan.valid() ? program.preSpan : program.span, std::move(steps), 0};
   std::vector<Obligation> out{std::move(first)};
-  // Loops are met last-first by the backward computation; list them in source order, keeping
-  // each loop's own order (exit, preserve, bound, decrease).
-  std::stable_sort(loops.begin(), loops.end(), [](const Obligation& a, const Obligation& b) { return a.loop < b.loop; });
+  // Loops and asserts are met last-first by the backward computation; list them in source
+  // order, keeping each loop's own order (exit, preserve, bound, decrease).
+  std::stable_sort(loops.begin(), loops.end(),
+                   [](const Obligation& a, const Obligation& b) { return a.position < b.position; });
   for (auto& o : loops) out.push_back(std::move(o));
   for (auto& o : out) o.passive = ctx.passive != nullptr;
+  uniqueNames(out);
   return out;
 }
 

@@ -14,6 +14,12 @@
 //                  framed form there (framedLoop), so t0 and the outer counters it leaves alone
 //                  keep their values across it, and it adds no `decrease/` obligations of its own
 //                  (its preserve, bound and decrease are those met in `preserve`)
+// A program's asserts (`assert P`, and a procedure's precondition at a call) are claims of their
+// own, each named after the assert (`assert1`, `call1`): hypothesis ⇒ wlp(S, P), with S what
+// leads from the nearest cut before it (the start of the program, of a loop body, a loop's exit,
+// an intermediate assertion) to the assert and the hypothesis what holds at that cut; the other
+// obligations assume them (wp reads `assert P` there as P ⇒ R). Together the claims say the same
+// as the wp with `assert P` as P ∧ R: the first assert to fail on a run is one whose claim fails.
 // We take t ≥ 0 (2.64), not t > 0 (2.37): over the integers a bound that is non-negative while
 // the loop runs and drops on every iteration also forces termination, and ≥ accepts the natural
 // bound `n - i` of `do i <= n`, where > would need `n - i + 1`. See docs/wp.md.
@@ -31,6 +37,12 @@ Term framedLoop(const gcl::Do& loop, const Term& post);
 
 // Appends the obligations of one loop whose postcondition is `post`.
 void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context);
+
+// Appends the obligation of an intermediate assertion `{P}` followed by what needs `post`:
+//   assertionK     P ⇒ post                         (what follows holds from P alone)
+// The claim that P holds where it stands is the obligation of the part before it, which
+// reaches P as a loop's invariant is reached.
+void addCutObligation(const gcl::Cut& cut, Span span, const Term& post, WpContext& context);
 
 struct ProgramSpec {
   Term pre;   // Q (conjoined `requires`)

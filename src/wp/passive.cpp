@@ -31,8 +31,11 @@ void PassiveNames::take(const gcl::Block& block) {
             take(n.guard);
             take(n.target);
             take(n.value);
-          } else if constexpr (std::is_same_v<T, gcl::Assert>) {
+          } else if constexpr (std::is_same_v<T, gcl::Assert> || std::is_same_v<T, gcl::Cut>) {
             take(n.condition);
+          } else if constexpr (std::is_same_v<T, gcl::Havoc>) {
+            take(n.post);
+            for (const auto& t : n.targets) take(t);
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
             take(n.body);
           } else if constexpr (std::is_same_v<T, gcl::If> || std::is_same_v<T, gcl::Do>) {
@@ -125,7 +128,13 @@ class Passifier {
   Passive rule(const gcl::Skip&, Names&) { return {trueTerm(), trueTerm()}; }
   Passive rule(const gcl::HoleIntro&, Names&) { return {trueTerm(), trueTerm()}; }
   Passive rule(const gcl::Abort&, Names&) { return {falseTerm(), falseTerm()}; }
-  Passive rule(const gcl::Assert& a, Names& current) { return {read(a.condition, current), trueTerm()}; }
+  Passive rule(const gcl::Assert& a, Names& current) {
+    // A teaching program's `assert` is an obligation of its own, which only the expanded form makes.
+    if (a.kind == gcl::AssertKind::Check) throw PassiveUnsupported("an `assert` or a procedure call");
+    return {read(a.condition, current), trueTerm()};
+  }
+  Passive rule(const gcl::Cut&, Names&) { throw PassiveUnsupported("an intermediate assertion"); }
+  Passive rule(const gcl::Havoc&, Names&) { throw PassiveUnsupported("a procedure call"); }
   Passive rule(const gcl::Call& call, Names& current) { return sequence(call.body, current); }
   Passive rule(const gcl::ForallUpdate&, Names&) { throw PassiveUnsupported("a `forall` update"); }
   Passive rule(const gcl::Do&, Names&) { throw PassiveUnsupported("a loop inside a statement"); }

@@ -238,6 +238,10 @@ std::string print(const gcl::Command& command, Format f) {
           return out;
         } else if constexpr (std::is_same_v<T, gcl::Call>) {
           return p.name(c.action) + "(" + printTerms(p, c.args) + ")";
+        } else if constexpr (std::is_same_v<T, gcl::Cut>) {
+          return f == Format::Latex ? "\\{" + p.term(c.condition) + "\\}" : "{" + p.term(c.condition) + "}";
+        } else if constexpr (std::is_same_v<T, gcl::Havoc>) {
+          return printTerms(p, c.targets) + assign + p.name(c.procedure) + "(" + printTerms(p, c.args) + ")";
         } else if constexpr (std::is_same_v<T, gcl::If>) {
           return keyword(f, "if") + sp + printGuarded(c.branches, f) + sp + keyword(f, "fi");
         } else {

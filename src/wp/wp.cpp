@@ -34,8 +34,12 @@ void gcl::forEachTerm(const Block& block, const std::function<void(const Term&)>
             term(n.guard);
             term(n.target);
             term(n.value);
-          } else if constexpr (std::is_same_v<T, Assert>) {
+          } else if constexpr (std::is_same_v<T, Assert> || std::is_same_v<T, Cut>) {
             term(n.condition);
+          } else if constexpr (std::is_same_v<T, Havoc>) {
+            for (const auto& a : n.args) term(a);
+            for (const auto& t : n.targets) term(t);
+            term(n.post);
           } else if constexpr (std::is_same_v<T, Call>) {
             for (const auto& a : n.args) term(a);
             forEachTerm(n.body, visit, enter);
@@ -75,8 +79,11 @@ std::size_t gcl::BlockHash::operator()(const Block& block) const {
             terms(n.values);
           } else if constexpr (std::is_same_v<T, ForallUpdate>) {
             terms({n.guard, n.target, n.value});
-          } else if constexpr (std::is_same_v<T, Assert>) {
+          } else if constexpr (std::is_same_v<T, Assert> || std::is_same_v<T, Cut>) {
             mix(n.condition.hash());
+          } else if constexpr (std::is_same_v<T, Havoc>) {
+            terms(n.targets);
+            mix(n.post.hash());
           } else if constexpr (std::is_same_v<T, Call>) {
             terms(n.args);
             mix((*this)(n.body));
@@ -128,8 +135,32 @@ class Transformer {
     if (ctx_.steps != nullptr)
       ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, Term{}, Term{}, depth});
     Term r = post;
-    for (auto it = b.rbegin(); it != b.rend(); ++it) r = command(*it, r, depth + 1);
+    // The asserts this block's later statements left pending go back through each earlier one.
+    const std::size_t mark = ctx_.asserts != nullptr ? ctx_.asserts->size() : 0;
+    for (auto it = b.rbegin(); it != b.rend(); ++it) {
+      std::vector<PendingAssert> later;
+      if (ctx_.asserts != nullptr) {
+        auto from = ctx_.asserts->begin() + static_cast<std::ptrdiff_t>(mark);
+        later.assign(std::make_move_iterator(from), std::make_move_iterator(ctx_.asserts->end()));
+        ctx_.asserts->erase(from, ctx_.asserts->end());
+      }
+      r = command(*it, r, depth + 1);
+      for (auto& p : later) {
+        carry(*it, p);
+        if (p.closed == 0 || !p.formula.isTrue()) ctx_.asserts->push_back(std::move(p));
+      }
+    }
     return r;
+  }
+
+  // Carries a pending assert back through `c` by the liberal rules (WpContext::carrying).
+  void carry(const gcl::Command& c, PendingAssert& p) {
+    WpContext liberal = ctx_;
+    liberal.steps = nullptr;
+    liberal.asserts = nullptr;
+    liberal.frameLoops = false;
+    liberal.carrying = &p;
+    p.formula = Transformer(liberal).command(c, p.formula, 0);
   }
 
   // The passive form (passive.h) for each stretch between the loops at this level; a loop
@@ -157,7 +188,8 @@ class Transformer {
   }
 
   Term rule(const gcl::Abort&, const gcl::Command& c, const Term& post, int depth) {
-    return finish(ctx_, depth, "abort", "2.18", print(c, ctx_.format), post, falseTerm(), c.span);
+    return finish(ctx_, depth, "abort", "2.18", print(c, ctx_.format), post,
+                  ctx_.carrying != nullptr ? trueTerm() : falseTerm(), c.span);
   }
 
   Term rule(const gcl::Assign& a, const gcl::Command& c, const Term& post, int depth) {
@@ -178,6 +210,15 @@ class Transformer {
   }
 
   Term rule(const gcl::Assert& a, const gcl::Command& c, const Term& post, int depth) {
+    bool assumed = ctx_.carrying != nullptr ||
+                   (a.kind == gcl::AssertKind::Check && (ctx_.asserts != nullptr || ctx_.frameLoops));
+    if (assumed) {
+      if (ctx_.asserts != nullptr && ctx_.carrying == nullptr && !ctx_.frameLoops)
+        ctx_.asserts->push_back(PendingAssert{a.obligation, a.origin, a.condition, c.span});
+      std::string rule = a.obligation.empty() ? "assumption" : "assumption (" + a.obligation + " proves it)";
+      return finish(ctx_, depth, std::move(rule), "", print(c, ctx_.format), post,
+                    implies(a.condition, post), c.span);
+    }
     return finish(ctx_, depth, a.origin.empty() ? "assert" : a.origin, "", print(c, ctx_.format), post,
                   mkAnd(a.condition, post), c.span);
   }
@@ -203,17 +244,68 @@ class Transformer {
       for (const auto& branch : i.branches) choices.push_back(mkAnd(branch.guard, block(branch.body, post, depth + 1)));
       return finish(ctx_, depth, "choice", "", print(c, ctx_.format), post, mkOr(std::move(choices)), c.span);
     }
-    std::vector<Term> parts{gcl::guardsDisjunction(i.branches)};
-    for (const auto& branch : i.branches) parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
+    std::vector<Term> parts;
+    if (ctx_.carrying == nullptr) parts.push_back(gcl::guardsDisjunction(i.branches));
+    for (const auto& branch : i.branches) {
+      const std::size_t mark = ctx_.asserts != nullptr ? ctx_.asserts->size() : 0;
+      parts.push_back(implies(branch.guard, block(branch.body, post, depth + 1)));
+      // An assert in this branch is reached only where its guard holds.
+      for (std::size_t k = mark; ctx_.asserts != nullptr && k < ctx_.asserts->size(); ++k) {
+        Term& f = (*ctx_.asserts)[k].formula;
+        f = ctx_.simplify ? simplify(implies(branch.guard, f)) : implies(branch.guard, f);
+      }
+    }
     return finish(ctx_, depth, "if", "2.26", print(c, ctx_.format), post, mkAnd(std::move(parts)), c.span);
   }
 
   Term rule(const gcl::Do& d, const gcl::Command& c, const Term& post, int depth) {
     if (d.invariant.isNull()) throw std::logic_error("wp of a loop without invariant");
+    if (ctx_.carrying != nullptr) {  // a cut: the assert's claim starts from the loop's exit
+      closeAssert(*ctx_.carrying, mkAnd(d.invariant, mkNot(gcl::guardsDisjunction(d.branches))), post, ctx_);
+      return trueTerm();
+    }
     if (ctx_.frameLoops)
       return finish(ctx_, depth, "loop invariant and frame", "", print(c, ctx_.format), post, framedLoop(d, post), c.span);
     if (ctx_.obligations != nullptr) addLoopObligations(d, c.span, post, ctx_);
     return finish(ctx_, depth, "loop invariant", "2.40", print(c, ctx_.format), post, d.invariant, c.span);
+  }
+
+  Term rule(const gcl::Cut& cut, const gcl::Command& c, const Term& post, int depth) {
+    if (ctx_.frameLoops)  // nothing is assigned at a cut, so its frame is all of R
+      return finish(ctx_, depth, "intermediate assertion", "", print(c, ctx_.format), post, mkAnd(cut.condition, post),
+                    c.span);
+    if (ctx_.carrying != nullptr) {
+      closeAssert(*ctx_.carrying, cut.condition, post, ctx_);
+      return trueTerm();
+    }
+    if (ctx_.obligations != nullptr) addCutObligation(cut, c.span, post, ctx_);
+    return finish(ctx_, depth, "intermediate assertion", "", print(c, ctx_.format), post, cut.condition, c.span);
+  }
+
+  // ∀x'. post[results := x'] ⇒ R[x := x'], where x' is x itself unless x is free in `post` (an
+  // argument of the call), and then a fresh name.
+  Term rule(const gcl::Havoc& h, const gcl::Command& c, const Term& post, int depth) {
+    std::vector<std::string> inPost;
+    for (const auto& v : freeVars(h.post)) inPost.push_back(v.name);
+    std::vector<std::string> taken = inPost;
+    for (const auto& v : freeVars(post)) taken.push_back(v.name);
+    for (const auto& t : h.targets) taken.push_back(t.name());
+    Substitution results, targets;
+    std::vector<Binder> binders;
+    for (std::size_t i = 0; i < h.targets.size(); ++i) {
+      const Term& target = h.targets[i];
+      std::string name = target.name();
+      if (std::find(inPost.begin(), inPost.end(), name) != inPost.end()) {
+        name = freshName(name, taken);
+        taken.push_back(name);
+      }
+      binders.push_back(Binder{name, target.sort()});
+      results.bindVar(h.results[i].name, var(name, target.sort()));
+      if (name != target.name()) targets.bindVar(target.name(), var(name, target.sort()));
+    }
+    Term body = implies(results.apply(h.post), targets.empty() ? post : targets.apply(post));
+    return finish(ctx_, depth, "procedure call", "", print(c, ctx_.format), post, forall(std::move(binders), body),
+                  c.span);
   }
 
   WpContext& ctx_;

@@ -7,7 +7,10 @@
 //   wp(forall x. C ==> f(x) := E, R) = R[f(t) := ite(C[x := t], E[x := t], f(t))]
 //   wp(S1; S2, R) = wp(S1, wp(S2, R))                (2.21)
 //   wp(if B1 -> S1 [] ... fi, R) = BB ∧ ∧j (Bj ⇒ wp(Sj, R))   (2.26)
-//   wp(assert C, R) = C ∧ R      (requires, where, require always)
+//   wp(assert C, R) = C ∧ R      (requires, where, require always; a program's `assert`, which
+//                                  in its obligations is C ⇒ R and a claim of its own, below)
+//   wp({P}, R) = P               (an intermediate assertion; with the obligation P ⇒ R)
+//   wp(x := p(a), R) = ∀x'. post[a, x'] ⇒ R[x := x']   (after the assert of p's precondition)
 //   wp(hole introduction, R) = R (holes stay free; the planner chooses them)
 //   wp(call, R) = wp(requires; effects, R)
 //   wp(do ... od, R) = P, the loop's invariant, and the loop's obligations (obligations.h) are
@@ -48,6 +51,19 @@ struct Obligation {
   std::vector<Step> steps;  // the derivation of its wp parts, when asked for
   int loop = 0;             // the loop (gcl::Do::index) it belongs to; 0 for init/post
   bool passive = false;     // in passive form (passive.h): fresh names, not simplified
+  std::uint32_t position = 0;  // where its loop or assertion starts: obligations list in that order
+};
+
+// A program's `assert P` (gcl::AssertKind::Check) on its way back to the nearest cut: the
+// formula that must hold here for P to hold at the assert. obligations.cpp makes it a claim
+// `hypothesis ⇒ formula` at the cut: the start of an obligation, a loop (its invariant and
+// negated guard), an intermediate assertion.
+struct PendingAssert {
+  std::string name;         // `assert1`, `call2`
+  std::string description;  // the assert's origin
+  Term formula;
+  Span span;
+  int closed = 0;           // claims made of it so far (a loop on one path closes it there)
 };
 
 class PassiveNames;
@@ -68,7 +84,20 @@ struct WpContext {
   // states and are implicitly universally quantified (sound for validity, which is all a
   // program's obligations are used for).
   PassiveNames* passive = nullptr;
+  // Where a program's asserts go (obligations.cpp). When set, an `assert P` reads as P ⇒ R and
+  // is carried back as a PendingAssert; when null (outside obligations: `--stmt`'s wp, actions),
+  // it is P ∧ R. Inside `decrease` (frameLoops) it is P ⇒ R and carried nowhere: `preserve`
+  // carries it.
+  std::vector<PendingAssert>* asserts = nullptr;
+  // Carrying `carrying` back (liberal): the weakest liberal precondition, which asks only that P
+  // holds if the assert is reached: an `if` without an open guard and `abort` reach nothing
+  // (the main obligations say they do not happen), another assert is assumed, and a loop or an
+  // intermediate assertion on the way is a cut where the claim is made (into `obligations`).
+  PendingAssert* carrying = nullptr;
 };
+
+// Makes `hypothesis ⇒ formula` a claim of the pending assert `p`, named p.name (obligations.cpp).
+void closeAssert(PendingAssert& p, const Term& hypothesis, const Term& formula, WpContext& context);
 
 Term wp(const gcl::Block& block, const Term& post, WpContext& context);
 Term wp(const gcl::Command& command, const Term& post, WpContext& context);
