@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "wp/defined.h"
 #include "wp/limits.h"
 #include "wp/obligations.h"
 #include "wp/passive.h"
@@ -303,9 +304,52 @@ class Transformer {
       results.bindVar(h.results[i].name, var(name, target.sort()));
       if (name != target.name()) targets.bindVar(target.name(), var(name, target.sort()));
     }
-    Term body = implies(results.apply(h.post), targets.empty() ? post : targets.apply(post));
-    return finish(ctx_, depth, "procedure call", "", print(c, ctx_.format), post, forall(std::move(binders), body),
-                  c.span);
+    Term contract = results.apply(h.post);
+    std::vector<Term> known = contract.kind() == Kind::And ? contract.args() : std::vector<Term>{contract};
+    Term rest = targets.empty() ? post : targets.apply(post);
+    binders = onePoint(std::move(binders), known, rest);
+    Term body = implies(mkAnd(std::move(known)), rest);
+    return finish(ctx_, depth, "procedure call", "", print(c, ctx_.format), post,
+                  binders.empty() ? body : forall(std::move(binders), body), c.span);
+  }
+
+  // ∀x. (x == e ∧ P ⇒ R) is (P ⇒ R)[x := e] when e mentions no bound name and has a value (an
+  // undefined e makes the left side false, not the substitution's): a call whose contract says
+  // what a result is reads as the assignment it amounts to. Returns the binders that remain.
+  static std::vector<Binder> onePoint(std::vector<Binder> binders, std::vector<Term>& known, Term& rest) {
+    std::vector<Binder> kept;
+    auto bound = [&](const Term& e) {
+      for (const auto& v : freeVars(e))
+        for (const auto& b : binders)
+          if (b.name == v.name) return true;
+      return false;
+    };
+    for (const auto& b : binders) {
+      auto defines = [&](const Term& t, Term& value) {
+        if (t.kind() != Kind::Eq) return false;
+        for (std::size_t side = 0; side < 2; ++side) {
+          const Term& x = t.arg(side);
+          const Term& e = t.arg(1 - side);
+          if (x.kind() == Kind::Var && x.name() == b.name && !bound(e) && provablyDefined(e)) {
+            value = e;
+            return true;
+          }
+        }
+        return false;
+      };
+      Term value;
+      auto it = std::find_if(known.begin(), known.end(), [&](const Term& t) { return defines(t, value); });
+      if (it == known.end()) {
+        kept.push_back(b);
+        continue;
+      }
+      known.erase(it);
+      Substitution s;
+      s.bindVar(b.name, value);
+      for (auto& k : known) k = s.apply(k);
+      rest = s.apply(rest);
+    }
+    return kept;
   }
 
   WpContext& ctx_;
