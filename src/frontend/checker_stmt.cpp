@@ -88,7 +88,11 @@ void Checker::checkBlock(Block& block, BlockKind kind) {
 void Checker::checkStmt(Assign& assign, BlockKind kind) {
   if (assign.values.size() == 1 && calledProcedure(*assign.values.front())) return checkProcedureCall(assign, kind);
   if (assign.targets.size() != assign.values.size()) {  // the builder let `x, y := f(a)` through for this
-    diags_.error(DiagKind::WrongArity, assign.targets.front().span, "{} targets but {} value in a concurrent assignment",
+    // `u, v := swapp(a)` with `swapp` declared nowhere is one mistake, an unknown name: say only that.
+    const auto& callee = std::get<Apply>(assign.values.front()->node).callee;
+    bool known = findLocal(callee) || findBuiltin(callee) || globals_.count(callee) != 0;
+    if (known)
+      diags_.error(DiagKind::WrongArity, assign.targets.front().span, "{} targets but {} value in a concurrent assignment",
                  assign.targets.size(), assign.values.size());
     for (auto& value : assign.values) checkExpr(*value, Expect{kErrorSort, false, ""});
     return;
