@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include "wp/limits.h"
 #include "wp/passive.h"
@@ -266,7 +267,9 @@ std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx)
   // Loops and asserts are met last-first by the backward computation; list them in source
   // order, keeping each loop's own order (exit, preserve, bound, decrease).
   std::stable_sort(loops.begin(), loops.end(),
-                   [](const Obligation& a, const Obligation& b) { return a.position < b.position; });
+                   [](const Obligation& a, const Obligation& b) {
+                     return std::tie(a.position, a.loop) < std::tie(b.position, b.loop);
+                   });
   for (auto& o : loops) out.push_back(std::move(o));
   for (auto& o : out) o.passive = ctx.passive != nullptr;
   uniqueNames(out);

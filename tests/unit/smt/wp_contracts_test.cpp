@@ -122,8 +122,9 @@ TEST_CASE("an assert in a branch is claimed under its guard; one after a loop fr
   ProgramSpec counting{ge(n, intConst(0)), trueTerm(),
                        {assign(i, intConst(0)), cmd(loop), check(eq(i, n), "assert1")}, {}, {}, {}};
   auto loopObligations = programObligations(counting, false);
+  // (Without source spans, the loop's obligations come after those of no loop.)
   CHECK(names(loopObligations) ==
-        std::vector<std::string>{"init", "loop1.exit", "loop1.preserve", "assert1"});
+        std::vector<std::string>{"init", "assert1", "loop1.exit", "loop1.preserve"});
   Term exitClaim = implies(mkAnd(compare(Kind::Le, i, n), mkNot(compare(Kind::Lt, i, n))), eq(i, n));
   CHECK(equivalent(named(loopObligations, "assert1").formula, exitClaim));
   for (const auto& o : loopObligations) CHECK_MESSAGE(valid(o.formula), o.name);
@@ -170,7 +171,7 @@ TEST_CASE("a procedure call is its contract: the precondition as an assert, then
     gcl::Block weakCall(weakBody.begin() + 1, weakBody.begin() + 3);
     // ensures x == b only: wp(p, q := swap(p, q), q == p) = forall q'. q' == q, which is false.
     CHECK(equivalent(wpOf(weakCall, eq(q, p)), falseTerm()));
-    CHECK(equivalent(wpOf(weakCall, eq(p, q)), trueTerm()));  // p gets the old q
+    CHECK(equivalent(wpOf(weakCall, eq(p, iv("k"))), eq(q, iv("k"))));  // p gets the old q
   }
 }
 
