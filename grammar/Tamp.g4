@@ -80,7 +80,7 @@ expr
   | 'initial' '(' name ')' (call='(' (expr (',' expr)*)? ')')?          # initialExpr
   | '(' expr ')'                                                     # parenExpr
   | op=('!' | '-') expr                                              # unaryExpr
-  | expr '*' expr                                                    # mulExpr
+  | expr op=('*' | 'div' | 'mod') expr                              # mulExpr
   | expr op=('+' | '-') expr                                         # addExpr
   | expr op=('==' | '!=' | '<' | '<=' | '>' | '>=') expr             # compareExpr
   | expr '&&' expr                                                   # andExpr

@@ -52,6 +52,8 @@ const char* opSpelling(BinaryOp op) {
     case BinaryOp::Or: return "||";
     case BinaryOp::Implies: return "==>";
     case BinaryOp::Iff: return "<==>";
+    case BinaryOp::Div: return "div";
+    case BinaryOp::Mod: return "mod";
   }
   return "?";
 }

@@ -48,7 +48,8 @@ struct Expr;
 using ExprPtr = std::unique_ptr<Expr>;
 
 enum class UnaryOp { Not, Neg };
-enum class BinaryOp { Mul, Add, Sub, Eq, Ne, Lt, Le, Gt, Ge, And, Or, Implies, Iff };
+// Div and Mod are Euclidean (0 <= a mod b < |b|), appended so the older members keep their values.
+enum class BinaryOp { Mul, Add, Sub, Eq, Ne, Lt, Le, Gt, Ge, And, Or, Implies, Iff, Div, Mod };
 enum class Quantifier { Forall, Exists };
 
 const char* opSpelling(UnaryOp op);

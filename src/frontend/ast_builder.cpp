@@ -462,7 +462,10 @@ ExprPtr AstBuilder::buildExpr(P::ExprContext& ctx) {
         return makeExpr(where, IntLiteral{buildInt(literal->INT()->getSymbol(), true, where)});
     return makeExpr(where, Unary{c->op->getText() == "!" ? UnaryOp::Not : UnaryOp::Neg, buildExpr(*c->expr())});
   }
-  if (auto* c = dynamic_cast<P::MulExprContext*>(&ctx)) return binary(BinaryOp::Mul, c->expr(0), c->expr(1));
+  if (auto* c = dynamic_cast<P::MulExprContext*>(&ctx)) {
+    std::string op = c->op->getText();
+    return binary(op == "*" ? BinaryOp::Mul : op == "div" ? BinaryOp::Div : BinaryOp::Mod, c->expr(0), c->expr(1));
+  }
   if (auto* c = dynamic_cast<P::AddExprContext*>(&ctx))
     return binary(c->op->getText() == "+" ? BinaryOp::Add : BinaryOp::Sub, c->expr(0), c->expr(1));
   if (auto* c = dynamic_cast<P::CompareExprContext*>(&ctx))

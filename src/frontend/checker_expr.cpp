@@ -321,7 +321,7 @@ Sort Checker::sortOf(Expr& expr, Binary& binary, const Expect&) {
     checkExpr(*binary.rhs, Expect{sort, false, fmt::format("the right operand of `{}`", op)});
   };
   switch (binary.op) {
-    case BinaryOp::Mul: case BinaryOp::Add: case BinaryOp::Sub:
+    case BinaryOp::Mul: case BinaryOp::Add: case BinaryOp::Sub: case BinaryOp::Div: case BinaryOp::Mod:
       operands(kIntSort);
       return kIntSort;
     case BinaryOp::Lt: case BinaryOp::Le: case BinaryOp::Gt: case BinaryOp::Ge:

@@ -1,6 +1,7 @@
 #include "runtime/check_value.h"
 
 #include "frontend/builtins.h"
+#include "wp/arith.h"
 #include "world/sort_domains.h"
 
 namespace tampc::runtime {
@@ -19,6 +20,10 @@ CheckValue compare(Comparison op, const CheckValue& a, const CheckValue& b) {
 
 CheckValue arithmetic(Arithmetic op, const CheckValue& a, const CheckValue& b) {
   if (a.tag != CheckValue::Tag::Int || b.tag != CheckValue::Tag::Int) return CheckValue::undefined();
+  if (op == Arithmetic::Div || op == Arithmetic::Mod) {
+    auto q = op == Arithmetic::Div ? wp::checkedDiv(a.v, b.v) : wp::checkedMod(a.v, b.v);
+    return q ? CheckValue::integer(*q) : CheckValue::undefined();
+  }
   std::int64_t r = 0;
   bool overflow = op == Arithmetic::Add   ? __builtin_add_overflow(a.v, b.v, &r)
                   : op == Arithmetic::Sub ? __builtin_sub_overflow(a.v, b.v, &r)

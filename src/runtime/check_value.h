@@ -50,12 +50,13 @@ struct CheckValue {
 };
 
 enum class Comparison { Eq, Ne, Lt, Le };
-enum class Arithmetic { Add, Sub, Mul };
+enum class Arithmetic { Add, Sub, Mul, Div, Mod };
 
 // The language's comparison: false with an undefined side; entities are equal when sort and
 // index are; `<` and `<=` compare integers only (anything else is false).
 CheckValue compare(Comparison op, const CheckValue& a, const CheckValue& b);
-// Integer arithmetic in 64 bits; anything else, or an overflow, is undefined.
+// Integer arithmetic in 64 bits (div and mod Euclidean, wp/arith.h); anything else, an overflow
+// or a zero divisor is undefined.
 CheckValue arithmetic(Arithmetic op, const CheckValue& a, const CheckValue& b);
 CheckValue negate(const CheckValue& a);
 

@@ -183,9 +183,10 @@ GoalValue GoalEvaluator::eval(const Term& t, Env& env) const {
       }
       return acc;
     }
-    case Kind::Sub: {
+    case Kind::Sub: case Kind::Div: case Kind::Mod: {
       GoalValue a = eval(t.arg(0), env), b = eval(t.arg(1), env);
-      return arithmetic(Arithmetic::Sub, a, b);
+      return arithmetic(t.kind() == Kind::Sub ? Arithmetic::Sub : t.kind() == Kind::Div ? Arithmetic::Div : Arithmetic::Mod,
+                        a, b);
     }
     case Kind::Neg: return negate(eval(t.arg(0), env));
     case Kind::Forall:

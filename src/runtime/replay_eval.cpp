@@ -153,6 +153,8 @@ CheckValue ExprEvaluator::binary(const ast::Binary& b, const ReplayState& state,
     case ast::BinaryOp::Mul: return arithmetic(Arithmetic::Mul, l, r);
     case ast::BinaryOp::Add: return arithmetic(Arithmetic::Add, l, r);
     case ast::BinaryOp::Sub: return arithmetic(Arithmetic::Sub, l, r);
+    case ast::BinaryOp::Div: return arithmetic(Arithmetic::Div, l, r);
+    case ast::BinaryOp::Mod: return arithmetic(Arithmetic::Mod, l, r);
     case ast::BinaryOp::Eq:
     case ast::BinaryOp::Iff: return compare(Comparison::Eq, l, r);
     case ast::BinaryOp::Ne: return compare(Comparison::Ne, l, r);

@@ -111,9 +111,14 @@ Value compareValues(GKind kind, Value a, Value b) {  // Eq, Ne, Lt, Le
   return Value::boolean(kind == GKind::Lt ? a.v < b.v : a.v <= b.v);
 }
 
-Value arithmetic(GKind kind, Value a, Value b) {  // Add, Sub, Mul
+Value arithmetic(GKind kind, Value a, Value b) {  // Add, Sub, Mul, Div, Mod
   if (a.tag != Value::Tag::Int || b.tag != Value::Tag::Int) return Value::undefined();
-  auto r = wp::checkedArith(kind == GKind::Add ? Kind::Add : kind == GKind::Sub ? Kind::Sub : Kind::Mul, a.v, b.v);
+  Kind op = kind == GKind::Add   ? Kind::Add
+            : kind == GKind::Sub ? Kind::Sub
+            : kind == GKind::Div ? Kind::Div
+            : kind == GKind::Mod ? Kind::Mod
+                                 : Kind::Mul;
+  auto r = wp::checkedArith(op, a.v, b.v);
   return r ? Value::integer(*r) : Value::undefined();
 }
 
@@ -298,6 +303,8 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
       return acc;
     }
     case Kind::Sub: return arithmetic(GKind::Sub, valueOf(t.arg(0), env), valueOf(t.arg(1), env));
+    case Kind::Div: return arithmetic(GKind::Div, valueOf(t.arg(0), env), valueOf(t.arg(1), env));
+    case Kind::Mod: return arithmetic(GKind::Mod, valueOf(t.arg(0), env), valueOf(t.arg(1), env));
     case Kind::Neg: return negated(valueOf(t.arg(0), env));
     case Kind::Forall:
     case Kind::Exists: {
@@ -497,7 +504,8 @@ GId GroundQuery::ground(const Term& t, Env& env) {
       return groundConnective(t, env);
     case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge:
       return groundComparison(t, env);
-    case Kind::Add: case Kind::Mul: case Kind::Sub: case Kind::Neg: return groundArithmetic(t, env);
+    case Kind::Add: case Kind::Mul: case Kind::Sub: case Kind::Neg: case Kind::Div: case Kind::Mod:
+      return groundArithmetic(t, env);
     case Kind::Forall:
     case Kind::Exists: return groundQuantifier(t, env);
   }
@@ -627,7 +635,7 @@ GId GroundQuery::groundComparison(const Term& t, Env& env) {
   }
 }
 
-// Add, Mul (folded left to right), Sub, Neg.
+// Add, Mul (folded left to right), Sub, Div, Mod, Neg.
 GId GroundQuery::groundArithmetic(const Term& t, Env& env) {
   switch (t.kind()) {
     case Kind::Add: case Kind::Mul: {
@@ -640,6 +648,8 @@ GId GroundQuery::groundArithmetic(const Term& t, Env& env) {
       return acc;
     }
     case Kind::Sub: return make(GKind::Sub, {ground(t.arg(0), env), ground(t.arg(1), env)});
+    case Kind::Div: return make(GKind::Div, {ground(t.arg(0), env), ground(t.arg(1), env)});
+    case Kind::Mod: return make(GKind::Mod, {ground(t.arg(0), env), ground(t.arg(1), env)});
     default: return make(GKind::Neg, {ground(t.arg(0), env)});  // Neg
   }
 }
@@ -732,7 +742,9 @@ std::optional<Value> GroundQuery::evalNode(const GNode& n, const std::vector<std
     }
     case GKind::Add:
     case GKind::Sub:
-    case GKind::Mul: {
+    case GKind::Mul:
+    case GKind::Div:
+    case GKind::Mod: {
       auto a = eval(n.args[0], assignment);
       auto b = eval(n.args[1], assignment);
       if (!a || !b) return std::nullopt;

@@ -121,6 +121,7 @@ enum class GKind : std::uint8_t {
   Add, Sub, Mul, Neg,
   Lookup,               // a world builtin or state symbol at hole-dependent arguments
   InDomain,             // arg[0]'s value is defined and in the domain of hole `a`
+  Div, Mod,             // Euclidean; undefined at a zero divisor (wp/arith.h)
 };
 
 // Nodes are immutable once made. Their argument and hole lists live in the query's arenas, so

@@ -10,7 +10,8 @@
 //
 // Guarantees: every function is total (no undefined behaviour for any input, including
 // INT64_MIN / -1 style edges) and returns exactly the mathematical result whenever it fits.
-// There is no division or remainder: the language has none (wp::Kind).
+// `div` and `mod` are Euclidean (Gries, Kaldewaij, SMT-LIB): a == b*(a div b) + a mod b with
+// 0 <= a mod b < |b|; both have no value when b == 0, and `INT64_MIN div -1` overflows.
 #include <cstdint>
 #include <optional>
 
@@ -42,13 +43,35 @@ inline std::optional<std::int64_t> checkedNeg(std::int64_t a) {
   return -a;
 }
 
-// `a op b` for op Add, Sub or Mul (the binary Int operators of wp::Kind); nothing when it
-// overflows, and nothing for any other kind.
+// Euclidean division and remainder; nothing for b == 0 and for the one quotient that overflows.
+// C++'s `/` and `%` truncate towards zero (and `INT64_MIN % -1` is undefined behaviour), so the
+// remainder is moved into [0, |b|) by hand: the quotient then moves by one, which cannot overflow
+// because |b| >= 2 there.
+inline std::optional<std::int64_t> checkedDiv(std::int64_t a, std::int64_t b) {
+  if (b == 0) return std::nullopt;
+  if (b == -1) return checkedNeg(a);
+  std::int64_t q = a / b, r = a % b;
+  if (r < 0) q += b > 0 ? -1 : 1;
+  return q;
+}
+
+inline std::optional<std::int64_t> checkedMod(std::int64_t a, std::int64_t b) {
+  if (b == 0) return std::nullopt;
+  if (b == -1 || b == 1) return 0;
+  std::int64_t r = a % b;
+  if (r < 0) r += b > 0 ? b : -b;
+  return r;
+}
+
+// `a op b` for op Add, Sub, Mul, Div or Mod (the binary Int operators of wp::Kind); nothing when
+// it has no value (an overflow, a zero divisor), and nothing for any other kind.
 inline std::optional<std::int64_t> checkedArith(Kind op, std::int64_t a, std::int64_t b) {
   switch (op) {
     case Kind::Add: return checkedAdd(a, b);
     case Kind::Sub: return checkedSub(a, b);
     case Kind::Mul: return checkedMul(a, b);
+    case Kind::Div: return checkedDiv(a, b);
+    case Kind::Mod: return checkedMod(a, b);
     default: return std::nullopt;
   }
 }

@@ -32,6 +32,11 @@ bool provablyDefined(const Term& t) {
         todo.push_back(&u.arg(1));
         todo.push_back(&u.arg(2));
         break;
+      case Kind::Div: case Kind::Mod:
+        // `n div 2`, `k mod 10`: a literal divisor other than 0 and -1 neither fails nor overflows.
+        if (u.arg(1).kind() != Kind::IntConst || u.arg(1).intValue() == 0 || u.arg(1).intValue() == -1) return false;
+        todo.push_back(&u.arg(0));
+        break;
       default: return false;  // arithmetic: it may overflow
     }
   }
@@ -206,6 +211,14 @@ class Explicit {
         }
         return conjunction(std::move(parts));
       }
+      case Kind::Div: case Kind::Mod: {
+        // Defined where both sides are and the divisor is not 0; with Machine arithmetic also
+        // `INT64_MIN div -1`, the one quotient outside 64 bits, has no value.
+        std::vector<Term> args = mapped(t);
+        std::vector<Term> parts{defined(t.arg(0)), defined(t.arg(1)), compare(Kind::Ne, args[1], intConst(0))};
+        if (machine_ && t.kind() == Kind::Div) parts.push_back(inRange(intDiv(args[0], args[1])));
+        return conjunction(std::move(parts));
+      }
       default: return trueTerm();
     }
   }
@@ -215,6 +228,41 @@ class Explicit {
 };
 
 }  // namespace
+
+Term divisorsNonZero(const Term& t) {
+  auto all = [](const std::vector<Term>& args) {
+    std::vector<Term> parts;
+    for (const auto& a : args) parts.push_back(divisorsNonZero(a));
+    return conjunction(std::move(parts));
+  };
+  // Part i is evaluated only where the earlier parts did not decide: `stop` of them is false.
+  auto leftToRight = [](const std::vector<Term>& args, bool stopOnFalse) {
+    std::vector<Term> parts, earlier;
+    for (const auto& a : args) {
+      Term need = divisorsNonZero(a);
+      if (!need.isTrue()) parts.push_back(earlier.empty() ? need : implies(mkAnd(earlier), need));
+      earlier.push_back(stopOnFalse ? a : mkNot(a));
+    }
+    return conjunction(std::move(parts));
+  };
+  switch (t.kind()) {
+    case Kind::Div: case Kind::Mod:
+      return conjunction({divisorsNonZero(t.arg(0)), divisorsNonZero(t.arg(1)), compare(Kind::Ne, t.arg(1), intConst(0))});
+    case Kind::And: return leftToRight(t.args(), true);
+    case Kind::Or: return leftToRight(t.args(), false);
+    case Kind::Implies: return leftToRight(t.args(), true);
+    case Kind::Ite: {
+      Term c = divisorsNonZero(t.arg(0)), a = divisorsNonZero(t.arg(1)), b = divisorsNonZero(t.arg(2));
+      if (a.isTrue() && b.isTrue()) return c;
+      return conjunction({c, ite(t.arg(0), a, b)});
+    }
+    case Kind::Forall: case Kind::Exists: {
+      Term body = divisorsNonZero(t.body());
+      return body.isTrue() ? body : forall(t.binders(), body);
+    }
+    default: return all(t.args());
+  }
+}
 
 Term explicitDefinedness(const Term& f, Arithmetic arithmetic) { return Explicit(arithmetic).claim(f); }
 

@@ -50,6 +50,13 @@ Term definedness(const Term& t, Arithmetic arithmetic);
 // satisfiability question their conjunction.
 Term freeNameFacts(const Term& f, Arithmetic arithmetic);
 
+// Where every `div` and `mod` in `t` that is evaluated has a divisor other than 0, read as
+// Gries's domain predicate: left to right through `&&`, `||` and `==>` (`y != 0 && x mod y == 0`
+// needs nothing), into the side an `ite` takes, and for every value of a quantifier's variables.
+// True when `t` has no division. A teaching program asserts it where an expression is evaluated
+// (lower.cpp), so `a div b` there brings the obligation `b != 0` (docs/wp.md).
+Term divisorsNonZero(const Term& t);
+
 // The name of the route-existence predicate in explicitDefinedness's result.
 inline constexpr const char* kRouteExists = "route.exists";
 

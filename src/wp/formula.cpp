@@ -187,6 +187,8 @@ Term mul(std::vector<Term> args) {
 }
 Term mul(Term a, Term b) { return mul(std::vector<Term>{std::move(a), std::move(b)}); }
 Term neg(Term a) { return makeTerm(node(Kind::Neg, intSort(), std::vector<Term>{std::move(a)})); }
+Term intDiv(Term a, Term b) { return makeTerm(node(Kind::Div, intSort(), std::vector<Term>{std::move(a), std::move(b)})); }
+Term intMod(Term a, Term b) { return makeTerm(node(Kind::Mod, intSort(), std::vector<Term>{std::move(a), std::move(b)})); }
 
 Term quantified(Kind q, std::vector<Binder> binders, Term body) {
   require(q == Kind::Forall || q == Kind::Exists, "quantified: not a quantifier");

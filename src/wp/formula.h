@@ -42,6 +42,7 @@ enum class Kind : std::uint8_t {
   Eq, Ne, Lt, Le, Gt, Ge,           // binary comparisons (Eq/Ne at any sort)
   Add, Sub, Mul, Neg,               // Int arithmetic; Add and Mul are n-ary, Sub binary
   Forall, Exists,                   // binders() bound in args[0]
+  Div, Mod,                         // Euclidean, binary; no value when the divisor is 0 (arith.h)
 };
 
 enum class SymbolKind : std::uint8_t { State, Function, Builtin };
@@ -162,6 +163,8 @@ Term sub(Term a, Term b);
 Term mul(std::vector<Term> args);
 Term mul(Term a, Term b);
 Term neg(Term a);
+Term intDiv(Term a, Term b);  // a div b
+Term intMod(Term a, Term b);  // a mod b
 Term quantified(Kind q, std::vector<Binder> binders, Term body);  // q is Forall or Exists
 Term forall(std::vector<Binder> binders, Term body);
 Term exists(std::vector<Binder> binders, Term body);

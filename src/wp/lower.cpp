@@ -10,6 +10,7 @@
 #include "wp/defined.h"
 #include "wp/initial.h"
 #include "wp/print.h"
+#include "wp/simplify.h"
 #include "wp/subst.h"
 
 namespace tampc::wp {
@@ -60,6 +61,7 @@ class Lowerer {
 
   LoweredProgram program(const ast::Decl& decl, const ast::ProgramDecl& p) {
     doIndex_ = 0;
+    inProgram_ = true;
     LoweredProgram out{decl.name, signature(decl.name, p.params), {}};
     std::vector<Term> pre, post;
     for (const auto& c : p.preconditions) pre.push_back(expr(*c, Sort{BaseSort::Bool, false}));
@@ -70,6 +72,7 @@ class Lowerer {
     out.spec.span = decl.span;
     out.spec.preSpan = p.preconditions.empty() ? decl.nameSpan : p.preconditions.front()->span;
     out.spec.postSpan = p.postconditions.empty() ? decl.nameSpan : p.postconditions.front()->span;
+    inProgram_ = false;
     return out;
   }
 
@@ -244,6 +247,8 @@ class Lowerer {
       case ast::BinaryOp::Or: return junction(Kind::Or, lhs, rhs);
       case ast::BinaryOp::Implies: return implies(lhs, rhs);
       case ast::BinaryOp::Iff: return iff(lhs, rhs);
+      case ast::BinaryOp::Div: return intDiv(lhs, rhs);
+      case ast::BinaryOp::Mod: return intMod(lhs, rhs);
     }
     throw std::logic_error("unknown binary operator");
   }
@@ -322,12 +327,36 @@ class Lowerer {
   void lowerStmt(const ast::Stmt& s, const ast::Skip&, gcl::Block& out) { out.push_back({s.span, gcl::Skip{}}); }
   void lowerStmt(const ast::Stmt& s, const ast::Abort&, gcl::Block& out) { out.push_back({s.span, gcl::Abort{}}); }
 
+  // In a teaching program, `a div b` and `a mod b` must have a value where they are evaluated,
+  // as Gries's wp(x := E, R) = domain(E) cand R[x := E]: an assert of `b != 0` (divisorsNonZero,
+  // defined.h) before the statement that evaluates them. Outlines and actions need none: there
+  // an undefined value makes its atoms false, and an effect's value is a requirement already
+  // (definedEffect).
+  void definedDivisions(const std::vector<Term>& evaluated, Span span, gcl::Block& out) {
+    if (!inProgram_) return;
+    std::vector<Term> parts;
+    for (const auto& t : evaluated) parts.push_back(divisorsNonZero(t));
+    Term condition = simplify(mkAnd(std::move(parts)));
+    if (condition.isTrue()) return;
+    out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, "divisor not 0"}});
+  }
+
+  static std::vector<Term> guardsOf(const std::vector<gcl::Guarded>& branches) {
+    std::vector<Term> guards;
+    for (const auto& b : branches) guards.push_back(b.guard);
+    return guards;
+  }
+
   void lowerStmt(const ast::Stmt& s, const ast::Assign& a, gcl::Block& out) {
     gcl::Assign g;
     for (std::size_t i = 0; i < a.targets.size(); ++i) {
       g.targets.push_back(target(a.targets[i]));
       g.values.push_back(expr(*a.values[i], g.targets.back().sort()));
     }
+    std::vector<Term> evaluated = g.values;
+    for (const auto& t : g.targets)
+      for (const auto& arg : t.args()) evaluated.push_back(arg);
+    definedDivisions(evaluated, s.span, out);
     out.push_back({s.span, std::move(g)});
   }
 
@@ -362,7 +391,9 @@ class Lowerer {
   // enables at most one branch, and the model names the branch execution must take.
   void lowerStmt(const ast::Stmt& s, const ast::If& i, gcl::Block& out) {
     if (!inOutline_) {
-      out.push_back({s.span, gcl::If{branches(i.branches)}});
+      gcl::If dijkstra{branches(i.branches)};
+      definedDivisions(guardsOf(dijkstra.branches), s.span, out);
+      out.push_back({s.span, std::move(dijkstra)});
       return;
     }
     std::string name = "if" + std::to_string(++ifIndex_);
@@ -401,6 +432,10 @@ class Lowerer {
       loop.boundSpan = d.bound->span;
     }
     loop.branches = branches(d.branches);
+    // The guards are evaluated before every iteration: on entry, and again after each body.
+    std::vector<Term> guards = guardsOf(loop.branches);
+    definedDivisions(guards, s.span, out);
+    for (auto& b : loop.branches) definedDivisions(guards, s.span, b.body);
     out.push_back({s.span, std::move(loop)});
   }
 
@@ -492,7 +527,9 @@ class Lowerer {
   static bool hasArithmetic(const Term& t) {
     bool found = false;
     walk(t, [&](const Term& u) {
-      if (u.kind() == Kind::Add || u.kind() == Kind::Sub || u.kind() == Kind::Mul || u.kind() == Kind::Neg) found = true;
+      if (u.kind() == Kind::Add || u.kind() == Kind::Sub || u.kind() == Kind::Mul || u.kind() == Kind::Neg ||
+          u.kind() == Kind::Div || u.kind() == Kind::Mod)
+        found = true;
       return !found;
     });
     return found;
@@ -598,6 +635,7 @@ class Lowerer {
   int loopIndex_ = 0;
   int ifIndex_ = 0;         // the outline's `if`s so far, which name their choice holes
   bool inOutline_ = false;  // an `if` here is the solver's choice, not Dijkstra's
+  bool inProgram_ = false;  // a teaching program: `div` and `mod` bring a definedness assert
 };
 
 }  // namespace

@@ -21,15 +21,18 @@ struct Spelling {
   const char* mulOp;
   const char* forallOp;
   const char* existsOp;
+  const char* divOp;
+  const char* modOp;
 };
 
 const Spelling kText{"!", " && ", " || ", " ==> ", " <==> ", {" == ", " != ", " < ", " <= ", " > ", " >= "},
-                     "*", "forall ", "exists "};
+                     "*", "forall ", "exists ", " div ", " mod "};
 const Spelling kUnicode{"¬", " ∧ ", " ∨ ", " ⇒ ", " ⇔ ", {" = ", " ≠ ", " < ", " ≤ ", " > ", " ≥ "},
-                        "·", "∀", "∃"};
+                        "·", "∀", "∃", " div ", " mod "};
 const Spelling kLatex{"\\lnot ", " \\land ", " \\lor ", " \\Rightarrow ", " \\Leftrightarrow ",
                       {" = ", " \\neq ", " < ", " \\leq ", " > ", " \\geq "},
-                      " \\cdot ", "\\forall ", "\\exists "};
+                      " \\cdot ", "\\forall ", "\\exists ", " \\mathbin{\\mathrm{div}} ",
+                      " \\mathbin{\\mathrm{mod}} "};
 
 const Spelling& spelling(Format f) {
   switch (f) {
@@ -163,6 +166,11 @@ class Printer {
       case Kind::Mul:
         prec = kMul;
         return join(t.args(), sp_.mulOp, kMul, kMul + 1);
+      case Kind::Div:
+      case Kind::Mod:
+        // Left-associative at the precedence of `*`, as the grammar has them.
+        prec = kMul;
+        return term(t.arg(0), kMul) + (t.kind() == Kind::Div ? sp_.divOp : sp_.modOp) + term(t.arg(1), kMul + 1);
       case Kind::Neg:
         prec = kUnary;
         // `-(-x)`, never `--x`, which the lexer reads as one token.

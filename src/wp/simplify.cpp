@@ -320,6 +320,16 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       if (args[1].kind() == Kind::IntConst && args[1].intValue() == 0) return args[0];
       return withArgs(t, std::move(args));
     }
+    case Kind::Div:
+    case Kind::Mod: {
+      // Only what is exact whatever the divisor: literals fold when the quotient has a value
+      // (never `x div 0`, nor `x mod x` to 0, which is wrong at x = 0), and `a div 1` is a
+      // (⊥ div 1 is ⊥). `a mod 1` to 0 is wrong on an undefined a, so it stays.
+      if (args[0].kind() == Kind::IntConst && args[1].kind() == Kind::IntConst)
+        if (auto r = checkedArith(t.kind(), args[0].intValue(), args[1].intValue())) return intConst(*r);
+      if (t.kind() == Kind::Div && args[1].kind() == Kind::IntConst && args[1].intValue() == 1) return args[0];
+      return withArgs(t, std::move(args));
+    }
     case Kind::Neg: {
       const Term& a = args[0];
       if (a.kind() == Kind::IntConst)

@@ -114,6 +114,10 @@ std::string smt2Term(const Term& t) {
     case Kind::Sub: return nary("-", t.args());
     case Kind::Mul: return nary("*", t.args());
     case Kind::Neg: return nary("-", t.args());
+    // SMT-LIB's `div` and `mod` are Euclidean already; a zero divisor is ruled out by the
+    // definedness conjuncts explicitDefinedness adds.
+    case Kind::Div: return nary("div", t.args());
+    case Kind::Mod: return nary("mod", t.args());
     case Kind::Forall:
     case Kind::Exists: {
       std::string out = t.kind() == Kind::Forall ? "(forall (" : "(exists (";

@@ -68,6 +68,10 @@ struct FormulaToZ3::Impl {
       case Kind::Gt: return a[0] > a[1];
       case Kind::Ge: return a[0] >= a[1];
       case Kind::Sub: return a[0] - a[1];
+      // Z3's integer `div` and `mod` are SMT-LIB's, Euclidean as ours; at a zero divisor they
+      // are unspecified, which explicitDefinedness has already ruled out where it matters.
+      case Kind::Div: return a[0] / a[1];
+      case Kind::Mod: return z3::mod(a[0], a[1]);
       default: {
         z3::expr product = a[0];
         for (unsigned i = 1; i < a.size(); ++i) product = product * a[i];
@@ -109,6 +113,8 @@ struct FormulaToZ3::Impl {
       case Kind::Gt:
       case Kind::Ge:
       case Kind::Sub:
+      case Kind::Div:
+      case Kind::Mod:
       case Kind::Mul: return combine(t.kind(), translateAll(t.args()));
       case Kind::Neg: return -translate(t.arg(0));
       case Kind::Forall:

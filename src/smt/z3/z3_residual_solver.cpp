@@ -169,6 +169,15 @@ class StructuralEncoder {
         }
         return Encoded{total, defined() && inRange, false};
       }
+      case GKind::Div:
+      case GKind::Mod: {
+        // Z3's Euclidean div and mod, defined where the divisor is not 0 and (div) the quotient
+        // fits in 64 bits, as the grounder's checkedDiv and checkedMod.
+        z3::expr a = as(args[0], false).value, b = as(args[1], false).value;
+        z3::expr q = n.kind == GKind::Div ? a / b : z3::mod(a, b);
+        z3::expr ok = b != ctx_.int_val(0) && q >= ctx_.int_val(INT64_MIN) && q <= ctx_.int_val(INT64_MAX);
+        return Encoded{q, defined() && ok, false};
+      }
       case GKind::InDomain: {
         const HoleInfo& info = query_.holes()[n.a];
         if (!info.finite) return Encoded{args[0].defined, yes, true};
