@@ -10,6 +10,7 @@ file : decl* EOF ;
 stmtsOnly   : stmtList EOF ;
 exprOnly    : expr EOF ;
 bindersOnly : binders? EOF ;
+variablesOnly : (programVar (',' programVar)*)? EOF ;
 
 decl
   : 'import' STRING ';'                                              # importDecl
@@ -19,7 +20,7 @@ decl
   | 'axiom' (name ':')? expr ';'                                       # axiomDecl
   | 'action' name '(' params? ')' requiresClause* block                # actionDecl
   | 'outline' name '(' params? ')' block                               # outlineDecl
-  | 'program' name '(' params? ')' requiresClause* ensuresClause* block # programDecl
+  | 'program' name '(' params? ')' programVars? requiresClause* ensuresClause* block # programDecl
   | 'domain' name '{' domainItem* '}'                                  # domainDecl
   | 'scene' name 'of' name '{' sceneItem* '}'                            # sceneDecl
   ;
@@ -28,6 +29,11 @@ stateSort : sort ((',' sort)* '->' sort)? ;
 sort      : name QUESTION? ;
 params    : param (',' param)* ;
 param     : OUT? (name | HOLE) ':' sort ;
+
+// A teaching program's variables of any sort, `var found: Bool, a: Int -> Int` after its
+// parameters (an undeclared name it assigns is an Int variable); also `tampc wp --decl`.
+programVars : 'var' programVar (',' programVar)* ;
+programVar  : (name | HOLE) ':' sort ('->' sort)? ;  // a hole is the checker's error
 
 requiresClause : 'requires' expr ;
 ensuresClause  : 'ensures' expr ;

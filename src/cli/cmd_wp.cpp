@@ -27,31 +27,26 @@ int usage(const std::string& message) {
 }
 
 // `--stmt S --post R --decl D` is the program `program stmt() ensures R { S }` in a unit whose
-// only other declarations are `state x: T;` for each name of D (so they may be assigned; names
+// only other declarations are `state x: T;` (or `state a: Int -> T;`) for each name of D (so they may be assigned; names
 // the statements assign without declaring them are Int program variables, as in any program).
 std::optional<ast::Unit> statementUnit(const Args& args, frontend::SourceManager& sources,
                                        frontend::Diagnostics& diags) {
   auto body = frontend::parseStatements("--stmt", *args.value("stmt"), sources, diags);
   ast::ExprPtr post = frontend::parseExpression("--post", *args.value("post"), sources, diags);
-  std::optional<std::vector<ast::Binder>> decls;
-  if (auto text = args.value("decl")) decls = frontend::parseBinders("--decl", *text, sources, diags);
+  std::optional<std::vector<ast::DeclPtr>> decls;
+  if (auto text = args.value("decl")) decls = frontend::parseVariables("--decl", *text, sources, diags);
   else decls.emplace();
   if (!body || !post || !decls || diags.hasErrors()) return std::nullopt;
 
   // `--decl` declares state names; a hole is chosen by a planner, never declared.
-  for (const auto& b : *decls)
-    if (b.isHole) diags.error(frontend::DiagKind::HoleNotAllowed, b.span, "`--decl` declares names, not holes; write `{}: ...`", b.name);
+  for (const auto& d : *decls)
+    if (d->name.front() == '?')
+      diags.error(frontend::DiagKind::HoleNotAllowed, d->span, "`--decl` declares names, not holes; write `{}: ...`",
+                  d->name.substr(1));
   if (diags.hasErrors()) return std::nullopt;
 
   ast::Module module;
-  for (auto& b : *decls) {
-    auto decl = std::make_unique<ast::Decl>();
-    decl->name = b.name;
-    decl->nameSpan = b.span;
-    decl->span = b.span;
-    decl->node = ast::StateDecl{{}, b.sort};
-    module.decls.push_back(std::move(decl));
-  }
+  for (auto& d : *decls) module.decls.push_back(std::move(d));
   auto program = std::make_unique<ast::Decl>();
   program->name = "stmt";
   ast::ProgramDecl p;

@@ -201,6 +201,9 @@ struct OutlineDecl {
 };
 struct ProgramDecl {
   std::vector<Param> params;
+  // `var b: Bool, a: Int -> Int`: assignable state of this program only, each a `state`
+  // declaration the checker makes visible in the program (shared_ptr: Decl is incomplete here).
+  std::vector<std::shared_ptr<Decl>> variables;
   std::vector<ExprPtr> preconditions;   // `requires`, conjoined
   std::vector<ExprPtr> postconditions;  // `ensures`, conjoined
   Block body;

@@ -149,9 +149,25 @@ OutlineDecl AstBuilder::buildOutline(P::OutlineDeclContext& ctx) {
   return outline;
 }
 
+DeclPtr AstBuilder::buildVariable(P::ProgramVarContext& ctx) {
+  auto decl = std::make_unique<Decl>();
+  // A hole keeps its `?`, for the user of the declaration to reject by name.
+  decl->name = ctx.HOLE() ? ctx.HOLE()->getText() : ctx.name()->getText();
+  decl->nameSpan = ctx.HOLE() ? span(ctx.HOLE()) : span(*ctx.name());
+  decl->span = span(ctx);
+  StateDecl state;
+  auto sorts = ctx.sort();
+  if (sorts.size() > 1) state.argSorts.push_back(buildSort(*sorts.front()));
+  state.result = buildSort(*sorts.back());
+  decl->node = std::move(state);
+  return decl;
+}
+
 ProgramDecl AstBuilder::buildProgram(P::ProgramDeclContext& ctx) {
   ProgramDecl program;
   program.params = buildParams(ctx.params());
+  if (auto* vars = ctx.programVars())
+    for (auto* v : vars->programVar()) program.variables.push_back(buildVariable(*v));
   for (auto* clause : ctx.requiresClause()) program.preconditions.push_back(buildExpr(*clause->expr()));
   for (auto* clause : ctx.ensuresClause()) program.postconditions.push_back(buildExpr(*clause->expr()));
   program.body = buildStmtList(*ctx.block()->stmtList(), nullptr);

@@ -188,6 +188,7 @@ void Checker::checkDeclNode(Decl&, OutlineDecl& outline) {
 
 void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   declareParams(program.params, "a program");
+  std::vector<std::string> variables = declareVarClause(program);
   declareProgramVariables(program.body);
   forbidHoles("a program");
   for (auto& condition : program.preconditions)
@@ -195,6 +196,36 @@ void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   for (auto& condition : program.postconditions)
     checkExpr(*condition, Expect{kBoolSort, false, "an `ensures` clause"});
   checkBlock(program.body, BlockKind::Program);
+  for (const auto& name : variables) globals_.erase(name);
+}
+
+// A program's `var x: S, a: Int -> S` are state declarations of this program alone: visible
+// (as globals, so that reading, assigning and `a(i) := e` are those of state) while it is
+// checked. Returns the names it added, for the caller to remove afterwards.
+std::vector<std::string> Checker::declareVarClause(ProgramDecl& program) {
+  std::vector<std::string> added;
+  std::map<std::string, Span> seen;
+  for (const auto& param : program.params) seen.emplace(param.name, param.span);
+  for (auto& decl : program.variables) {
+    auto& state = std::get<StateDecl>(decl->node);
+    for (auto& sort : state.argSorts) resolveSort(sort, "the index sort of an array");
+    resolveSort(state.result, "a program variable");
+    if (decl->name.front() == '?') {
+      diags_.error(DiagKind::HoleNotAllowed, decl->nameSpan, "a program variable is a plain name, not a hole; write `{}`",
+                   decl->name.substr(1));
+      continue;
+    }
+    if (!noteDuplicate(seen, decl->name, decl->nameSpan, "variable")) continue;
+    if (findBuiltin(decl->name) || globals_.count(decl->name)) {
+      diags_.error(DiagKind::DuplicateDefinition, decl->nameSpan, "`{}` is already defined", decl->name);
+      if (auto it = globals_.find(decl->name); it != globals_.end())
+        diags_.note(it->second.decl->nameSpan, "the previous definition of `{}` is here", decl->name);
+      continue;
+    }
+    globals_.emplace(decl->name, Global{decl.get(), kProgramVariable});
+    added.push_back(decl->name);
+  }
+  return added;
 }
 
 // Parameters of everything but actions: plain names, never `out`, never holes.
@@ -371,7 +402,7 @@ const Checker::Global* Checker::lookupGlobal(const std::string& name, Span use) 
     if (firstReport(name)) diags_.error(DiagKind::UnknownName, use, "unknown name `{}`", name);
     return nullptr;
   }
-  if (it->second.order >= current_) {
+  if (it->second.order >= current_ && it->second.order != kProgramVariable) {
     if (!firstReport(name)) return nullptr;
     if (it->second.decl == currentDecl_)
       diags_.error(DiagKind::UseBeforeDeclaration, use,

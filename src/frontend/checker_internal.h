@@ -97,6 +97,8 @@ class Checker {
     const Decl* decl;
     std::size_t order;
   };
+  // The order of a program's `var` declaration: visible throughout the program that has it.
+  static constexpr std::size_t kProgramVariable = static_cast<std::size_t>(-1);
   struct Hole {
     Sort sort;
     Span origin;         // where its sort was fixed
@@ -120,6 +122,7 @@ class Checker {
   void checkDeclNode(Decl& decl, ActionDecl& action);
   void checkDeclNode(Decl&, OutlineDecl& outline);
   void checkDeclNode(Decl&, ProgramDecl& program);
+  std::vector<std::string> declareVarClause(ProgramDecl& program);
   void declareParams(std::vector<Param>& params, const char* owner);
   bool noteDuplicate(std::map<std::string, Span>& seen, const std::string& name, Span span, const char* what);
   Sort resolveSort(SortRef& ref, const char* plainOnly);

@@ -37,6 +37,9 @@ std::optional<ast::Block> parseStatements(const std::string& origin, const std::
                                           SourceManager& sources, Diagnostics& diags);
 ast::ExprPtr parseExpression(const std::string& origin, const std::string& text,
                              SourceManager& sources, Diagnostics& diags);
+// `x: Int, b: Bool, a: Int -> Int` (`tampc wp --decl`): one `state` declaration per name.
+std::optional<std::vector<ast::DeclPtr>> parseVariables(const std::string& origin, const std::string& text,
+                                                        SourceManager& sources, Diagnostics& diags);
 std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, const std::string& text,
                                                      SourceManager& sources, Diagnostics& diags);
 

@@ -34,6 +34,8 @@ class AstBuilder {
   ast::Block buildStmtList(tampc_generated::TampParser::StmtListContext& ctx);
   ast::ExprPtr buildExpr(tampc_generated::TampParser::ExprContext& ctx);
   std::vector<ast::Binder> buildBinders(tampc_generated::TampParser::BindersContext& ctx);
+  // `b: Bool` or `a: Int -> Int` as a `state` declaration (a program's `var`, `--decl`).
+  ast::DeclPtr buildVariable(tampc_generated::TampParser::ProgramVarContext& ctx);
 
  private:
   using P = tampc_generated::TampParser;

@@ -507,6 +507,16 @@ ast::ExprPtr parseExpression(const std::string& origin, const std::string& text,
   return expr ? std::move(*expr) : nullptr;
 }
 
+std::optional<std::vector<ast::DeclPtr>> parseVariables(const std::string& origin, const std::string& text,
+                                                        SourceManager& sources, Diagnostics& diags) {
+  return parseFragment(origin, text, sources, diags, &TampParser::variablesOnly,
+                       [](AstBuilder& b, TampParser::VariablesOnlyContext& c) {
+                         std::vector<ast::DeclPtr> out;
+                         for (auto* v : c.programVar()) out.push_back(b.buildVariable(*v));
+                         return out;
+                       });
+}
+
 std::optional<std::vector<ast::Binder>> parseBinders(const std::string& origin, const std::string& text,
                                                      SourceManager& sources, Diagnostics& diags) {
   return parseFragment(origin, text, sources, diags, &TampParser::bindersOnly,

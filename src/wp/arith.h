@@ -59,7 +59,7 @@ inline std::optional<std::int64_t> checkedMod(std::int64_t a, std::int64_t b) {
   if (b == 0) return std::nullopt;
   if (b == -1 || b == 1) return 0;
   std::int64_t r = a % b;
-  if (r < 0) r += b > 0 ? b : -b;
+  if (r < 0) r = b > 0 ? r + b : r - b;  // r - b, not r + -b: -INT64_MIN overflows
   return r;
 }
 

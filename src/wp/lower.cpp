@@ -63,6 +63,12 @@ class Lowerer {
     doIndex_ = 0;
     inProgram_ = true;
     LoweredProgram out{decl.name, signature(decl.name, p.params), {}};
+    for (std::size_t i = 0; i < p.variables.size(); ++i) {
+      const auto& state = std::get<ast::StateDecl>(p.variables[i]->node);
+      out.signature += (i == 0 ? " var " : ", ") + p.variables[i]->name + ": ";
+      for (const auto& s : state.argSorts) out.signature += ast::sortName(s.sort) + " -> ";
+      out.signature += ast::sortName(state.result.sort);
+    }
     std::vector<Term> pre, post;
     for (const auto& c : p.preconditions) pre.push_back(expr(*c, Sort{BaseSort::Bool, false}));
     for (const auto& c : p.postconditions) post.push_back(expr(*c, Sort{BaseSort::Bool, false}));

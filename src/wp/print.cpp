@@ -165,7 +165,9 @@ class Printer {
         return term(t.arg(0), kAdd) + " - " + term(t.arg(1), kAdd + 1);
       case Kind::Mul:
         prec = kMul;
-        return join(t.args(), sp_.mulOp, kMul, kMul + 1);
+        // `(x div y)*z`, not `x div y*z`, which means the same but reads as x div (y*z).
+        return join(t.args(), sp_.mulOp, t.arg(0).kind() == Kind::Div || t.arg(0).kind() == Kind::Mod ? kMul + 1 : kMul,
+                    kMul + 1);
       case Kind::Div:
       case Kind::Mod:
         // Left-associative at the precedence of `*`, as the grammar has them.

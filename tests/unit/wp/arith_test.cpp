@@ -79,3 +79,36 @@ TEST_CASE("the simplifier folds exactly what fits") {
   CHECK(simplify(neg(intConst(kMax))) == intConst(kMin + 1));
   CHECK(simplify(mul(intConst(kMin), intConst(-1))).kind() == Kind::Mul);
 }
+
+TEST_CASE("checked div and mod are Euclidean: brute force over small pairs, and the edges") {
+  for (std::int64_t a = -30; a <= 30; ++a)
+    for (std::int64_t b = -9; b <= 9; ++b) {
+      INFO(a << " div/mod " << b);
+      if (b == 0) {
+        CHECK(checkedDiv(a, b) == kNothing);
+        CHECK(checkedMod(a, b) == kNothing);
+        continue;
+      }
+      auto q = checkedDiv(a, b), r = checkedMod(a, b);
+      REQUIRE(q.has_value());
+      REQUIRE(r.has_value());
+      CHECK(a == b * *q + *r);
+      CHECK(0 <= *r);
+      CHECK(*r < (b > 0 ? b : -b));
+      // The unique such pair: no other remainder in [0, |b|) gives a.
+      for (std::int64_t other = 0; other < (b > 0 ? b : -b); ++other)
+        if (other != *r) CHECK((a - other) % b != 0);
+    }
+  CHECK(checkedDiv(kMin, -1) == kNothing);
+  CHECK(checkedMod(kMin, -1) == 0);
+  CHECK(checkedDiv(kMin, 1) == kMin);
+  CHECK(checkedDiv(kMin, 2) == kMin / 2);
+  CHECK(checkedMod(kMin, kMax) == kMax - 1);
+  CHECK(checkedDiv(kMin, kMax) == -2);
+  CHECK(checkedMod(kMax, kMin) == kMax);
+  CHECK(checkedDiv(kMax, kMin) == 0);
+  CHECK(checkedDiv(-1, kMin) == 1);
+  CHECK(checkedMod(-1, kMin) == kMax);
+  CHECK(checkedArith(Kind::Div, 7, 2) == 3);
+  CHECK(checkedArith(Kind::Mod, -7, 2) == 1);
+}
