@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -33,6 +34,9 @@ struct Loaded {
   std::ostringstream messages;
   frontend::Diagnostics diags{sources, messages};
   wp::LoweredUnit unit;
+  // A program's `var` clause as `state` declarations, by program: the file that reads a formula
+  // back cannot see them (they belong to the program), so it declares them itself.
+  std::map<std::string, std::string> variables;
   bool ok = false;
 };
 
@@ -40,6 +44,14 @@ void load(Loaded& l, const std::string& path) {
   frontend::LoadOptions options{{}, TAMPC_SOURCE_ROOT};
   auto unit = frontend::loadUnit(path, l.sources, l.diags, options);
   if (!unit || l.diags.hasErrors()) return;
+  for (const auto& decl : unit->modules.back().decls)
+    if (const auto* p = std::get_if<frontend::ast::ProgramDecl>(&decl->node))
+      for (const auto& v : p->variables) {
+        const auto& state = std::get<frontend::ast::StateDecl>(v->node);
+        std::string sort;
+        for (const auto& s : state.argSorts) sort += frontend::ast::sortName(s.sort) + " -> ";
+        l.variables[decl->name] += "state " + v->name + ": " + sort + frontend::ast::sortName(state.result.sort) + ";\n";
+      }
   l.unit = wp::lowerUnit(*unit, l.diags);
   l.ok = !l.diags.hasErrors();
 }
@@ -52,12 +64,12 @@ wp::Term wpOf(const wp::gcl::Block& body, const wp::Term& post) {
 // `formula` printed, then read back as the requires of `action __wp_back(...)` in a file that
 // imports `file`; nothing (with the messages) when it does not parse or check.
 std::optional<wp::Term> readBack(const std::string& file, const wp::Term& formula, const fs::path& scratch,
-                                 std::string& messages) {
+                                 std::string& messages, const std::string& variables = "") {
   std::string params;
   auto param = [&](const std::string& text) { params += (params.empty() ? "" : ", ") + text; };
   for (const auto& v : wp::freeVars(formula)) param(v.name + ": " + frontend::ast::sortName(v.sort));
   for (const auto& h : wp::holes(formula)) param("out ?" + h.name + ": " + frontend::ast::sortName(h.sort));
-  std::string text = "import \"" + file + "\";\naction __wp_back(" + params + ")\n  requires " + wp::print(formula) +
+  std::string text = "import \"" + file + "\";\n" + variables + "action __wp_back(" + params + ")\n  requires " + wp::print(formula) +
                      "\n{ }\n";
   {
     std::ofstream out(scratch);
@@ -96,18 +108,18 @@ TEST_CASE("the printed wp of every shipped outline and program parses back to an
     Loaded l;
     load(l, file);
     REQUIRE_MESSAGE(l.ok, file, l.messages.str());
-    std::vector<wp::Term> all;
+    std::vector<std::pair<wp::Term, std::string>> all;  // with the declarations it needs
     for (const auto& o : l.unit.outlines)
       for (const auto& piece : o.pieces) {
         wp::Term raw = wpOf(piece.body, piece.post);
-        all.push_back(raw);
-        all.push_back(wp::simplify(raw));
+        all.emplace_back(raw, "");
+        all.emplace_back(wp::simplify(raw), "");
       }
     for (const auto& p : l.unit.programs)
-      for (const auto& o : wp::programObligations(p.spec, false)) all.push_back(o.formula);
-    for (const auto& formula : all) {
+      for (const auto& o : wp::programObligations(p.spec, false)) all.emplace_back(o.formula, l.variables[p.name]);
+    for (const auto& [formula, variables] : all) {
       std::string messages;
-      auto back = readBack(file, formula, scratch, messages);
+      auto back = readBack(file, formula, scratch, messages, variables);
       INFO(file, ": ", wp::print(formula));
       REQUIRE_MESSAGE(back, messages);
       smt::ValidityResult r = checker.equivalent(formula, *back);
