@@ -56,7 +56,7 @@ const std::vector<Command>& commands() {
         {"format", true, false, "text (default), unicode, latex or smt2", ""},
         {"stmt", true, false, "statements to transform instead of a file", "", "STMTS"},
         {"post", true, false, "the postcondition for --stmt", "", "EXPR"},
-        {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", "", "DECLS"},
+        {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, b: Bool, a: Int -> Int'", "", "DECLS"},
         {"timeout", true, false, "solver timeout in seconds", "", "SEC"},
         {"form", true, false, "programs' obligations: auto (default), expanded or passive", ""}},
        runWp},

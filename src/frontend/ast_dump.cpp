@@ -97,6 +97,12 @@ class Dumper {
   void declNode(int depth, const Decl& d, const ProgramDecl& node) {
     line(depth, fmt::format("program {}", d.name), d.span);
     params(depth + 1, node.params);
+    for (const auto& v : node.variables) {
+      const auto& state = std::get<StateDecl>(v->node);
+      line(depth + 1, fmt::format("var {}: {}{}", v->name, state.argSorts.empty() ? "" : sortText(state.argSorts[0]) + " -> ",
+                                  sortText(state.result)),
+           v->span);
+    }
     for (const auto& r : node.preconditions) {
       line(depth + 1, "requires", {});
       expr(depth + 2, *r);

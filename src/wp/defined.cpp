@@ -215,7 +215,9 @@ class Explicit {
         // Defined where both sides are and the divisor is not 0; with Machine arithmetic also
         // `INT64_MIN div -1`, the one quotient outside 64 bits, has no value.
         std::vector<Term> args = mapped(t);
-        std::vector<Term> parts{defined(t.arg(0)), defined(t.arg(1)), compare(Kind::Ne, args[1], intConst(0))};
+        bool literal = args[1].kind() == Kind::IntConst && args[1].intValue() != 0;
+        std::vector<Term> parts{defined(t.arg(0)), defined(t.arg(1)),
+                                literal ? trueTerm() : compare(Kind::Ne, args[1], intConst(0))};
         if (machine_ && t.kind() == Kind::Div) parts.push_back(inRange(intDiv(args[0], args[1])));
         return conjunction(std::move(parts));
       }
@@ -246,8 +248,11 @@ Term divisorsNonZero(const Term& t) {
     return conjunction(std::move(parts));
   };
   switch (t.kind()) {
-    case Kind::Div: case Kind::Mod:
-      return conjunction({divisorsNonZero(t.arg(0)), divisorsNonZero(t.arg(1)), compare(Kind::Ne, t.arg(1), intConst(0))});
+    case Kind::Div: case Kind::Mod: {
+      bool literal = t.arg(1).kind() == Kind::IntConst && t.arg(1).intValue() != 0;
+      return conjunction({divisorsNonZero(t.arg(0)), divisorsNonZero(t.arg(1)),
+                          literal ? trueTerm() : compare(Kind::Ne, t.arg(1), intConst(0))});
+    }
     case Kind::And: return leftToRight(t.args(), true);
     case Kind::Or: return leftToRight(t.args(), false);
     case Kind::Implies: return leftToRight(t.args(), true);
