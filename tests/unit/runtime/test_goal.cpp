@@ -116,7 +116,8 @@ runtime::State groundState(const runtime::ReplayedState& r, const smt::WorldView
 class Formulas {
  public:
   // Without areas no Area term can be made (no builtin yields one), so `crosses` is left out.
-  Formulas(Rng& rng, bool areas) : rng_(rng), areas_(areas) {}
+  // `division` adds `div` and `mod` (drawing from rng only then, so other tests' formulas stay).
+  Formulas(Rng& rng, bool areas, bool division = false) : rng_(rng), areas_(areas), division_(division) {}
 
   Term of(Sort sort, int depth) {
     if (sort.optional) {
@@ -179,6 +180,12 @@ class Formulas {
       }
     }
     int d = depth - 1;
+    if (division_ && rng_.chance(30)) {
+      // Divisors near 0 often, so that a zero divisor (⊥) and INT64_MIN-style edges occur.
+      bool isDiv = rng_.chance(50);
+      Term a = integer(d), b = rng_.chance(50) ? wp::intConst(rng_.range(-2, 2)) : integer(d);
+      return isDiv ? wp::intDiv(a, b) : wp::intMod(a, b);
+    }
     switch (rng_.range(0, 6)) {
       case 0: return wp::add({integer(d), integer(d), integer(d)});
       case 1: return wp::sub(integer(d), integer(d));
@@ -263,6 +270,7 @@ class Formulas {
 
   Rng& rng_;
   bool areas_;
+  bool division_;
   std::vector<wp::Binder> scope_;
   int next_ = 0;
 };
@@ -434,6 +442,83 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
   // Bool functions at undefined arguments in the residual solver.
   CAPTURE(z3Cases);
   CHECK(z3Cases >= 20);
+}
+
+TEST_CASE("with div and mod: the checker, ground, ground after simplify and Z3 agree, a zero divisor is undefined") {
+  Rng rng(20261218);
+  smt::SolverOptions z3Only;
+  z3Only.alwaysZ3 = true;
+  z3Only.alwaysStructural = true;
+  smt::Solver solver(z3Only);
+  int cases = 0, trueCases = 0, divisions = 0, z3Cases = 0;
+  for (int w = 0; w < 50; ++w) {
+    world::World world = randomWorld(rng);
+    world::Routes routes = world::Routes::compute(world.domain, {});
+    smt::WorldView view(world, routes);
+    runtime::GoalEvaluator evaluator(world, {});
+    for (int s = 0; s < 4; ++s) {
+      runtime::ReplayedState replayed = randomState(rng, world);
+      runtime::State state = groundState(replayed, view);
+      auto pick = [&](BaseSort sort, std::size_t count) {
+        return smt::Value::entity(sort, static_cast<std::uint32_t>(rng.range(0, static_cast<int>(count) - 1)));
+      };
+      smt::Value m = pick(BaseSort::Region, world.domain.regions().size());
+      smt::Value here = pick(BaseSort::Base, world.domain.bases().size());
+      smt::Value k = smt::Value::integer(rng.chance(20) ? std::numeric_limits<std::int64_t>::min() + rng.range(0, 1)
+                                                        : rng.range(-5, 30));
+      smt::Value z = smt::Value::entity(BaseSort::Area, 0);
+      std::vector<std::pair<std::string, smt::Value>> vars{{"m", m}, {"here", here}, {"k", k}, {"z", z}};
+      runtime::GoalParams params{{"m", fromSmt(m)}, {"here", fromSmt(here)}, {"k", fromSmt(k)}, {"z", fromSmt(z)}};
+      for (int f = 0; f < 5; ++f) {
+        Formulas formulas(rng, !world.domain.areas().empty(), true);
+        Term formula = formulas.boolean(rng.range(1, 5));
+        bool divides = false;
+        wp::walk(formula, [&](const Term& t) {
+          divides = divides || t.kind() == wp::Kind::Div || t.kind() == wp::Kind::Mod;
+          return !divides;
+        });
+        Term simple = wp::simplify(formula);
+        INFO("world ", w, " formula ", wp::print(formula), " simplified ", wp::print(simple));
+        bool checker = evaluator.evaluate(formula, replayed, params).isTrue();
+        smt::GroundQuery query(view, state);
+        for (const auto& [name, value] : vars) query.bindVar(name, value);
+        CHECK(query.evaluate(formula).isTrue() == checker);
+        CHECK(query.evaluate(simple).isTrue() == checker);
+        CHECK(groundTruth(view, state, formula, vars) == checker);
+        CHECK(groundTruth(view, state, simple, vars) == checker);
+        CHECK(evaluator.evaluate(simple, replayed, params).isTrue() == checker);
+        Term open = withParameterHoles(simple);
+        if (!wp::holes(open).empty()) {
+          smt::GroundQuery z3Query(view, state);
+          for (const auto& [name, value] : vars)
+            if (name != "m" && name != "here") z3Query.bindVar(name, value);
+          for (const auto& h : wp::holes(open)) z3Query.addHole(h.name, h.sort);
+          z3Query.addConjunct(open, 0);
+          smt::SolveResult r = solver.solve(z3Query);
+          REQUIRE(r.status != smt::Status::Unknown);
+          bool some = false;
+          for (std::size_t mi = 0; mi < world.domain.regions().size() && !some; ++mi)
+            for (std::size_t bi = 0; bi < world.domain.bases().size() && !some; ++bi) {
+              runtime::GoalParams at = params;
+              at["m"] = fromSmt(smt::Value::entity(BaseSort::Region, static_cast<std::uint32_t>(mi)));
+              at["here"] = fromSmt(smt::Value::entity(BaseSort::Base, static_cast<std::uint32_t>(bi)));
+              some = evaluator.evaluate(simple, replayed, at).isTrue();
+            }
+          CHECK((r.status == smt::Status::Sat) == some);
+          z3Cases += r.usedZ3 ? 1 : 0;
+        }
+        ++cases;
+        trueCases += checker ? 1 : 0;
+        divisions += divides ? 1 : 0;
+      }
+    }
+  }
+  CHECK(cases == 1000);
+  CHECK(trueCases > 150);
+  CHECK(cases - trueCases > 150);
+  CHECK(divisions > 300);
+  CAPTURE(z3Cases);
+  CHECK(z3Cases >= 5);
 }
 
 TEST_CASE("a goal the checker cannot judge is reported, never evaluated") {
