@@ -19,7 +19,8 @@ const std::vector<std::string_view>& reservedWords() {
       "abort",  "action",   "after",   "axiom",     "before",  "decreases", "do",      "domain",
       "ensures", "exists",  "false",   "fi",        "forall",  "foreach",   "function", "if",
       "import", "initial", "invariant", "none",   "od",        "out",     "outline",   "predicate", "program",
-      "require", "requires", "scene",  "skip",      "state",   "true",      "where",   "while"};
+      "require", "requires", "scene",  "skip",      "state",   "true",      "where",   "while",
+      "div",    "mod",      "var"};
   return words;
 }
 

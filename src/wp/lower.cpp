@@ -541,12 +541,13 @@ class Lowerer {
     return found;
   }
   void definedEffect(const std::string& action, const gcl::Block& effect, Span span, gcl::Block& out) {
-    const std::string origin = "the effect of `" + action + "`, whose arithmetic must not overflow 64 bits,";
+    const std::string origin = "the effect of `" + action + "`, whose arithmetic must not overflow 64 bits";
     auto require = [&](const Term& value, const std::vector<Binder>& binders, const Term& guard) {
       if (value.isBool() || provablyDefined(value) || !hasArithmetic(value)) return;
+      bool divides = !divisorsNonZero(value).isTrue();
       Term condition = eq(value, value);
       if (!binders.empty()) condition = forall(binders, guard.isTrue() ? condition : implies(guard, condition));
-      out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, origin}});
+      out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, origin + (divides ? " or divide by 0," : ",")}});
     };
     for (const auto& c : effect) {
       if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
