@@ -188,7 +188,7 @@ void Checker::checkDeclNode(Decl&, OutlineDecl& outline) {
 
 void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   declareParams(program.params, "a program");
-  std::vector<std::string> variables = declareVarClause(program);
+  std::vector<std::pair<std::string, std::optional<Global>>> variables = declareVarClause(program);
   declareProgramVariables(program.body);
   forbidHoles("a program");
   for (auto& condition : program.preconditions)
@@ -196,14 +196,19 @@ void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   for (auto& condition : program.postconditions)
     checkExpr(*condition, Expect{kBoolSort, false, "an `ensures` clause"});
   checkBlock(program.body, BlockKind::Program);
-  for (const auto& name : variables) globals_.erase(name);
+  for (const auto& [name, hidden] : variables) {
+    if (hidden) globals_.insert_or_assign(name, *hidden);
+    else globals_.erase(name);
+  }
 }
 
 // A program's `var x: S, a: Int -> S` are state declarations of this program alone: visible
 // (as globals, so that reading, assigning and `a(i) := e` are those of state) while it is
-// checked. Returns the names it added, for the caller to remove afterwards.
-std::vector<std::string> Checker::declareVarClause(ProgramDecl& program) {
-  std::vector<std::string> added;
+// checked. A name may not be a declaration the program sees; one declared after it (later in
+// the file, or in a file that imports it) is hidden meanwhile. Returns each name it entered
+// with what it hid, for the caller to put back.
+std::vector<std::pair<std::string, std::optional<Checker::Global>>> Checker::declareVarClause(ProgramDecl& program) {
+  std::vector<std::pair<std::string, std::optional<Global>>> added;
   std::map<std::string, Span> seen;
   for (const auto& param : program.params) seen.emplace(param.name, param.span);
   for (auto& decl : program.variables) {
@@ -216,14 +221,15 @@ std::vector<std::string> Checker::declareVarClause(ProgramDecl& program) {
       continue;
     }
     if (!noteDuplicate(seen, decl->name, decl->nameSpan, "variable")) continue;
-    if (findBuiltin(decl->name) || globals_.count(decl->name)) {
+    auto it = globals_.find(decl->name);
+    bool visible = it != globals_.end() && it->second.order < current_;
+    if (findBuiltin(decl->name) || visible) {
       diags_.error(DiagKind::DuplicateDefinition, decl->nameSpan, "`{}` is already defined", decl->name);
-      if (auto it = globals_.find(decl->name); it != globals_.end())
-        diags_.note(it->second.decl->nameSpan, "the previous definition of `{}` is here", decl->name);
+      if (visible) diags_.note(it->second.decl->nameSpan, "the previous definition of `{}` is here", decl->name);
       continue;
     }
-    globals_.emplace(decl->name, Global{decl.get(), kProgramVariable});
-    added.push_back(decl->name);
+    added.emplace_back(decl->name, it != globals_.end() ? std::optional<Global>(it->second) : std::nullopt);
+    globals_.insert_or_assign(decl->name, Global{decl.get(), kProgramVariable});
   }
   return added;
 }

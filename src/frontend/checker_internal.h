@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -122,7 +123,7 @@ class Checker {
   void checkDeclNode(Decl& decl, ActionDecl& action);
   void checkDeclNode(Decl&, OutlineDecl& outline);
   void checkDeclNode(Decl&, ProgramDecl& program);
-  std::vector<std::string> declareVarClause(ProgramDecl& program);
+  std::vector<std::pair<std::string, std::optional<Global>>> declareVarClause(ProgramDecl& program);
   void declareParams(std::vector<Param>& params, const char* owner);
   bool noteDuplicate(std::map<std::string, Span>& seen, const std::string& name, Span span, const char* what);
   Sort resolveSort(SortRef& ref, const char* plainOnly);
