@@ -10,6 +10,7 @@ file : decl* EOF ;
 stmtsOnly   : stmtList EOF ;
 exprOnly    : expr EOF ;
 bindersOnly : binders? EOF ;
+variablesOnly : (programVar (',' programVar)*)? EOF ;
 
 decl
   : 'import' STRING ';'                                              # importDecl
@@ -19,7 +20,7 @@ decl
   | 'axiom' (name ':')? expr ';'                                       # axiomDecl
   | 'action' name '(' params? ')' requiresClause* block                # actionDecl
   | 'outline' name '(' params? ')' block                               # outlineDecl
-  | 'program' name '(' params? ')' requiresClause* ensuresClause* block # programDecl
+  | 'program' name '(' params? ')' programVars? requiresClause* ensuresClause* block # programDecl
   | 'procedure' name '(' args=params? ')' ('returns' '(' results=params ')')? requiresClause* ensuresClause* block # procedureDecl
   | 'domain' name '{' domainItem* '}'                                  # domainDecl
   | 'scene' name 'of' name '{' sceneItem* '}'                            # sceneDecl
@@ -29,6 +30,11 @@ stateSort : sort ((',' sort)* '->' sort)? ;
 sort      : name QUESTION? ;
 params    : param (',' param)* ;
 param     : OUT? (name | HOLE) ':' sort ;
+
+// A teaching program's variables of any sort, `var found: Bool, a: Int -> Int` after its
+// parameters (an undeclared name it assigns is an Int variable); also `tampc wp --decl`.
+programVars : 'var' programVar (',' programVar)* ;
+programVar  : (name | HOLE) ':' sort ('->' sort)? ;  // a hole is the checker's error
 
 requiresClause : 'requires' expr ;
 ensuresClause  : 'ensures' expr ;
@@ -84,7 +90,7 @@ expr
   | 'initial' '(' name ')' (call='(' (expr (',' expr)*)? ')')?          # initialExpr
   | '(' expr ')'                                                     # parenExpr
   | op=('!' | '-') expr                                              # unaryExpr
-  | expr '*' expr                                                    # mulExpr
+  | expr op=('*' | 'div' | 'mod') expr                              # mulExpr
   | expr op=('+' | '-') expr                                         # addExpr
   | expr op=('==' | '!=' | '<' | '<=' | '>' | '>=') expr             # compareExpr
   | expr '&&' expr                                                   # andExpr

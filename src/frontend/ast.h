@@ -48,7 +48,8 @@ struct Expr;
 using ExprPtr = std::unique_ptr<Expr>;
 
 enum class UnaryOp { Not, Neg };
-enum class BinaryOp { Mul, Add, Sub, Eq, Ne, Lt, Le, Gt, Ge, And, Or, Implies, Iff };
+// Div and Mod are Euclidean (0 <= a mod b < |b|), appended so the older members keep their values.
+enum class BinaryOp { Mul, Add, Sub, Eq, Ne, Lt, Le, Gt, Ge, And, Or, Implies, Iff, Div, Mod };
 enum class Quantifier { Forall, Exists };
 enum class RangeOp { Sum, Prod, Count, Min, Max };
 
@@ -208,6 +209,9 @@ struct OutlineDecl {
 };
 struct ProgramDecl {
   std::vector<Param> params;
+  // `var b: Bool, a: Int -> Int`: assignable state of this program only, each a `state`
+  // declaration the checker makes visible in the program (shared_ptr: Decl is incomplete here).
+  std::vector<std::shared_ptr<Decl>> variables;
   std::vector<ExprPtr> preconditions;   // `requires`, conjoined
   std::vector<ExprPtr> postconditions;  // `ensures`, conjoined
   Block body;

@@ -194,6 +194,7 @@ void Checker::checkDeclNode(Decl&, OutlineDecl& outline) {
 void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   if (program.procedure) return checkProcedure(program);
   declareParams(program.params, "a program");
+  std::vector<std::pair<std::string, std::optional<Global>>> variables = declareVarClause(program);
   declareProgramVariables(program.body);
   forbidHoles("a program");
   for (auto& condition : program.preconditions)
@@ -201,6 +202,42 @@ void Checker::checkDeclNode(Decl&, ProgramDecl& program) {
   for (auto& condition : program.postconditions)
     checkExpr(*condition, Expect{kBoolSort, false, "an `ensures` clause"});
   checkBlock(program.body, BlockKind::Program);
+  for (const auto& [name, hidden] : variables) {
+    if (hidden) globals_.insert_or_assign(name, *hidden);
+    else globals_.erase(name);
+  }
+}
+
+// A program's `var x: S, a: Int -> S` are state declarations of this program alone: visible
+// (as globals, so that reading, assigning and `a(i) := e` are those of state) while it is
+// checked. A name may not be a declaration the program sees; one declared after it (later in
+// the file, or in a file that imports it) is hidden meanwhile. Returns each name it entered
+// with what it hid, for the caller to put back.
+std::vector<std::pair<std::string, std::optional<Checker::Global>>> Checker::declareVarClause(ProgramDecl& program) {
+  std::vector<std::pair<std::string, std::optional<Global>>> added;
+  std::map<std::string, Span> seen;
+  for (const auto& param : program.params) seen.emplace(param.name, param.span);
+  for (auto& decl : program.variables) {
+    auto& state = std::get<StateDecl>(decl->node);
+    for (auto& sort : state.argSorts) resolveSort(sort, "the index sort of an array");
+    resolveSort(state.result, "a program variable");
+    if (decl->name.front() == '?') {
+      diags_.error(DiagKind::HoleNotAllowed, decl->nameSpan, "a program variable is a plain name, not a hole; write `{}`",
+                   decl->name.substr(1));
+      continue;
+    }
+    if (!noteDuplicate(seen, decl->name, decl->nameSpan, "variable")) continue;
+    auto it = globals_.find(decl->name);
+    bool visible = it != globals_.end() && it->second.order < current_;
+    if (findBuiltin(decl->name) || visible) {
+      diags_.error(DiagKind::DuplicateDefinition, decl->nameSpan, "`{}` is already defined", decl->name);
+      if (visible) diags_.note(it->second.decl->nameSpan, "the previous definition of `{}` is here", decl->name);
+      continue;
+    }
+    added.emplace_back(decl->name, it != globals_.end() ? std::optional<Global>(it->second) : std::nullopt);
+    globals_.insert_or_assign(decl->name, Global{decl.get(), kProgramVariable});
+  }
+  return added;
 }
 
 // Parameters of everything but actions: plain names, never `out`, never holes.
@@ -377,7 +414,7 @@ const Checker::Global* Checker::lookupGlobal(const std::string& name, Span use) 
     if (firstReport(name)) diags_.error(DiagKind::UnknownName, use, "unknown name `{}`", name);
     return nullptr;
   }
-  if (it->second.order >= current_) {
+  if (it->second.order >= current_ && it->second.order != kProgramVariable) {
     if (!firstReport(name)) return nullptr;
     if (it->second.decl == currentDecl_)
       diags_.error(DiagKind::UseBeforeDeclaration, use,

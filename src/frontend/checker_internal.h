@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -97,6 +98,8 @@ class Checker {
     const Decl* decl;
     std::size_t order;
   };
+  // The order of a program's `var` declaration: visible throughout the program that has it.
+  static constexpr std::size_t kProgramVariable = static_cast<std::size_t>(-1);
   struct Hole {
     Sort sort;
     Span origin;         // where its sort was fixed
@@ -121,6 +124,7 @@ class Checker {
   void checkDeclNode(Decl&, OutlineDecl& outline);
   void checkDeclNode(Decl&, ProgramDecl& program);
   void checkProcedure(ProgramDecl& procedure);  // checker_procedure.cpp
+  std::vector<std::pair<std::string, std::optional<Global>>> declareVarClause(ProgramDecl& program);
   void declareParams(std::vector<Param>& params, const char* owner);
   bool noteDuplicate(std::map<std::string, Span>& seen, const std::string& name, Span span, const char* what);
   Sort resolveSort(SortRef& ref, const char* plainOnly);

@@ -47,6 +47,7 @@ enum class Kind : std::uint8_t {
   // is its body's, it stands only as a range quantifier's third argument.
   Lambda,
   Sum, Prod, Count, Min, Max,       // Int; Count's body is Bool, the others' Int
+  Div, Mod,                         // Euclidean, binary; no value when the divisor is 0 (arith.h)
 };
 
 inline bool isRangeQuantifier(Kind k) { return k >= Kind::Sum && k <= Kind::Max; }
@@ -171,6 +172,8 @@ Term sub(Term a, Term b);
 Term mul(std::vector<Term> args);
 Term mul(Term a, Term b);
 Term neg(Term a);
+Term intDiv(Term a, Term b);  // a div b
+Term intMod(Term a, Term b);  // a mod b
 Term quantified(Kind q, std::vector<Binder> binders, Term body);  // q is Forall, Exists or Lambda
 Term forall(std::vector<Binder> binders, Term body);
 Term exists(std::vector<Binder> binders, Term body);

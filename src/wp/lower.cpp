@@ -10,6 +10,7 @@
 #include "wp/defined.h"
 #include "wp/initial.h"
 #include "wp/print.h"
+#include "wp/simplify.h"
 #include "wp/subst.h"
 
 namespace tampc::wp {
@@ -60,6 +61,7 @@ class Lowerer {
 
   LoweredProgram program(const ast::Decl& decl, const ast::ProgramDecl& p) {
     doIndex_ = 0;
+    inProgram_ = true;
     assertIndex_ = 0;
     cutIndex_ = 0;
     callIndex_ = 0;
@@ -72,6 +74,12 @@ class Lowerer {
       for (const auto& r : p.results) results += (results.empty() ? "" : ", ") + paramText(r);
       if (!p.results.empty()) out.signature += " returns (" + results + ")";
     }
+    for (std::size_t i = 0; i < p.variables.size(); ++i) {
+      const auto& state = std::get<ast::StateDecl>(p.variables[i]->node);
+      out.signature += (i == 0 ? " var " : ", ") + p.variables[i]->name + ": ";
+      for (const auto& s : state.argSorts) out.signature += ast::sortName(s.sort) + " -> ";
+      out.signature += ast::sortName(state.result.sort);
+    }
     std::vector<Term> pre, post;
     for (const auto& c : p.preconditions) pre.push_back(expr(*c, Sort{BaseSort::Bool, false}));
     for (const auto& c : p.postconditions) post.push_back(expr(*c, Sort{BaseSort::Bool, false}));
@@ -81,6 +89,7 @@ class Lowerer {
     out.spec.span = decl.span;
     out.spec.preSpan = p.preconditions.empty() ? decl.nameSpan : p.preconditions.front()->span;
     out.spec.postSpan = p.postconditions.empty() ? decl.nameSpan : p.postconditions.front()->span;
+    inProgram_ = false;
     return out;
   }
 
@@ -255,6 +264,8 @@ class Lowerer {
       case ast::BinaryOp::Or: return junction(Kind::Or, lhs, rhs);
       case ast::BinaryOp::Implies: return implies(lhs, rhs);
       case ast::BinaryOp::Iff: return iff(lhs, rhs);
+      case ast::BinaryOp::Div: return intDiv(lhs, rhs);
+      case ast::BinaryOp::Mod: return intMod(lhs, rhs);
     }
     throw std::logic_error("unknown binary operator");
   }
@@ -346,6 +357,26 @@ class Lowerer {
   void lowerStmt(const ast::Stmt& s, const ast::Skip&, gcl::Block& out) { out.push_back({s.span, gcl::Skip{}}); }
   void lowerStmt(const ast::Stmt& s, const ast::Abort&, gcl::Block& out) { out.push_back({s.span, gcl::Abort{}}); }
 
+  // In a teaching program, `a div b` and `a mod b` must have a value where they are evaluated,
+  // as Gries's wp(x := E, R) = domain(E) cand R[x := E]: an assert of `b != 0` (divisorsNonZero,
+  // defined.h) before the statement that evaluates them. Outlines and actions need none: there
+  // an undefined value makes its atoms false, and an effect's value is a requirement already
+  // (definedEffect).
+  void definedDivisions(const std::vector<Term>& evaluated, Span span, gcl::Block& out) {
+    if (!inProgram_) return;
+    std::vector<Term> parts;
+    for (const auto& t : evaluated) parts.push_back(divisorsNonZero(t));
+    Term condition = simplify(mkAnd(std::move(parts)));
+    if (condition.isTrue()) return;
+    out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, "divisor not 0"}});
+  }
+
+  static std::vector<Term> guardsOf(const std::vector<gcl::Guarded>& branches) {
+    std::vector<Term> guards;
+    for (const auto& b : branches) guards.push_back(b.guard);
+    return guards;
+  }
+
   void lowerStmt(const ast::Stmt& s, const ast::Assign& a, gcl::Block& out) {
     if (const auto* call = a.values.size() == 1 ? std::get_if<ast::Apply>(&a.values.front()->node) : nullptr;
         call != nullptr && call->ref == ast::RefKind::Procedure)
@@ -355,6 +386,10 @@ class Lowerer {
       g.targets.push_back(target(a.targets[i]));
       g.values.push_back(expr(*a.values[i], g.targets.back().sort()));
     }
+    std::vector<Term> evaluated = g.values;
+    for (const auto& t : g.targets)
+      for (const auto& arg : t.args()) evaluated.push_back(arg);
+    definedDivisions(evaluated, s.span, out);
     out.push_back({s.span, std::move(g)});
   }
 
@@ -389,7 +424,9 @@ class Lowerer {
   // enables at most one branch, and the model names the branch execution must take.
   void lowerStmt(const ast::Stmt& s, const ast::If& i, gcl::Block& out) {
     if (!inOutline_) {
-      out.push_back({s.span, gcl::If{branches(i.branches)}});
+      gcl::If dijkstra{branches(i.branches)};
+      definedDivisions(guardsOf(dijkstra.branches), s.span, out);
+      out.push_back({s.span, std::move(dijkstra)});
       return;
     }
     std::string name = "if" + std::to_string(++ifIndex_);
@@ -428,6 +465,10 @@ class Lowerer {
       loop.boundSpan = d.bound->span;
     }
     loop.branches = branches(d.branches);
+    // The guards are evaluated before every iteration: on entry, and again after each body.
+    std::vector<Term> guards = guardsOf(loop.branches);
+    definedDivisions(guards, s.span, out);
+    for (auto& b : loop.branches) definedDivisions(guards, s.span, b.body);
     out.push_back({s.span, std::move(loop)});
   }
 
@@ -570,18 +611,21 @@ class Lowerer {
   static bool hasArithmetic(const Term& t) {
     bool found = false;
     walk(t, [&](const Term& u) {
-      if (u.kind() == Kind::Add || u.kind() == Kind::Sub || u.kind() == Kind::Mul || u.kind() == Kind::Neg) found = true;
+      if (u.kind() == Kind::Add || u.kind() == Kind::Sub || u.kind() == Kind::Mul || u.kind() == Kind::Neg ||
+          u.kind() == Kind::Div || u.kind() == Kind::Mod)
+        found = true;
       return !found;
     });
     return found;
   }
   void definedEffect(const std::string& action, const gcl::Block& effect, Span span, gcl::Block& out) {
-    const std::string origin = "the effect of `" + action + "`, whose arithmetic must not overflow 64 bits,";
+    const std::string origin = "the effect of `" + action + "`, whose arithmetic must not overflow 64 bits";
     auto require = [&](const Term& value, const std::vector<Binder>& binders, const Term& guard) {
       if (value.isBool() || provablyDefined(value) || !hasArithmetic(value)) return;
+      bool divides = !divisorsNonZero(value).isTrue();
       Term condition = eq(value, value);
       if (!binders.empty()) condition = forall(binders, guard.isTrue() ? condition : implies(guard, condition));
-      out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, origin}});
+      out.push_back({span, gcl::Assert{gcl::AssertKind::Requires, condition, origin + (divides ? " or divide by 0," : ",")}});
     };
     for (const auto& c : effect) {
       if (const auto* a = std::get_if<gcl::Assign>(&c.node)) {
@@ -680,6 +724,7 @@ class Lowerer {
   int loopIndex_ = 0;
   int ifIndex_ = 0;         // the outline's `if`s so far, which name their choice holes
   bool inOutline_ = false;  // an `if` here is the solver's choice, not Dijkstra's
+  bool inProgram_ = false;  // a teaching program: `div` and `mod` bring a definedness assert
 };
 
 }  // namespace
