@@ -10,9 +10,11 @@
 #include "frontend/frontend.h"
 #include "smt/validity.h"
 #include "wp/limits.h"
+#include "wp/explain.h"
 #include "wp/lower.h"
 #include "wp/obligations.h"
 #include "wp/report.h"
+#include "wp/search.h"
 #include "wp/smt2.h"
 
 namespace tampc::cli {
@@ -85,6 +87,7 @@ class Driver {
       : format_(format), steps_(steps), report_(format, steps, sources), axioms_(axioms), form_(form), smt2_(smt2),
         diags_(diags) {
     if (timeoutMs) {
+      timeoutSeconds_ = *timeoutMs / 1000;
       checker_.emplace(*timeoutMs);
       for (const auto& a : axioms) checker_->addAxiom(a);
     }
@@ -164,11 +167,39 @@ class Driver {
       report_.obligation(o, nullptr);
       return;
     }
+    // Z3 builds no model of a recursive definition, so where the claim's axioms have one, small
+    // states are tried first (wp/search.h); a state found there is exact, and Z3 is not asked.
+    std::vector<wp::Term> relevant = checker_->axiomsFor(o.formula);
+    bool searched = wp::searchHelps(o.formula, relevant);
+    if (searched) {
+      if (auto small = wp::searchSmallCounterexample(o.formula, relevant)) {
+        tally_.add(smt::Verdict::Fails);
+        wp::CheckOutcome outcome{"fails", {}, ""};
+        for (const auto& [name, value] : small->names) outcome.values.emplace_back(wp::print(name), value.text());
+        wp::SmallStateInterpretation state(*small, relevant);
+        explainFailure(o, state, outcome);
+        outcome.notes.push_back("found by evaluating small states with the functions the axioms define");
+        report_.obligation(o, &outcome);
+        return;
+      }
+    }
     smt::ValidityResult r = checker_->check(o.formula);
     tally_.add(r.verdict);
     wp::CheckOutcome outcome{smt::verdictName(r.verdict), {}, r.reason};
     for (const auto& v : r.counterexample) outcome.values.emplace_back(v.term, v.value);
+    if (wp::Interpretation* model = checker_->counterexample()) explainFailure(o, *model, outcome);
+    if (r.verdict == smt::Verdict::Unknown)
+      outcome.notes = wp::unknownAdvice(r.reason, o.formula, relevant, searched, timeoutSeconds_);
     report_.obligation(o, &outcome);
+  }
+
+  void explainFailure(const wp::Obligation& o, wp::Interpretation& counterexample, wp::CheckOutcome& outcome) {
+    wp::Explanation e = wp::explain(o, counterexample, format_, [this](wp::Span s) { return report_.place(s); });
+    outcome.failing = std::move(e.failing);
+    outcome.before = std::move(e.before);
+    outcome.after = std::move(e.after);
+    outcome.beforeLabel = std::move(e.beforeLabel);
+    outcome.afterLabel = std::move(e.afterLabel);
   }
 
   void finish() {
@@ -180,6 +211,7 @@ class Driver {
   wp::Report report_;
   std::vector<wp::Term> axioms_;
   std::optional<smt::ValidityChecker> checker_;
+  unsigned timeoutSeconds_ = 0;
   std::vector<wp::NamedFormula> formulas_;
   Tally tally_;
   wp::WpForm form_;

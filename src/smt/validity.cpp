@@ -5,6 +5,7 @@
 
 #include "smt/z3_backend.h"
 #include "wp/print.h"
+#include "wp/search.h"
 
 namespace tampc::smt {
 
@@ -30,36 +31,6 @@ std::vector<wp::Term> shownTerms(const wp::Term& claim) {
   return names;
 }
 
-std::set<std::string> symbolNames(const wp::Term& t) {
-  std::set<std::string> out;
-  for (const auto& use : wp::symbols(t)) out.insert(use.name);
-  return out;
-}
-
-// The axioms that share a symbol with the claim, directly or through other chosen axioms. The
-// others constrain only symbols the claim never mentions, so (being consistent) they cannot
-// change its validity; leaving them out lets Z3 build counterexamples without having to find a
-// model of, say, every axiom about `gcd` for a claim that does not mention `gcd`.
-std::vector<wp::Term> relevantAxioms(const std::vector<wp::Term>& axioms, const wp::Term& claim) {
-  std::set<std::string> wanted = symbolNames(claim);
-  std::vector<bool> chosen(axioms.size(), false);
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (std::size_t i = 0; i < axioms.size(); ++i) {
-      if (chosen[i]) continue;
-      std::set<std::string> names = symbolNames(axioms[i]);
-      bool shares = std::any_of(names.begin(), names.end(), [&](const std::string& n) { return wanted.count(n) > 0; });
-      if (!shares) continue;
-      chosen[i] = grew = true;
-      wanted.insert(names.begin(), names.end());
-    }
-  }
-  std::vector<wp::Term> out;
-  for (std::size_t i = 0; i < axioms.size(); ++i)
-    if (chosen[i]) out.push_back(axioms[i]);
-  return out;
-}
-
 }  // namespace
 
 struct ValidityChecker::Impl {
@@ -70,6 +41,31 @@ struct ValidityChecker::Impl {
   std::vector<wp::Term> axioms;
   // Made for the first claim, so that a file without obligations never loads Z3.
   std::unique_ptr<Z3ValidityChecker> z3;
+  // The last failed claim's model, read through Z3.
+  class Model : public wp::Interpretation {
+   public:
+    explicit Model(Z3ValidityChecker& z3) : z3_(z3) {}
+    wp::Value name(const wp::Term& t) override { return read(t); }
+    wp::Value apply(const wp::Term& application, const std::vector<wp::Value>& args) override {
+      std::vector<wp::Term> at;
+      for (const auto& v : args) {
+        if (v.kind == wp::Value::Kind::Int) at.push_back(wp::intConst(v.number));
+        else if (v.kind == wp::Value::Kind::Bool) at.push_back(wp::boolConst(v.number != 0));
+        else return wp::Value::unknown();  // a world value has no term to name it by
+      }
+      return read(wp::withArgs(application, std::move(at)));
+    }
+
+   private:
+    wp::Value read(const wp::Term& t) {
+      if (t.sort().base != wp::BaseSort::Int && t.sort().base != wp::BaseSort::Bool) return wp::Value::unknown();
+      std::string text = z3_.evaluate(t);
+      wp::Value v = wp::Value::parse(text);
+      return v.kind == wp::Value::Kind::Other ? wp::Value::unknown() : v;
+    }
+    Z3ValidityChecker& z3_;
+  };
+  std::unique_ptr<Model> model;
 };
 
 ValidityChecker::ValidityChecker(unsigned timeoutMs, wp::Arithmetic arithmetic)
@@ -85,7 +81,7 @@ ValidityResult ValidityChecker::check(const wp::Term& claim) {
   // formula (the smt2 script of `tampc wp` does the same), and the counterexample shows the
   // claim's own terms.
   std::vector<wp::Term> axioms;
-  for (const auto& a : relevantAxioms(impl_->axioms, claim)) axioms.push_back(wp::explicitDefinedness(a, impl_->arithmetic));
+  for (const auto& a : wp::relevantAxioms(impl_->axioms, claim)) axioms.push_back(wp::explicitDefinedness(a, impl_->arithmetic));
   wp::Term encoded = wp::explicitDefinedness(claim, impl_->arithmetic);
   wp::Term facts = wp::freeNameFacts(claim, impl_->arithmetic);
   if (!facts.isTrue()) encoded = wp::implies(facts, encoded);
@@ -98,6 +94,8 @@ ValidityResult ValidityChecker::check(const wp::Term& claim) {
     asked.push_back(world ? wp::eq(t, wp::noneConst(wp::Sort{t.sort().base, true})) : wp::falseTerm());
   }
   Z3Answer answer = impl_->z3->check(axioms, encoded, asked);
+  impl_->model.reset();
+  if (answer.verdict == Verdict::Fails) impl_->model = std::make_unique<Impl::Model>(*impl_->z3);
   ValidityResult result;
   result.verdict = answer.verdict;
   result.reason = std::move(answer.reason);
@@ -111,6 +109,12 @@ ValidityResult ValidityChecker::check(const wp::Term& claim) {
     result.counterexample.push_back({wp::print(shown[i]), std::move(value)});
   }
   return result;
+}
+
+wp::Interpretation* ValidityChecker::counterexample() { return impl_->model.get(); }
+
+std::vector<wp::Term> ValidityChecker::axiomsFor(const wp::Term& claim) const {
+  return wp::relevantAxioms(impl_->axioms, claim);
 }
 
 ValidityResult ValidityChecker::equivalent(const wp::Term& a, const wp::Term& b) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "wp/defined.h"
+#include "wp/evaluate.h"
 #include "wp/formula.h"
 
 namespace tampc::smt {
@@ -41,6 +42,13 @@ class ValidityChecker {
 
   void addAxiom(const wp::Term& axiom);
   ValidityResult check(const wp::Term& claim);
+  // After a check that failed: its counterexample, to evaluate the claim's parts in
+  // (wp/explain.h); valid until the next check. Null after any other answer. Names and
+  // functions are read by the claim's own encoding: an Int name, a function of Int arguments
+  // at given numbers.
+  wp::Interpretation* counterexample();
+  // The axioms given to Z3 for a claim (those sharing a symbol with it).
+  std::vector<wp::Term> axiomsFor(const wp::Term& claim) const;
   // Whether a ⇔ b (or a = b for terms) is valid: for tests of the rules and the simplifier.
   ValidityResult equivalent(const wp::Term& a, const wp::Term& b);
 

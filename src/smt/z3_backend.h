@@ -46,6 +46,9 @@ class Z3ValidityChecker {
   // Whether `claim` holds wherever `axioms` do; when it fails, the values of `shown` in the model.
   virtual Z3Answer check(const std::vector<wp::Term>& axioms, const wp::Term& claim,
                          const std::vector<wp::Term>& shown) = 0;
+  // The value of `t` in the model of the last check that failed (with model completion), as
+  // Z3Answer::values prints it; empty when there is no such model.
+  virtual std::string evaluate(const wp::Term& t) = 0;
 };
 
 struct Z3Backend {

@@ -35,12 +35,18 @@ class Builder {
     ctx.obligations = &nested_;
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
+    o.parts.hypothesis = hypothesis;
+    o.parts.body = block;
+    o.parts.goal = post;
     return o;
   }
 
   Obligation claim(std::string name, std::string equation, std::string description, const Term& hypothesis,
                    const Term& goal, Span span) {
-    return Obligation{std::move(name), std::move(equation), std::move(description), close(hypothesis, goal), span, {}, 0};
+    Obligation o{std::move(name), std::move(equation), std::move(description), close(hypothesis, goal), span, {}, 0};
+    o.parts.hypothesis = hypothesis;
+    o.parts.goal = goal;
+    return o;
   }
 
  private:
@@ -71,10 +77,30 @@ void preserve(Builder& builder, const std::string& name, const Term& hypothesis,
   out.push_back(builder.make(name, equation, "the body keeps the invariant", hypothesis, body, invariant, span));
 }
 
-// Obligations of this loop get its index; those of loops nested in it keep theirs.
-void markLoop(std::vector<Obligation>& out, std::size_t first, int index) {
-  for (std::size_t i = first; i < out.size(); ++i)
-    if (out[i].loop == 0) out[i].loop = index;
+// Obligations of this loop get its index; those of loops nested in it keep theirs. Each is
+// told what its goal is, for the counterexample's words (explain.h).
+void markLoop(std::vector<Obligation>& out, std::size_t first, const gcl::Do& loop, const std::string& ghost = {}) {
+  const std::string prefix = "loop" + std::to_string(loop.index) + ".";
+  for (std::size_t i = first; i < out.size(); ++i) {
+    Obligation& o = out[i];
+    if (o.loop != 0) continue;
+    o.loop = loop.index;
+    std::string kind = o.name.substr(prefix.size());
+    if (kind == "exit") {
+      o.parts.what = "the loop's postcondition";
+    } else if (kind.ends_with("guards")) {
+      o.parts.what = "the disjunction of the guards";
+      o.parts.goalSpan = o.span;
+    } else if (kind.starts_with("preserve")) {
+      o.parts.what = "the invariant";
+      o.parts.goalSpan = loop.invariantSpan;
+    } else {  // bound, decrease
+      o.parts.what = "the bound's condition";
+      o.parts.goalSpan = loop.boundSpan;
+      o.parts.bound = loop.bound;
+      if (kind == "decrease") o.parts.ghost = ghost;
+    }
+  }
 }
 
 // The targets the block may assign, each once: program variables, state variables and state
@@ -168,7 +194,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   }
 
   if (loop.bound.isNull()) {
-    markLoop(out, first, loop.index);
+    markLoop(out, first, loop);
     return;
   }
   Span boundSpan = loop.boundSpan.valid() ? loop.boundSpan : loopSpan;
@@ -188,7 +214,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   Builder decreaseBuilder(framing, out);
   out.push_back(decreaseBuilder.make(prefix + ".decrease", "2.65", "every iteration decreases the bound", pAndBB,
                                      decrease, compare(Kind::Lt, t, t0), boundSpan));
-  markLoop(out, first, loop.index);
+  markLoop(out, first, loop, t0.name());
 }
 
 namespace {
@@ -205,6 +231,7 @@ std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx)
                            : "the precondition guarantees the postcondition",
                    ctx.simplify ? claimOf(program.pre, entry) : implies(program.pre, entry),
                    program.preSpan.valid() ? program.preSpan : program.span, std::move(steps), 0};
+  first.parts = Obligation::Parts{program.pre, program.body, program.post, "the postcondition", program.postSpan, {}, {}};
   std::vector<Obligation> out{std::move(first)};
   // Loops are met last-first by the backward computation; list them in source order, keeping
   // each loop's own order (exit, preserve, bound, decrease).

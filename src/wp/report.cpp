@@ -1,5 +1,7 @@
 #include "wp/report.h"
 
+#include <algorithm>
+
 #include "wp/limits.h"
 
 namespace tampc::wp {
@@ -100,17 +102,45 @@ void Report::obligation(const Obligation& o, const CheckOutcome* outcome) {
     }
     if (!outcome->reason.empty()) verdict += " (" + outcome->reason + ")";
   }
+  std::vector<std::string> details = outcome != nullptr ? detailLines(*outcome) : std::vector<std::string>{};
   if (format_ == Format::Latex) {
     out_ += "\\noindent\\texttt{" + words(o.name) + "}" + words(title.substr(o.name.size())) + "\n";
     out_ += shown ? display("", o.formula) : "\\noindent " + words(omitted) + "\\par\n";
     if (!verdict.empty()) out_ += "\\noindent\\textit{" + words(verdict) + "}\\par\n";
+    for (const auto& d : details) out_ += "\\noindent\\quad " + words(d) + "\\par\n";
     if (steps_) derivation(o.steps, "");
     return;
   }
   out_ += "  " + title + "\n";
   out_ += "    " + (shown ? lines(o.formula, 4) : omitted) + "\n";
   if (!verdict.empty()) out_ += "    " + verdict + "\n";
+  for (const auto& d : details) out_ += "      " + d + "\n";
   if (steps_) derivation(o.steps, "    ");
+}
+
+// Under the verdict: the false conjunct, the states before and after (the before state only
+// for what the counterexample line does not show: array values read inside quantifiers), notes.
+std::vector<std::string> Report::detailLines(const CheckOutcome& c) const {
+  auto state = [](const std::vector<std::pair<std::string, std::string>>& values) {
+    std::string out;
+    for (const auto& [term, value] : values) out += (out.empty() ? "" : ", ") + term + " = " + value;
+    return out;
+  };
+  std::vector<std::string> out;
+  if (!c.failing.empty()) out.push_back(c.failing);
+  if (!c.after.empty()) {
+    std::size_t width = std::max(c.beforeLabel.size(), c.afterLabel.size()) + 1;
+    auto label = [&](const std::string& l) { return l + ":" + std::string(width - l.size(), ' '); };
+    out.push_back(label(c.beforeLabel) + state(c.before));
+    out.push_back(label(c.afterLabel) + state(c.after));
+  } else {
+    std::vector<std::pair<std::string, std::string>> extra;
+    for (const auto& v : c.before)
+      if (std::find(c.values.begin(), c.values.end(), v) == c.values.end()) extra.push_back(v);
+    if (!extra.empty()) out.push_back("also: " + state(extra));
+  }
+  for (const auto& n : c.notes) out.push_back(n);
+  return out;
 }
 
 void Report::bare(const Term& wp, const std::vector<Step>& steps) {

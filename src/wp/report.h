@@ -18,6 +18,12 @@ struct CheckOutcome {
   std::string verdict;                                       // "valid", "fails", "unknown"
   std::vector<std::pair<std::string, std::string>> values;   // counterexample: term, value
   std::string reason;                                        // why unknown
+  // How a failure reads (explain.h): the false conjunct, the state before and after; and for an
+  // unknown, why and what to try. Each a line of its own under the verdict.
+  std::string failing;
+  std::vector<std::pair<std::string, std::string>> before, after;
+  std::string beforeLabel, afterLabel;
+  std::vector<std::string> notes;
 };
 
 class Report {
@@ -32,13 +38,14 @@ class Report {
   void bare(const Term& wp, const std::vector<Step>& steps);
 
   const std::string& text() const { return out_; }
+  std::string place(Span span) const;  // "line 12", or empty
 
  private:
-  std::string place(Span span) const;
   std::string math(const Term& t) const;
   std::string display(const std::string& prefix, const Term& t) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
   std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
+  std::vector<std::string> detailLines(const CheckOutcome& c) const;
   void derivation(const std::vector<Step>& steps, const std::string& indent);
 
   Format format_;

@@ -48,6 +48,20 @@ struct Obligation {
   std::vector<Step> steps;  // the derivation of its wp parts, when asked for
   int loop = 0;             // the loop (gcl::Do::index) it belongs to; 0 for init/post
   bool passive = false;     // in passive form (passive.h): fresh names, not simplified
+  // What a counterexample is read against (explain.h): the claim is `hypothesis ⇒ wp(body,
+  // goal)`, `goal` being `what` ("the invariant"), written at goalSpan; for a `decrease`,
+  // `bound` is the bound and `ghost` the name that keeps its value from before the body. A null
+  // goal: only the formula is known (its consequent's conjuncts are read instead).
+  struct Parts {
+    Term hypothesis;
+    gcl::Block body;
+    Term goal;
+    std::string what;
+    Span goalSpan;
+    Term bound;
+    std::string ghost;
+  };
+  Parts parts;
 };
 
 class PassiveNames;

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "smt/z3/formula_to_z3.h"
@@ -63,6 +64,7 @@ class Z3Validity final : public Z3ValidityChecker {
   Z3Answer check(const std::vector<wp::Term>& axioms, const wp::Term& claim,
                  const std::vector<wp::Term>& shown) override {
     Z3Answer answer;
+    model_.reset();
     z3::solver solver(ctx_);
     z3::params p(ctx_);
     p.set("timeout", timeoutMs_);
@@ -83,6 +85,7 @@ class Z3Validity final : public Z3ValidityChecker {
         answer.verdict = Verdict::Fails;
         z3::model model = solver.get_model();
         for (const auto& t : shown) answer.values.push_back(valueText(model.eval(toZ3_.translate(t), true)));
+        model_.emplace(model);
         break;
       }
       case z3::unknown:
@@ -97,10 +100,16 @@ class Z3Validity final : public Z3ValidityChecker {
     return answer;
   }
 
+  std::string evaluate(const wp::Term& t) override {
+    if (!model_) return "";
+    return valueText(model_->eval(toZ3_.translate(t), true));
+  }
+
  private:
   unsigned timeoutMs_;
   z3::context ctx_;
   FormulaToZ3 toZ3_;
+  std::optional<z3::model> model_;  // of the last claim that failed
 };
 
 }  // namespace
