@@ -21,6 +21,8 @@
 
 namespace tampc::wp {
 
+using frontend::Span;
+
 struct Value {
   enum class Kind : std::uint8_t { Unknown, Int, Bool, Other };  // Other: a world value, by name
   Kind kind = Kind::Unknown;

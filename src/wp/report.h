@@ -20,10 +20,10 @@ struct CheckOutcome {
   std::string reason;                                        // why unknown
   // How a failure reads (explain.h): the false conjunct, the state before and after; and for an
   // unknown, why and what to try. Each a line of its own under the verdict.
-  std::string failing;
-  std::vector<std::pair<std::string, std::string>> before, after;
-  std::string beforeLabel, afterLabel;
-  std::vector<std::string> notes;
+  std::string failing{};
+  std::vector<std::pair<std::string, std::string>> before{}, after{};
+  std::string beforeLabel{}, afterLabel{};
+  std::vector<std::string> notes{};
 };
 
 class Report {

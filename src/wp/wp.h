@@ -61,7 +61,7 @@ struct Obligation {
     Term bound;
     std::string ghost;
   };
-  Parts parts;
+  Parts parts{};
 };
 
 class PassiveNames;
