@@ -41,6 +41,17 @@ std::vector<Term> programNames(const Obligation& o) {
   return out;
 }
 
+bool reads(const Term& t, const Term& name) {
+  if (t.isNull()) return false;
+  if (name.kind() == Kind::Var) return occursFree(name.name(), t);
+  bool found = false;
+  walk(t, [&](const Term& s) {
+    if (s.kind() == Kind::App && s.arity() == 0 && s.name() == name.name()) found = true;
+    return !found;
+  });
+  return found;
+}
+
 Format wordsFormat(Format f) { return f == Format::Latex ? Format::Text : f; }
 
 class Explainer {
@@ -49,8 +60,11 @@ class Explainer {
       : o_(o), model_(model), format_(wordsFormat(format)), place_(place), names_(programNames(o)) {}
 
   Explanation explain() {
+    // Before the statements, only what the claim reads: a name they assign first has no
+    // meaning there (the model gives it some value).
     Evaluator before(model_);
     for (const auto& n : names_) {
+      if (!reads(o_.formula, n) && !reads(o_.parts.hypothesis, n)) continue;
       Value v = before.eval(n);
       if (v.known()) e_.before.emplace_back(print(n, format_), v.text());
     }

@@ -72,7 +72,7 @@ struct SmallState {
 
 struct SearchLimits {
   std::int64_t magnitude = 16;      // |x| for names; arrays take values up to this too
-  std::uint64_t budget = 4'000'000; // evaluator nodes over the whole search
+  std::uint64_t budget = 100'000;  // evaluator nodes over the whole search
 };
 
 // Whether the search has anything to add for this claim: its relevant axioms define a function
