@@ -251,12 +251,12 @@ std::vector<std::string> unknownAdvice(const std::string& reason, const Term& cl
   }
   std::vector<std::string> cures;
   if (!quantified.empty() || hasQuantifier(claim))
-    cures.push_back("state the fact the proof needs as a lemma (`axiom forall n: Int. ...`)");
+    cures.push_back("the fact the proof needs as a lemma (`axiom forall n: Int. ...`)");
   if (nonlinear) cures.push_back("a lemma about the product, or an invariant that names it");
   cures.push_back("a stronger invariant or a smaller bound");
   if (reason == "timeout") cures.push_back("a longer `--timeout`");
   std::string line = "try: " + cures.front();
-  for (std::size_t i = 1; i < cures.size(); ++i) line += (i + 1 == cures.size() ? ", or " : ", ") + cures[i];
+  for (std::size_t i = 1; i < cures.size(); ++i) line += "; " + cures[i];
   out.push_back(line);
   return out;
 }
