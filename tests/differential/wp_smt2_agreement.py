@@ -37,7 +37,11 @@ def smt2_verdicts(tampc, z3, path):
     script = subprocess.run([tampc, "wp", path, "--format", "smt2"], capture_output=True, text=True, timeout=300)
     if script.returncode != 0:
         return {}
-    answer = subprocess.run([z3, "-in", "-T:60"], input=script.stdout, capture_output=True, text=True, timeout=300)
+    # -t: each query's own limit, as --check has one: a program whose false obligation z3
+    # cannot refute (a recursive definition, outlines/teaching/fib_broken.tp) answers `unknown`
+    # there and the script goes on to the next, instead of spending -T on it.
+    answer = subprocess.run([z3, "-in", "-T:60", "-t:10000"], input=script.stdout, capture_output=True, text=True,
+                            timeout=300)
     verdicts, name = {}, None
     meaning = {"unsat": "valid", "sat": "fails", "unknown": "unknown", "timeout": "unknown"}
     for line in answer.stdout.splitlines():

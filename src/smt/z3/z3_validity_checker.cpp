@@ -95,6 +95,9 @@ class Z3Validity final : public Z3ValidityChecker {
         // between steps; for the user both are the timeout they set.
         // The watchdog's interrupt says `interrupted`.
         if (answer.reason == "canceled" || answer.reason == "interrupted") answer.reason = "timeout";
+        // `(incomplete quantifiers)`: the verdict line puts its own parentheses round it.
+        if (answer.reason.size() > 2 && answer.reason.front() == '(' && answer.reason.back() == ')')
+          answer.reason = answer.reason.substr(1, answer.reason.size() - 2);
         break;
     }
     return answer;
