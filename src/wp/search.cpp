@@ -324,14 +324,14 @@ bool holdsOnSmallInstances(const Term& lemma, Definitions& defs, std::int64_t ma
     binders = lemma.binders();
     body = lemma.body();
   }
-  if (binders.size() > 2) return true;  // too many instances to try; the fixed-point check below still applies
+  if (binders.size() > 2) return false;  // too many instances to try: not known to be consistent
   std::map<std::string, Value> bound;
   std::function<bool(std::size_t)> each = [&](std::size_t k) {
     if (k == binders.size()) {
       RuleScope scope(defs, bound);
       return !Evaluator(scope, 100000).eval(body).isFalse();
     }
-    if (binders[k].sort.base != BaseSort::Int) return true;
+    if (binders[k].sort.base != BaseSort::Int) return false;
     for (std::int64_t v = -magnitude; v <= magnitude; ++v) {
       bound[binders[k].name] = Value::ofInt(v);
       if (!each(k + 1)) return false;
