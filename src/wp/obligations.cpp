@@ -41,12 +41,18 @@ class Builder {
     Term goal = wp(block, post, ctx);
     o.formula = close(hypothesis, goal);
     for (auto& a : asserts) closeAssert(a, hypothesis, a.formula, ctx);
+    o.parts.hypothesis = hypothesis;
+    o.parts.body = block;
+    o.parts.goal = post;
     return o;
   }
 
   Obligation claim(std::string name, std::string equation, std::string description, const Term& hypothesis,
                    const Term& goal, Span span) {
-    return Obligation{std::move(name), std::move(equation), std::move(description), close(hypothesis, goal), span, {}, 0};
+    Obligation o{std::move(name), std::move(equation), std::move(description), close(hypothesis, goal), span, {}, 0};
+    o.parts.hypothesis = hypothesis;
+    o.parts.goal = goal;
+    return o;
   }
 
  private:
@@ -78,12 +84,32 @@ void preserve(Builder& builder, const std::string& name, const Term& hypothesis,
 }
 
 // Obligations of this loop get its index and its place; those of loops nested in it keep theirs,
-// and those of its asserts and intermediate assertions keep their places.
-void markLoop(std::vector<Obligation>& out, std::size_t first, int index, Span loopSpan) {
+// and those of its asserts and intermediate assertions keep their places. Each of the loop's own
+// is told what its goal is, for the counterexample's words (explain.h).
+void markLoop(std::vector<Obligation>& out, std::size_t first, const gcl::Do& loop, Span loopSpan,
+              const std::string& ghost = {}) {
+  const std::string prefix = "loop" + std::to_string(loop.index) + ".";
   for (std::size_t i = first; i < out.size(); ++i) {
-    if (out[i].loop != 0) continue;
-    out[i].loop = index;
-    if (out[i].position == 0) out[i].position = loopSpan.begin;
+    Obligation& o = out[i];
+    if (o.loop != 0) continue;
+    o.loop = loop.index;
+    if (o.position == 0) o.position = loopSpan.begin;
+    if (!o.name.starts_with(prefix)) continue;  // an assert or assertion in the body: its own words
+    std::string kind = o.name.substr(prefix.size());
+    if (kind == "exit") {
+      o.parts.what = "the loop's postcondition";
+    } else if (kind.ends_with("guards")) {
+      o.parts.what = "the disjunction of the guards";
+      o.parts.goalSpan = o.span;
+    } else if (kind.starts_with("preserve")) {
+      o.parts.what = "the invariant";
+      o.parts.goalSpan = loop.invariantSpan;
+    } else {  // bound, decrease
+      o.parts.what = "the bound's condition";
+      o.parts.goalSpan = loop.boundSpan;
+      o.parts.bound = loop.bound;
+      if (kind == "decrease") o.parts.ghost = ghost;
+    }
   }
 }
 
@@ -178,7 +204,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   }
 
   if (loop.bound.isNull()) {
-    markLoop(out, first, loop.index, loopSpan);
+    markLoop(out, first, loop, loopSpan);
     return;
   }
   Span boundSpan = loop.boundSpan.valid() ? loop.boundSpan : loopSpan;
@@ -198,7 +224,7 @@ void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, Wp
   Builder decreaseBuilder(framing, out);
   out.push_back(decreaseBuilder.make(prefix + ".decrease", "2.65", "every iteration decreases the bound", pAndBB,
                                      decrease, compare(Kind::Lt, t, t0), boundSpan));
-  markLoop(out, first, loop.index, loopSpan);
+  markLoop(out, first, loop, loopSpan, t0.name());
 }
 
 void closeAssert(PendingAssert& p, const Term& hypothesis, const Term& formula, WpContext& context) {
@@ -263,6 +289,7 @@ std::vector<Obligation> obligationsIn(const ProgramSpec& program, WpContext ctx)
                                 : "the precondition establishes the first loop's invariant or intermediate assertion",
                    ctx.simplify ? claimOf(program.pre, entry) : implies(program.pre, entry),
                    program.preSpan.valid() ? program.preSpan : program.span, std::move(steps), 0};
+  first.parts = Obligation::Parts{program.pre, program.body, program.post, "the postcondition", program.postSpan, {}, {}};
   std::vector<Obligation> out{std::move(first)};
   // Loops and asserts are met last-first by the backward computation; list them in source
   // order, keeping each loop's own order (exit, preserve, bound, decrease).
