@@ -81,8 +81,8 @@ struct Tally {
 class Driver {
  public:
   Driver(wp::Format format, bool steps, std::optional<unsigned> timeoutMs, const frontend::SourceManager& sources,
-         const std::vector<wp::Term>& axioms, wp::WpForm form, bool smt2, frontend::Diagnostics& diags)
-      : format_(format), steps_(steps), report_(format, steps, sources), axioms_(axioms), form_(form), smt2_(smt2),
+         const std::vector<wp::Term>& axioms, wp::WpForm form, bool smt2, bool standalone, frontend::Diagnostics& diags)
+      : format_(format), steps_(steps), report_(format, steps, sources, standalone), axioms_(axioms), form_(form), smt2_(smt2),
         diags_(diags) {
     if (timeoutMs) {
       checker_.emplace(*timeoutMs);
@@ -132,6 +132,7 @@ class Driver {
   }
 
   std::string report() const { return report_.text(); }
+  std::string document(const std::string& title) const { return report_.document(title); }
   std::string smt2(const std::string& comment) const { return wp::smt2Script(axioms_, formulas_, comment); }
   int exitCode() const { return diags_.hasErrors() ? kExitBadInput : tally_.exitCode(); }
 
@@ -203,6 +204,8 @@ int runWp(const Args& args) {
   if (!statementMode && args.positional.size() != 1) return usage("`wp` takes exactly one file");
   if (smt2 && args.has("check")) return usage("`--check` prints verdicts; run the `--format smt2` script with `z3 -in` instead");
   if (smt2 && args.has("steps")) return usage("`--steps` shows a derivation, which `--format smt2` cannot");
+  bool standalone = args.has("standalone");
+  if (standalone && format != wp::Format::Latex) return usage("`--standalone` writes a LaTeX document; add `--format latex`");
   std::optional<unsigned> timeoutMs;
   if (args.has("check")) {
     timeoutMs = 10000;
@@ -237,7 +240,7 @@ int runWp(const Args& args) {
   if (formName == "expanded") form = wp::WpForm::Expanded;
   else if (formName == "passive") form = wp::WpForm::Passive;
   else if (formName != "auto") return usage("`--form " + formName + "` is not known; use auto, expanded or passive");
-  Driver driver(format, args.has("steps"), timeoutMs, sources, lowered.axioms, form, smt2, diags);
+  Driver driver(format, args.has("steps"), timeoutMs, sources, lowered.axioms, form, smt2, standalone, diags);
   try {
     if (statementMode) driver.statement(lowered.programs.front());
     else driver.file(lowered);
@@ -246,7 +249,9 @@ int runWp(const Args& args) {
   }
   diags.flush();
   if (diags.hasErrors()) return kExitBadInput;
-  std::string text = smt2 ? driver.smt2("tampc wp " + origin) : driver.report();
+  std::string text = smt2         ? driver.smt2("tampc wp " + origin)
+                     : standalone ? driver.document("tampc wp " + origin)
+                                  : driver.report();
 
   if (!writeResult(args, text)) return kExitBadInput;
   return driver.exitCode();

@@ -48,12 +48,13 @@ const std::vector<Command>& commands() {
       {"world", "tampc world --domain D [--scene S] [--emit text|json|tp|svg|html]",
        {kDomain, kScene, kOutput, {"emit", true, false, "text (default), json, tp, svg or html", ""}},
        runWorld},
-      {"wp", "tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2]\n"
+      {"wp", "tampc wp FILE.tp [--check] [--steps] [--format text|unicode|latex|smt2] [--standalone]\n"
              "       tampc wp --stmt STMTS --post EXPR [--decl 'x: Int, ...']",
        {kInclude, kOutput,
         {"check", false, false, "have Z3 decide every obligation", ""},
         {"steps", false, false, "show the derivation rule by rule", ""},
         {"format", true, false, "text (default), unicode, latex or smt2", ""},
+        {"standalone", false, false, "with --format latex: a whole document for pdflatex", ""},
         {"stmt", true, false, "statements to transform instead of a file", "", "STMTS"},
         {"post", true, false, "the postcondition for --stmt", "", "EXPR"},
         {"decl", true, false, "declarations for --stmt, e.g. 'x: Int, y: Int'", "", "DECLS"},

@@ -54,6 +54,10 @@ class Printer {
 
   std::string name(const std::string& n) const { return format_ == Format::Latex ? latexName(n) : n; }
 
+  // `?` is a closing symbol in math mode: `\land ?\mathit{p}` set it as punctuation after the
+  // operator ("∧?p"). As an ordinary symbol it stays part of the name.
+  std::string hole(const std::string& n) const { return (format_ == Format::Latex ? "\\mathord{?}" : "?") + name(n); }
+
   std::string sortText(Sort s) const {
     std::string text = frontend::ast::sortName(s);
     return format_ == Format::Latex ? "\\mathrm{" + text + "}" : text;
@@ -125,7 +129,7 @@ class Printer {
       case Kind::BoolConst: return constant(t.boolValue());
       case Kind::NoneConst: return format_ == Format::Latex ? "\\mathsf{none}" : "none";
       case Kind::Var: return name(t.name());
-      case Kind::Hole: return "?" + name(t.name());
+      case Kind::Hole: return hole(t.name());
       case Kind::App: return t.arity() == 0 ? name(t.name()) : call(name(t.name()), t.args());
       case Kind::Ite: return call(format_ == Format::Latex ? "\\mathrm{ite}" : "ite", t.args());
       case Kind::Not:
@@ -234,7 +238,7 @@ std::string print(const gcl::Command& command, Format f) {
         } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
           std::string out = keyword(f, "hole");
           for (std::size_t i = 0; i < c.holes.size(); ++i)
-            out += (i > 0 ? ", ?" : sp + "?") + p.name(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
+            out += (i > 0 ? ", " : sp) + p.hole(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
           return out;
         } else if constexpr (std::is_same_v<T, gcl::Call>) {
           return p.name(c.action) + "(" + printTerms(p, c.args) + ")";

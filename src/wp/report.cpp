@@ -1,11 +1,13 @@
 #include "wp/report.h"
 
+#include <algorithm>
+
 #include "wp/limits.h"
 
 namespace tampc::wp {
 
-Report::Report(Format format, bool steps, const frontend::SourceManager& sources)
-    : format_(format), steps_(steps), sources_(sources) {}
+Report::Report(Format format, bool steps, const frontend::SourceManager& sources, bool standalone)
+    : format_(format), steps_(steps), standalone_(standalone), sources_(sources) {}
 
 std::string Report::place(Span span) const {
   if (!span.valid()) return "";
@@ -18,18 +20,39 @@ std::string Report::math(const Term& t) const { return print(t, format_); }
 // it is broken where the text printer breaks it (before the top-level `&&` and `==>`) and set as
 // a one-column array, which needs no package.
 std::string Report::display(const std::string& prefix, const Term& t) const {
+  return "\\[ \\begin{array}{l} " + prefix + latexRows(t, "\\quad") + " \\end{array} \\]\n";
+}
+
+// The rows of a broken LaTeX formula, joined by `\\`. The printer indents a consequent's
+// conjuncts deeper than the antecedent's; each depth of indentation becomes one more `\quad`
+// (after `lead`, which starts every continuation row), so `\Rightarrow C` / `\land D` keep the
+// shape of the text form instead of lining D up with the antecedent.
+std::string Report::latexRows(const Term& t, const std::string& lead) const {
   std::string broken = printLines(t, Format::Latex, 0, 70);
-  std::string rows;
-  std::size_t start = 0;
-  while (start <= broken.size()) {
+  std::vector<std::pair<std::size_t, std::string>> rows;  // indentation, text
+  std::vector<std::size_t> depths;
+  for (std::size_t start = 0; start <= broken.size();) {
     std::size_t end = broken.find('\n', start);
     if (end == std::string::npos) end = broken.size();
     std::string row = broken.substr(start, end - start);
-    row.erase(0, row.find_first_not_of(' '));
-    rows += rows.empty() ? prefix + row : " \\\\\n  \\quad {} " + row;  // `{}` gives the leading operator its spacing
+    std::size_t indent = std::min(row.find_first_not_of(' '), row.size());
+    rows.emplace_back(indent, row.substr(indent));
+    if (std::find(depths.begin(), depths.end(), indent) == depths.end()) depths.push_back(indent);
     start = end + 1;
   }
-  return "\\[ \\begin{array}{l} " + rows + " \\end{array} \\]\n";
+  std::sort(depths.begin(), depths.end());
+  std::string out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (i == 0) {
+      out += rows[i].second;
+      continue;
+    }
+    auto level = std::find(depths.begin(), depths.end(), rows[i].first) - depths.begin();
+    out += " \\\\\n  " + lead;
+    for (long k = 0; k < level; ++k) out += "\\quad";
+    out += " {} " + rows[i].second;  // `{}` gives the leading operator its spacing
+  }
+  return out;
 }
 
 std::string Report::lines(const Term& t, std::size_t indent) const { return printLines(t, format_, indent); }
@@ -37,8 +60,10 @@ std::string Report::lines(const Term& t, std::size_t indent) const { return prin
 std::string Report::words(const std::string& s) const {
   if (format_ != Format::Latex) return s;
   std::string out;
+  bool code = false;  // inside `...`: code, set in typewriter type (a backtick would print as ‘)
   for (char c : s) {
     switch (c) {
+      case '`': out += code ? "}" : "\\texttt{"; code = !code; break;
       case '\\': out += "\\textbackslash{}"; break;
       case '{': case '}': case '_': case '#': case '&': case '%': case '$': out += std::string("\\") + c; break;
       case '^': out += "\\^{}"; break;
@@ -49,12 +74,15 @@ std::string Report::words(const std::string& s) const {
       default: out += c;
     }
   }
+  if (code) out += "}";
   return out;
 }
 
 void Report::heading(const std::string& kind, const std::string& signature) {
   if (format_ == Format::Latex) {
-    out_ += "\\paragraph{" + kind + " \\texttt{" + words(signature) + "}}\n";
+    // A heading of its own line (`\paragraph` ran the first obligation into it): a numbered
+    // section in a whole document, an unnumbered third-level heading in a fragment to `\input`.
+    out_ += std::string(standalone_ ? "\\section{" : "\\subsubsection*{") + kind + " \\texttt{" + words(signature) + "}}\n";
   } else {
     if (!first_) out_ += "\n";
     out_ += kind + " " + signature + "\n";
@@ -123,30 +151,104 @@ void Report::summary(const std::string& line) {
   out_ += format_ == Format::Latex ? "\\noindent " + words(line) + "\\par\n" : "\n" + line + "\n";
 }
 
+namespace {
+
+// A rule of the calculus as the thesis (chapter 2.1.2) names and states it, for the head of each
+// step; the key is Step::rule. Rules of tampc's own (function updates, calls) have no number.
+struct RuleText {
+  const char* key;
+  const char* name;
+  const char* text;     // the rule in the language's syntax (text and unicode)
+  const char* latex;
+};
+
+const RuleText kRules[] = {
+    {"skip", "identity", "wp(skip, R) = R", "\\mathrm{wp}(\\mathbf{skip}, R) = R"},
+    {"abort", "abort", "wp(abort, R) = false", "\\mathrm{wp}(\\mathbf{abort}, R) = \\mathrm{false}"},
+    {"assignment", "assignment, by substitution", "wp(x := E, R) = R[x := E]",
+     "\\mathrm{wp}(x \\mathrel{:=} E, R) = R[x \\mathrel{:=} E]"},
+    {"function update", "function update", "wp(f(a) := E, R) = R[f(t) := ite(t == a, E, f(t))]",
+     "\\mathrm{wp}(f(a) \\mathrel{:=} E, R) = R[f(t) \\mathrel{:=} \\mathrm{ite}(t = a, E, f(t))]"},
+    {"sequence", "functional composition", "wp(S1; S2, R) = wp(S1, wp(S2, R))",
+     "\\mathrm{wp}(S_1; S_2, R) = \\mathrm{wp}(S_1, \\mathrm{wp}(S_2, R))"},
+    {"if", "alternative", "wp(IF, R) = (B1 || ... || Bn) && (B1 ==> wp(S1, R)) && ... && (Bn ==> wp(Sn, R))",
+     "\\mathrm{wp}(\\mathit{IF}, R) = BB \\land (B_1 \\Rightarrow \\mathrm{wp}(S_1, R)) \\land \\dots \\land (B_n "
+     "\\Rightarrow \\mathrm{wp}(S_n, R))"},
+    {"loop invariant", "repetition", "P ==> wp(DO, P && !BB): the loop stands for its invariant P",
+     "P \\Rightarrow \\mathrm{wp}(\\mathit{DO}, P \\land \\lnot BB)"},
+};
+
+const RuleText* ruleText(const std::string& key) {
+  for (const auto& r : kRules)
+    if (key == r.key) return &r;
+  return nullptr;
+}
+
+// The steps that step `i` combines: those one level deeper, back to the previous step at its
+// level or above (steps are recorded innermost first).
+std::vector<std::size_t> parts(const std::vector<Step>& steps, std::size_t i) {
+  std::vector<std::size_t> out;
+  for (std::size_t j = i; j-- > 0 && steps[j].depth > steps[i].depth;)
+    if (steps[j].depth == steps[i].depth + 1) out.insert(out.begin(), j);
+  return out;
+}
+
+}  // namespace
+
+// A derivation in the calculational layout of Dijkstra and Gries: each step names its rule and
+// states it, then `wp(S, R)`, `= { hint }` and the formula the rule writes, and, as a step of its
+// own, `= { simplification }` and the simplified formula, so what the calculus gives and what the
+// simplifier tidies stay apart. Steps are numbered; a rule that combines others cites them.
 void Report::derivation(const std::vector<Step>& steps, const std::string& indent) {
   if (steps.empty()) return;
   bool latex = format_ == Format::Latex;
-  out_ += latex ? "\\begin{itemize}\n" : indent + "derivation:\n";
-  for (const auto& s : steps) {
-    std::string rule = s.rule + (s.equation.empty() ? "" : " (" + s.equation + ")");
-    std::string pad = indent + std::string(2 + 2 * static_cast<std::size_t>(s.depth), ' ');
-    std::string wpOf = "wp(" + s.command + ", " + math(s.post) + ")";
+  out_ += latex ? "\\begin{enumerate}\n" : indent + "derivation (innermost statement first):\n";
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Step& s = steps[i];
+    const RuleText* rule = ruleText(s.rule);
+    std::string name = (rule != nullptr ? std::string(rule->name) : s.rule) + (s.equation.empty() ? "" : " (" + s.equation + ")");
+    // The hint: the rule's number, the substitution it makes, the steps it builds on.
+    std::string head = s.equation.empty() ? s.rule : s.equation;
+    std::string substitution = s.rule == "assignment" ? "R[" + s.command + "]" : "";
+    std::string cite;
+    std::vector<std::size_t> from = parts(steps, i);
+    for (std::size_t k = 0; k < from.size(); ++k)
+      cite += (k == 0 ? from.size() == 1 ? "with step " : "with steps " : k + 1 == from.size() ? " and " : ", ") +
+              std::to_string(from[k] + 1);
+    std::string hint = head + (substitution.empty() ? "" : ", " + substitution) + (cite.empty() ? "" : ", " + cite);
+    bool simplified = !s.result.isNull() && s.result != s.raw;
     if (latex) {
-      out_ += "\\item " + words(rule) + ": $\\mathrm{wp}(" + s.command + ",\\ " + math(s.post) + ")";
-      if (!s.raw.isNull()) out_ += " = " + math(s.raw);
-      if (!s.result.isNull() && s.result != s.raw) out_ += " = " + math(s.result);
-      out_ += "$\n";
+      out_ += "\\item " + words(name) + (rule != nullptr ? std::string(": $") + rule->latex + "$" : "") + "\n";
+      out_ += "\\[ \\begin{array}{@{}ll@{}} & \\mathrm{wp}(" + s.command + ",\\ " + latexRows(s.post, "& \\quad") + ") \\\\\n";
+      std::string latexHint = "\\mbox{" + words(head) + "}" + (substitution.empty() ? "" : ",\\ " + substitution) +
+                              (cite.empty() ? "" : "\\mbox{, " + words(cite) + "}");
+      out_ += "  = & \\quad \\{\\ " + latexHint + "\\ \\} \\\\\n  & " + latexRows(s.raw, "& \\quad");
+      if (simplified) out_ += " \\\\\n  = & \\quad \\{\\ \\mbox{simplification}\\ \\} \\\\\n  & " + latexRows(s.result, "& \\quad");
+      out_ += " \\end{array} \\]\n";
       continue;
     }
-    if (s.raw.isNull()) {  // a sequence: its parts follow, last first
-      out_ += pad + "[" + rule + "] " + wpOf + ", from the last statement to the first\n";
-      continue;
+    std::string pad = indent + "  ";
+    std::string body = pad + std::string(4, ' ');
+    out_ += pad + std::to_string(i + 1) + ". " + name + (rule != nullptr ? std::string(": ") + rule->text : "") + "\n";
+    out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4 + s.command.size() + 2) + ")\n";
+    out_ += pad + "  =   { " + hint + " }\n";
+    out_ += body + lines(s.raw, body.size()) + "\n";
+    if (simplified) {
+      out_ += pad + "  =   { simplification }\n";
+      out_ += body + lines(s.result, body.size()) + "\n";
     }
-    out_ += pad + "[" + rule + "] " + wpOf + "\n";
-    out_ += pad + "  = " + math(s.raw) + "\n";
-    if (s.result != s.raw) out_ += pad + "  = " + math(s.result) + "\n";
   }
-  if (latex) out_ += "\\end{itemize}\n";
+  if (latex) out_ += "\\end{enumerate}\n";
+}
+
+// The preamble of `--standalone`: only what texlive-latex-base has (the formulas use plain LaTeX;
+// geometry gives long formulas the width of the page).
+std::string Report::document(const std::string& title) const {
+  return "\\documentclass[11pt]{article}\n"
+         "\\usepackage[a4paper,margin=2cm]{geometry}\n"
+         "\\setlength{\\parindent}{0pt}\n"
+         "\\begin{document}\n"
+         "\\begin{center}\\Large " + words(title) + "\\end{center}\n" + out_ + "\\end{document}\n";
 }
 
 }  // namespace tampc::wp

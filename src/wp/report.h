@@ -22,7 +22,8 @@ struct CheckOutcome {
 
 class Report {
  public:
-  Report(Format format, bool steps, const frontend::SourceManager& sources);
+  // `standalone` (LaTeX only): headings are sections, and document() wraps the report.
+  Report(Format format, bool steps, const frontend::SourceManager& sources, bool standalone = false);
 
   void heading(const std::string& kind, const std::string& signature);
   void formula(const std::string& title, const Term& wp, const std::vector<Step>& steps);
@@ -32,17 +33,21 @@ class Report {
   void bare(const Term& wp, const std::vector<Step>& steps);
 
   const std::string& text() const { return out_; }
+  // The report as a whole LaTeX document that pdflatex compiles (texlive-latex-base suffices).
+  std::string document(const std::string& title) const;
 
  private:
   std::string place(Span span) const;
   std::string math(const Term& t) const;
   std::string display(const std::string& prefix, const Term& t) const;
+  std::string latexRows(const Term& t, const std::string& lead) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
   std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
   void derivation(const std::vector<Step>& steps, const std::string& indent);
 
   Format format_;
   bool steps_;
+  bool standalone_;
   const frontend::SourceManager& sources_;
   std::string out_;
   bool first_ = true;

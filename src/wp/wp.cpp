@@ -124,11 +124,11 @@ class Transformer {
   Term block(const gcl::Block& b, const Term& post, int depth) {
     if (ctx_.passive != nullptr) return passiveBlock(b, post, depth);
     if (b.size() <= 1) return b.empty() ? post : command(b.front(), post, depth);
-    // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence.
-    if (ctx_.steps != nullptr)
-      ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, Term{}, Term{}, depth});
+    // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence,
+    // after its statements (innermost first, as a derivation on paper reads).
     Term r = post;
     for (auto it = b.rbegin(); it != b.rend(); ++it) r = command(*it, r, depth + 1);
+    if (ctx_.steps != nullptr) ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, r, r, depth});
     return r;
   }
 
