@@ -92,7 +92,9 @@ class Printer {
   std::string term(const Term& t, int minPrec = kQuant) const {
     int prec = kAtom;
     std::string s = render(t, prec);
-    if (prec < minPrec) return format_ == Format::Latex ? "\\left(" + s + "\\right)" : "(" + s + ")";
+    // Plain parentheses in LaTeX too: `\left( ... \right)` makes a box TeX cannot break, and a
+    // long formula must break inside its parentheses to fit the page.
+    if (prec < minPrec) return "(" + s + ")";
     return s;
   }
 
@@ -107,12 +109,12 @@ class Printer {
   }
 
   std::string call(const std::string& callee, const std::vector<Term>& args) const {
-    std::string out = callee + (format_ == Format::Latex ? "\\left(" : "(");
+    std::string out = callee + "(";
     for (std::size_t i = 0; i < args.size(); ++i) {
       if (i > 0) out += ", ";
       out += term(args[i]);
     }
-    return out + (format_ == Format::Latex ? "\\right)" : ")");
+    return out + ")";
   }
 
   std::string constant(bool value) const {
@@ -238,7 +240,7 @@ std::string print(const gcl::Command& command, Format f) {
         } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
           std::string out = keyword(f, "hole");
           for (std::size_t i = 0; i < c.holes.size(); ++i)
-            out += (i > 0 ? ", " : sp) + p.hole(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
+            out += (i > 0 ? ", " : sp) + p.hole(c.holes[i].name) + ": " + p.sortText(c.holes[i].sort);
           return out;
         } else if constexpr (std::is_same_v<T, gcl::Call>) {
           return p.name(c.action) + "(" + printTerms(p, c.args) + ")";
@@ -254,7 +256,9 @@ std::string print(const gcl::Command& command, Format f) {
 std::string print(const gcl::Block& block, Format f) {
   if (block.empty()) return keyword(f, "skip");
   std::string out;
-  for (std::size_t i = 0; i < block.size(); ++i) out += (i > 0 ? "; " : "") + print(block[i], f);
+  // TeX breaks math only after an operator or relation, never after `;`: allow it there.
+  const char* separator = f == Format::Latex ? ";\\allowbreak\\ " : "; ";
+  for (std::size_t i = 0; i < block.size(); ++i) out += (i > 0 ? separator : "") + print(block[i], f);
   return out;
 }
 

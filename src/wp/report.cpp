@@ -16,18 +16,20 @@ std::string Report::place(Span span) const {
 
 std::string Report::math(const Term& t) const { return print(t, format_); }
 
-// A displayed LaTeX formula: `\[ ... \]` never breaks a line, so a long claim ran off the page;
-// it is broken where the text printer breaks it (before the top-level `&&` and `==>`) and set as
-// a one-column array, which needs no package.
+// A displayed LaTeX formula: `\[ ... \]` never breaks a line, so a long claim ran off the page.
+// It is broken where the text printer breaks it (before the top-level `&&` and `==>`), one row a
+// paragraph in a `flushleft` (standard LaTeX, no package); a row still too long for the page
+// breaks after an operator, as inline math does, and hangs below its own start.
 std::string Report::display(const std::string& prefix, const Term& t) const {
-  return "\\[ \\begin{array}{l} " + prefix + latexRows(t, "\\quad") + " \\end{array} \\]\n";
+  return "\\begin{flushleft}\n" + latexRows(t, 0, prefix, "") + "\\end{flushleft}\n";
 }
 
-// The rows of a broken LaTeX formula, joined by `\\`. The printer indents a consequent's
-// conjuncts deeper than the antecedent's; each depth of indentation becomes one more `\quad`
-// (after `lead`, which starts every continuation row), so `\Rightarrow C` / `\land D` keep the
-// shape of the text form instead of lining D up with the antecedent.
-std::string Report::latexRows(const Term& t, const std::string& lead) const {
+// The rows of a broken LaTeX formula, each a paragraph `{\leftskip=... $row$\par}`. The
+// printer indents a consequent's conjuncts deeper than the antecedent's; each depth of
+// indentation is one more step of 1.5em, so `\Rightarrow C` / `\land D` keep the shape of the
+// text form instead of lining D up with the antecedent. `base` indents every row (in steps), `prefix` and `suffix` go
+// around the whole formula (`\mathrm{wp}(S,\ ` ... `)`).
+std::string Report::latexRows(const Term& t, int base, const std::string& prefix, const std::string& suffix) const {
   std::string broken = printLines(t, Format::Latex, 0, 70);
   std::vector<std::pair<std::size_t, std::string>> rows;  // indentation, text
   std::vector<std::size_t> depths;
@@ -43,14 +45,12 @@ std::string Report::latexRows(const Term& t, const std::string& lead) const {
   std::sort(depths.begin(), depths.end());
   std::string out;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (i == 0) {
-      out += rows[i].second;
-      continue;
-    }
-    auto level = std::find(depths.begin(), depths.end(), rows[i].first) - depths.begin();
-    out += " \\\\\n  " + lead;
-    for (long k = 0; k < level; ++k) out += "\\quad";
-    out += " {} " + rows[i].second;  // `{}` gives the leading operator its spacing
+    long level = base + (i == 0 ? 0 : 1 + (std::find(depths.begin(), depths.end(), rows[i].first) - depths.begin()));
+    // A list (enumerate, flushleft) sets \parshape, which overrides \hangindent: the row hangs
+    // by \leftskip, and its first line is pulled back by the hang.
+    std::string skip = std::to_string(level * 3 / 2 + 3) + (level % 2 == 1 ? ".5em" : "em");
+    out += "{\\leftskip=" + skip + " \\hspace*{-3em}$" + (i == 0 ? prefix : "{} ") + rows[i].second +
+           (i + 1 == rows.size() ? suffix : "") + "$\\par}\n";
   }
   return out;
 }
@@ -82,7 +82,11 @@ void Report::heading(const std::string& kind, const std::string& signature) {
   if (format_ == Format::Latex) {
     // A heading of its own line (`\paragraph` ran the first obligation into it): a numbered
     // section in a whole document, an unnumbered third-level heading in a fragment to `\input`.
-    out_ += std::string(standalone_ ? "\\section{" : "\\subsubsection*{") + kind + " \\texttt{" + words(signature) + "}}\n";
+    // Only the name in typewriter type: its spaces do not stretch, so a long parameter list
+    // there could not be broken over lines without running into the margin.
+    std::size_t paren = std::min(signature.find('('), signature.size());
+    out_ += std::string(standalone_ ? "\\section{" : "\\subsubsection*{") + kind + " \\texttt{" +
+            words(signature.substr(0, paren)) + "}" + words(signature.substr(paren)) + "}\n";
   } else {
     if (!first_) out_ += "\n";
     out_ += kind + " " + signature + "\n";
@@ -205,7 +209,10 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
   out_ += latex ? "\\begin{enumerate}\n" : indent + "derivation (innermost statement first):\n";
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const Step& s = steps[i];
+    // The rule is stated where the derivation first uses it; later uses give its name only.
     const RuleText* rule = ruleText(s.rule);
+    bool state = rule != nullptr && std::none_of(steps.begin(), steps.begin() + static_cast<long>(i),
+                                                 [&](const Step& earlier) { return earlier.rule == s.rule; });
     std::string name = (rule != nullptr ? std::string(rule->name) : s.rule) + (s.equation.empty() ? "" : " (" + s.equation + ")");
     // The hint: the rule's number, the substitution it makes, the steps it builds on.
     std::string head = s.equation.empty() ? s.rule : s.equation;
@@ -218,18 +225,18 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
     std::string hint = head + (substitution.empty() ? "" : ", " + substitution) + (cite.empty() ? "" : ", " + cite);
     bool simplified = !s.result.isNull() && s.result != s.raw;
     if (latex) {
-      out_ += "\\item " + words(name) + (rule != nullptr ? std::string(": $") + rule->latex + "$" : "") + "\n";
-      out_ += "\\[ \\begin{array}{@{}ll@{}} & \\mathrm{wp}(" + s.command + ",\\ " + latexRows(s.post, "& \\quad") + ") \\\\\n";
       std::string latexHint = "\\mbox{" + words(head) + "}" + (substitution.empty() ? "" : ",\\ " + substitution) +
                               (cite.empty() ? "" : "\\mbox{, " + words(cite) + "}");
-      out_ += "  = & \\quad \\{\\ " + latexHint + "\\ \\} \\\\\n  & " + latexRows(s.raw, "& \\quad");
-      if (simplified) out_ += " \\\\\n  = & \\quad \\{\\ \\mbox{simplification}\\ \\} \\\\\n  & " + latexRows(s.result, "& \\quad");
-      out_ += " \\end{array} \\]\n";
+      out_ += "\\item " + words(name) + (state ? std::string(": $") + rule->latex + "$" : "") + "\n";
+      out_ += "\\begin{flushleft}\n" + latexRows(s.post, 1, "\\mathrm{wp}(" + s.command + ",\\ ", ")");
+      out_ += "$=\\quad \\{\\ " + latexHint + "\\ \\}$\\par\n" + latexRows(s.raw, 1, "", "");
+      if (simplified) out_ += "$=\\quad \\{\\ \\mbox{simplification}\\ \\}$\\par\n" + latexRows(s.result, 1, "", "");
+      out_ += "\\end{flushleft}\n";
       continue;
     }
     std::string pad = indent + "  ";
     std::string body = pad + std::string(4, ' ');
-    out_ += pad + std::to_string(i + 1) + ". " + name + (rule != nullptr ? std::string(": ") + rule->text : "") + "\n";
+    out_ += pad + std::to_string(i + 1) + ". " + name + (state ? std::string(": ") + rule->text : "") + "\n";
     out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4 + s.command.size() + 2) + ")\n";
     out_ += pad + "  =   { " + hint + " }\n";
     out_ += body + lines(s.raw, body.size()) + "\n";
@@ -242,12 +249,14 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
 }
 
 // The preamble of `--standalone`: only what texlive-latex-base has (the formulas use plain LaTeX;
-// geometry gives long formulas the width of the page).
+// geometry gives long formulas the width of the page). Ragged right, because names in typewriter
+// type and long formulas leave justified lines nowhere to stretch (overfull boxes otherwise).
 std::string Report::document(const std::string& title) const {
   return "\\documentclass[11pt]{article}\n"
          "\\usepackage[a4paper,margin=2cm]{geometry}\n"
          "\\setlength{\\parindent}{0pt}\n"
          "\\begin{document}\n"
+         "\\raggedright\n"
          "\\begin{center}\\Large " + words(title) + "\\end{center}\n" + out_ + "\\end{document}\n";
 }
 

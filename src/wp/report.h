@@ -40,7 +40,7 @@ class Report {
   std::string place(Span span) const;
   std::string math(const Term& t) const;
   std::string display(const std::string& prefix, const Term& t) const;
-  std::string latexRows(const Term& t, const std::string& lead) const;
+  std::string latexRows(const Term& t, int base, const std::string& prefix, const std::string& suffix) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
   std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
   void derivation(const std::vector<Step>& steps, const std::string& indent);
