@@ -91,6 +91,18 @@ add_test(NAME differential/wp-passive-agrees-with-expanded
                  --tampc $<TARGET_FILE:tampc> --random ${form_random} ${form_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# `tampc wp --format latex --standalone` of every shipped program compiles with pdflatex
+# (texlive-latex-base, from scripts/install-deps) without a warning or an overfull box
+# (tests/latex/standalone.py). Without pdflatex the test fails and says so.
+find_program(PDFLATEX_EXECUTABLE pdflatex)
+if(NOT PDFLATEX_EXECUTABLE)
+  set(PDFLATEX_EXECUTABLE pdflatex)
+endif()
+add_test(NAME latex/standalone-compiles
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/latex/standalone.py
+                 --tampc $<TARGET_FILE:tampc> --pdflatex ${PDFLATEX_EXECUTABLE} ${wp_programs}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
 add_test(NAME cli/failed-write-keeps-file
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/failed_write_keeps_file.py $<TARGET_FILE:tampc>
