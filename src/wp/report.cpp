@@ -237,7 +237,7 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
     std::string pad = indent + "  ";
     std::string body = pad + std::string(4, ' ');
     out_ += pad + std::to_string(i + 1) + ". " + name + (state ? std::string(": ") + rule->text : "") + "\n";
-    out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4 + s.command.size() + 2) + ")\n";
+    out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4) + ")\n";
     out_ += pad + "  =   { " + hint + " }\n";
     out_ += body + lines(s.raw, body.size()) + "\n";
     if (simplified) {
