@@ -162,24 +162,27 @@ namespace {
 struct RuleText {
   const char* key;
   const char* name;
-  const char* text;     // the rule in the language's syntax (text and unicode)
+  const char* text;     // the rule in the language's syntax
+  const char* unicode;
   const char* latex;
 };
 
 const RuleText kRules[] = {
-    {"skip", "identity", "wp(skip, R) = R", "\\mathrm{wp}(\\mathbf{skip}, R) = R"},
-    {"abort", "abort", "wp(abort, R) = false", "\\mathrm{wp}(\\mathbf{abort}, R) = \\mathrm{false}"},
-    {"assignment", "assignment, by substitution", "wp(x := E, R) = R[x := E]",
+    {"skip", "identity", "wp(skip, R) = R", "wp(skip, R) = R", "\\mathrm{wp}(\\mathbf{skip}, R) = R"},
+    {"abort", "abort", "wp(abort, R) = false", "wp(abort, R) = false", "\\mathrm{wp}(\\mathbf{abort}, R) = \\mathrm{false}"},
+    {"assignment", "assignment, by substitution", "wp(x := E, R) = R[x := E]", "wp(x := E, R) = R[x := E]",
      "\\mathrm{wp}(x \\mathrel{:=} E, R) = R[x \\mathrel{:=} E]"},
     {"function update", "function update", "wp(f(a) := E, R) = R[f(t) := ite(t == a, E, f(t))]",
+     "wp(f(a) := E, R) = R[f(t) := ite(t = a, E, f(t))]",
      "\\mathrm{wp}(f(a) \\mathrel{:=} E, R) = R[f(t) \\mathrel{:=} \\mathrm{ite}(t = a, E, f(t))]"},
-    {"sequence", "functional composition", "wp(S1; S2, R) = wp(S1, wp(S2, R))",
+    {"sequence", "functional composition", "wp(S1; S2, R) = wp(S1, wp(S2, R))", "wp(S1; S2, R) = wp(S1, wp(S2, R))",
      "\\mathrm{wp}(S_1; S_2, R) = \\mathrm{wp}(S_1, \\mathrm{wp}(S_2, R))"},
     {"if", "alternative", "wp(IF, R) = (B1 || ... || Bn) && (B1 ==> wp(S1, R)) && ... && (Bn ==> wp(Sn, R))",
+     "wp(IF, R) = (B1 ∨ … ∨ Bn) ∧ (B1 ⇒ wp(S1, R)) ∧ … ∧ (Bn ⇒ wp(Sn, R))",
      "\\mathrm{wp}(\\mathit{IF}, R) = BB \\land (B_1 \\Rightarrow \\mathrm{wp}(S_1, R)) \\land \\dots \\land (B_n "
      "\\Rightarrow \\mathrm{wp}(S_n, R))"},
     {"loop invariant", "repetition", "P ==> wp(DO, P && !BB): the loop stands for its invariant P",
-     "P \\Rightarrow \\mathrm{wp}(\\mathit{DO}, P \\land \\lnot BB)"},
+     "P ⇒ wp(DO, P ∧ ¬BB): the loop stands for its invariant P", "P \\Rightarrow \\mathrm{wp}(\\mathit{DO}, P \\land \\lnot BB)"},
 };
 
 const RuleText* ruleText(const std::string& key) {
@@ -236,7 +239,8 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
     }
     std::string pad = indent + "  ";
     std::string body = pad + std::string(4, ' ');
-    out_ += pad + std::to_string(i + 1) + ". " + name + (state ? std::string(": ") + rule->text : "") + "\n";
+    std::string stated = state ? std::string(": ") + (format_ == Format::Unicode ? rule->unicode : rule->text) : "";
+    out_ += pad + std::to_string(i + 1) + ". " + name + stated + "\n";
     out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4) + ")\n";
     out_ += pad + "  =   { " + hint + " }\n";
     out_ += body + lines(s.raw, body.size()) + "\n";

@@ -131,8 +131,13 @@ TEST_CASE("unicode and latex printing") {
   CHECK(print(f, Format::Unicode) == "∀x: Int. a ∧ x ≠ y ⇒ x ≤ y");
   CHECK(print(f, Format::Latex) ==
         "\\forall x{:}\\,\\mathrm{Int}.\\; a \\land x \\neq y \\Rightarrow x \\leq y");
-  CHECK(print(app(SymbolKind::Function, "gcd", {x(), y()}, intSort()), Format::Latex) ==
-        "\\mathit{gcd}\\left(x, y\\right)");
+  // Plain parentheses: `\left( \right)` is a box TeX cannot break inside.
+  CHECK(print(app(SymbolKind::Function, "gcd", {x(), y()}, intSort()), Format::Latex) == "\\mathit{gcd}(x, y)");
+  // A hole is one symbol: a bare `?` after `\land` is set as punctuation ("∧?path1").
+  Term path = hole("path1", kSlotOpt);
+  CHECK(print(mkAnd(a, compare(Kind::Eq, path, path)), Format::Latex) ==
+        "a \\land \\mathord{?}\\mathit{path1} = \\mathord{?}\\mathit{path1}");
+  CHECK(print(path, Format::Text) == "?path1");
 }
 
 TEST_CASE("simplifier: folding, absorption, flattening") {
