@@ -94,13 +94,19 @@ add_test(NAME differential/wp-passive-agrees-with-expanded
 # `tampc wp --format latex --standalone` of every shipped program compiles with pdflatex
 # (texlive-latex-base, from scripts/install-deps) without a warning or an overfull box
 # (tests/latex/standalone.py). Without pdflatex the test fails and says so.
+# The sanitizer builds typeset the teaching programs only (the same printing code, a third of
+# the time: .ci/run has a time budget).
 find_program(PDFLATEX_EXECUTABLE pdflatex)
 if(NOT PDFLATEX_EXECUTABLE)
   set(PDFLATEX_EXECUTABLE pdflatex)
 endif()
+set(latex_programs ${wp_programs})
+if(TAMPC_SANITIZE OR TAMPC_FUZZ)
+  list(FILTER latex_programs INCLUDE REGEX "/outlines/teaching/")
+endif()
 add_test(NAME latex/standalone-compiles
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/latex/standalone.py
-                 --tampc $<TARGET_FILE:tampc> --pdflatex ${PDFLATEX_EXECUTABLE} ${wp_programs}
+                 --tampc $<TARGET_FILE:tampc> --pdflatex ${PDFLATEX_EXECUTABLE} ${latex_programs}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # A failed `-o` write leaves the earlier file as it was (tests/cli/failed_write_keeps_file.py).
