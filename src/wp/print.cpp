@@ -58,6 +58,10 @@ class Printer {
 
   std::string name(const std::string& n) const { return format_ == Format::Latex ? latexName(n) : n; }
 
+  // `?` is a closing symbol in math mode: `\land ?\mathit{p}` set it as punctuation after the
+  // operator ("∧?p"). As an ordinary symbol it stays part of the name.
+  std::string hole(const std::string& n) const { return (format_ == Format::Latex ? "\\mathord{?}" : "?") + name(n); }
+
   std::string sortText(Sort s) const {
     std::string text = frontend::ast::sortName(s);
     return format_ == Format::Latex ? "\\mathrm{" + text + "}" : text;
@@ -92,7 +96,9 @@ class Printer {
   std::string term(const Term& t, int minPrec = kQuant) const {
     int prec = kAtom;
     std::string s = render(t, prec);
-    if (prec < minPrec) return format_ == Format::Latex ? "\\left(" + s + "\\right)" : "(" + s + ")";
+    // Plain parentheses in LaTeX too: `\left( ... \right)` makes a box TeX cannot break, and a
+    // long formula must break inside its parentheses to fit the page.
+    if (prec < minPrec) return "(" + s + ")";
     return s;
   }
 
@@ -107,12 +113,12 @@ class Printer {
   }
 
   std::string call(const std::string& callee, const std::vector<Term>& args) const {
-    std::string out = callee + (format_ == Format::Latex ? "\\left(" : "(");
+    std::string out = callee + "(";
     for (std::size_t i = 0; i < args.size(); ++i) {
       if (i > 0) out += ", ";
       out += term(args[i]);
     }
-    return out + (format_ == Format::Latex ? "\\right)" : ")");
+    return out + ")";
   }
 
   std::string constant(bool value) const {
@@ -129,7 +135,7 @@ class Printer {
       case Kind::BoolConst: return constant(t.boolValue());
       case Kind::NoneConst: return format_ == Format::Latex ? "\\mathsf{none}" : "none";
       case Kind::Var: return name(t.name());
-      case Kind::Hole: return "?" + name(t.name());
+      case Kind::Hole: return hole(t.name());
       case Kind::App: return t.arity() == 0 ? name(t.name()) : call(name(t.name()), t.args());
       case Kind::Ite: return call(format_ == Format::Latex ? "\\mathrm{ite}" : "ite", t.args());
       case Kind::Not:
@@ -274,7 +280,7 @@ std::string print(const gcl::Command& command, Format f) {
         } else if constexpr (std::is_same_v<T, gcl::HoleIntro>) {
           std::string out = keyword(f, "hole");
           for (std::size_t i = 0; i < c.holes.size(); ++i)
-            out += (i > 0 ? ", ?" : sp + "?") + p.name(c.holes[i].name) + ": " + printSort(c.holes[i].sort);
+            out += (i > 0 ? ", " : sp) + p.hole(c.holes[i].name) + ": " + p.sortText(c.holes[i].sort);
           return out;
         } else if constexpr (std::is_same_v<T, gcl::Call>) {
           return p.name(c.action) + "(" + printTerms(p, c.args) + ")";
@@ -294,7 +300,9 @@ std::string print(const gcl::Command& command, Format f) {
 std::string print(const gcl::Block& block, Format f) {
   if (block.empty()) return keyword(f, "skip");
   std::string out;
-  for (std::size_t i = 0; i < block.size(); ++i) out += (i > 0 ? "; " : "") + print(block[i], f);
+  // TeX breaks math only after an operator or relation, never after `;`: allow it there.
+  const char* separator = f == Format::Latex ? ";\\allowbreak\\ " : "; ";
+  for (std::size_t i = 0; i < block.size(); ++i) out += (i > 0 ? separator : "") + print(block[i], f);
   return out;
 }
 

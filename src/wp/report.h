@@ -28,7 +28,8 @@ struct CheckOutcome {
 
 class Report {
  public:
-  Report(Format format, bool steps, const frontend::SourceManager& sources);
+  // `standalone` (LaTeX only): headings are sections, and document() wraps the report.
+  Report(Format format, bool steps, const frontend::SourceManager& sources, bool standalone = false);
 
   void heading(const std::string& kind, const std::string& signature);
   void formula(const std::string& title, const Term& wp, const std::vector<Step>& steps);
@@ -39,10 +40,13 @@ class Report {
 
   const std::string& text() const { return out_; }
   std::string place(Span span) const;  // "line 12", or empty
+  // The report as a whole LaTeX document that pdflatex compiles (texlive-latex-base suffices).
+  std::string document(const std::string& title) const;
 
  private:
   std::string math(const Term& t) const;
   std::string display(const std::string& prefix, const Term& t) const;
+  std::string latexRows(const Term& t, int base, const std::string& prefix, const std::string& suffix) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
   std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
   std::vector<std::string> detailLines(const CheckOutcome& c) const;
@@ -50,6 +54,7 @@ class Report {
 
   Format format_;
   bool steps_;
+  bool standalone_;
   const frontend::SourceManager& sources_;
   std::string out_;
   bool first_ = true;

@@ -132,9 +132,8 @@ class Transformer {
   Term block(const gcl::Block& b, const Term& post, int depth) {
     if (ctx_.passive != nullptr) return passiveBlock(b, post, depth);
     if (b.size() <= 1) return b.empty() ? post : command(b.front(), post, depth);
-    // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence.
-    if (ctx_.steps != nullptr)
-      ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, Term{}, Term{}, depth});
+    // wp(S1; S2; ...; Sn, R) = wp(S1, wp(S2, ... wp(Sn, R))), recorded once for the whole sequence,
+    // after its statements (innermost first, as a derivation on paper reads).
     Term r = post;
     // The asserts this block's later statements left pending go back through each earlier one.
     const std::size_t mark = ctx_.asserts != nullptr ? ctx_.asserts->size() : 0;
@@ -151,6 +150,7 @@ class Transformer {
         if (p.closed == 0 || !p.formula.isTrue()) ctx_.asserts->push_back(std::move(p));
       }
     }
+    if (ctx_.steps != nullptr) ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, r, r, depth});
     return r;
   }
 
