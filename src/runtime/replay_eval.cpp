@@ -202,6 +202,7 @@ CheckValue ExprEvaluator::evaluate(const ast::Expr& expr, const ReplayState& sta
             case ast::RefKind::Predicate:
             case ast::RefKind::Function: return call(n.decl, {}, state);
             case ast::RefKind::Builtin: return world_.apply(n.builtin, {});
+            case ast::RefKind::Procedure:  // teaching programs only; the checker refuses it elsewhere
             case ast::RefKind::Unresolved: break;
           }
           return CheckValue::undefined();

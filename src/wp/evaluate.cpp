@@ -1,5 +1,8 @@
 #include "wp/evaluate.h"
 
+#include "wp/arith.h"
+#include "wp/range.h"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -14,10 +17,9 @@ Value arithmetic(Kind kind, const std::vector<Value>& vs) {
     if (v.kind != Value::Kind::Int) return Value::unknown();
   std::int64_t acc = vs.front().number;
   for (std::size_t i = 1; i < vs.size(); ++i) {
-    bool bad = kind == Kind::Add   ? __builtin_add_overflow(acc, vs[i].number, &acc)
-               : kind == Kind::Sub ? __builtin_sub_overflow(acc, vs[i].number, &acc)
-                                   : __builtin_mul_overflow(acc, vs[i].number, &acc);
-    if (bad) return overflowed();
+    auto next = checkedArith(kind, acc, vs[i].number);
+    if (!next) return overflowed();  // or a zero divisor: no value either way
+    acc = *next;
   }
   return Value::ofInt(acc);
 }
@@ -141,7 +143,7 @@ Value Evaluator::evalNode(const Term& t) {
     }
     case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge:
       return comparison(t.kind(), eval(t.arg(0)), eval(t.arg(1)));
-    case Kind::Add: case Kind::Sub: case Kind::Mul: {
+    case Kind::Add: case Kind::Sub: case Kind::Mul: case Kind::Div: case Kind::Mod: {
       std::vector<Value> vs;
       for (const auto& a : t.args()) vs.push_back(eval(a));
       return arithmetic(t.kind(), vs);
@@ -155,6 +157,8 @@ Value Evaluator::evalNode(const Term& t) {
     }
     case Kind::Forall:
     case Kind::Exists: return quantifier(t);
+    case Kind::Sum: case Kind::Prod: case Kind::Count: case Kind::Min: case Kind::Max: return rangeQuantifier(t);
+    case Kind::Lambda: return Value::unknown();  // only as a range quantifier's argument
   }
   return Value::unknown();
 }
@@ -207,6 +211,34 @@ std::optional<std::int64_t> Evaluator::limit(const Term& t, const std::vector<Te
 }
 
 Value Evaluator::quantifier(const Term& t) { return instances(t, 0); }
+
+// Σ, Π, #, min and max over lo <= i < hi (range.h), one instance at a time; unknown where an
+// instance is, or the range is longer than an evaluation may enumerate; min and max of an empty
+// range have no value.
+Value Evaluator::rangeQuantifier(const Term& t) {
+  Value lo = eval(t.arg(0)), hi = eval(t.arg(1));
+  if (lo.kind != Value::Kind::Int || hi.kind != Value::Kind::Int) return Value::unknown();
+  if (hi.number > lo.number && hi.number - lo.number > kMaxRange) return Value::unknown();
+  const Kind k = t.kind();
+  std::optional<std::int64_t> acc;
+  if (k == Kind::Sum || k == Kind::Count) acc = 0;
+  if (k == Kind::Prod) acc = 1;
+  auto& slot = bound_[rangeBinder(t).name];
+  for (std::int64_t i = lo.number; i < hi.number; ++i) {
+    slot.push_back(Value::ofInt(i));
+    Value e = eval(rangeBody(t));
+    bound_[rangeBinder(t).name].pop_back();
+    if (!e.known()) return Value::unknown();
+    std::int64_t x = k == Kind::Count ? (e.isTrue() ? 1 : 0) : e.number;
+    if (k == Kind::Min || k == Kind::Max) {
+      acc = !acc ? x : k == Kind::Min ? std::min(*acc, x) : std::max(*acc, x);
+      continue;
+    }
+    acc = checkedArith(k == Kind::Prod ? Kind::Mul : Kind::Add, *acc, x);
+    if (!acc) return overflowed();
+  }
+  return acc ? Value::ofInt(*acc) : Value::unknown();
+}
 
 Value Evaluator::instances(const Term& t, std::size_t binder) {
   if (binder == t.binders().size()) return eval(t.body());
@@ -282,6 +314,14 @@ class Runner {
   void step(const gcl::HoleIntro&, Span, Continuation& k, Overlay& s) { go(k, s); }
   void step(const gcl::ForallUpdate&, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::Unknown, span, s); }
   void step(const gcl::Do& d, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::AtLoop, span, s, &d); }
+  // A procedure call's results are known only through its contract: the run cannot go on.
+  void step(const gcl::Havoc&, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::Unknown, span, s); }
+  // An intermediate assertion ends what the obligation before it is about (obligations.cpp): a
+  // false one is where that run fails, a true one leaves the rest to the assertion's own claim.
+  void step(const gcl::Cut& c, Span span, Continuation&, Overlay& s) {
+    Value v = Evaluator(s).eval(c.condition);
+    end(v.isFalse() ? RunEnd::Kind::AssertFails : RunEnd::Kind::Unknown, span, s, nullptr, c.condition);
+  }
 
   void step(const gcl::Assert& a, Span span, Continuation& k, Overlay& s) {
     Evaluator ev(s);

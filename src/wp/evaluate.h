@@ -80,6 +80,7 @@ class Evaluator {
  private:
   Value evalNode(const Term& t);
   Value quantifier(const Term& t);
+  Value rangeQuantifier(const Term& t);
   Value instances(const Term& t, std::size_t binder);
   std::optional<std::pair<std::int64_t, std::int64_t>> range(const Term& t, std::size_t binder);
   std::optional<std::int64_t> limit(const Term& t, const std::vector<Term>& guard, std::size_t binder,
