@@ -58,8 +58,15 @@ add_test(NAME golden/diagnostic-coverage
 
 # The incremental and the global strategy give the same verdicts (and optimal lengths) on every
 # golden planning case, but for the exceptions the script lists (tests/golden/strategies.py).
+# The sanitizer builds compare the blame suite's cases only (small worlds; the same code paths, a
+# fraction of the time: .ci/run has a time budget).
+set(strategies_filter "")
+if(TAMPC_SANITIZE OR TAMPC_FUZZ)
+  set(strategies_filter "blame/")
+endif()
 add_test(NAME golden/strategies
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/strategies.py --tampc $<TARGET_FILE:tampc>
+                 ${strategies_filter}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Two runs of each of some 150 cases, the global ones mostly in Z3: minutes, not seconds.
 set_tests_properties(golden/strategies PROPERTIES TIMEOUT 3600)

@@ -1,5 +1,7 @@
 #include "wp/passive.h"
 
+#include "wp/defined.h"
+
 #include <algorithm>
 #include <map>
 
@@ -153,7 +155,11 @@ class Passifier {
         continue;
       }
       Term name = names_.fresh(target.name(), target.sort());
-      defs_.push_back(eq(name, values[i]));
+      // A value that may have none (`x mod y` at y = 0) defines nothing there: `v == v` is false
+      // exactly where v is ⊥ (defined.h), and a definition that were false would make every
+      // claim after it hold vacuously, hiding the `divisor not 0` assert before it.
+      Term def = eq(name, values[i]);
+      defs_.push_back(provablyDefined(values[i]) ? def : implies(eq(values[i], values[i]), def));
       current[target.name()] = name;
     }
     return {trueTerm(), trueTerm()};
