@@ -20,7 +20,7 @@ const std::vector<std::string_view>& reservedWords() {
       "ensures", "exists",  "false",   "fi",        "forall",  "foreach",   "function", "if",
       "import", "initial", "invariant", "none",   "od",        "out",     "outline",   "predicate", "program",
       "require", "requires", "scene",  "skip",      "state",   "true",      "where",   "while",
-      "div",    "mod",      "var"};
+      "div",    "mod",      "var",     "assert",    "procedure", "returns"};
   return words;
 }
 

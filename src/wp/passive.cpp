@@ -1,6 +1,5 @@
 #include "wp/passive.h"
 
-#include "wp/defined.h"
 
 #include <algorithm>
 #include <map>
@@ -65,6 +64,24 @@ Term PassiveNames::fresh(const std::string& base, Sort sort) {
 }
 
 namespace {
+
+// Whether a program's value may be ⊥ in ℤ, where `--check` reads it: a division, or the least or
+// greatest value of a range that may be empty (defined.h). Other terms always have a value there,
+// and their definitions stay plain equations (a guard would only lengthen the formula). An
+// explicit stack: a value may be a long sum.
+bool mayLackValue(const Term& value) {
+  std::vector<const Term*> todo{&value};
+  while (!todo.empty()) {
+    const Term* t = todo.back();
+    todo.pop_back();
+    switch (t->kind()) {
+      case Kind::Div: case Kind::Mod: case Kind::Min: case Kind::Max: return true;
+      default: break;
+    }
+    for (const auto& a : t->args()) todo.push_back(&a);
+  }
+  return false;
+}
 
 // "No assertion fails" and "can end normally" of a passive statement (passive.h).
 struct Passive {
@@ -159,7 +176,7 @@ class Passifier {
       // exactly where v is ⊥ (defined.h), and a definition that were false would make every
       // claim after it hold vacuously, hiding the `divisor not 0` assert before it.
       Term def = eq(name, values[i]);
-      defs_.push_back(provablyDefined(values[i]) ? def : implies(eq(values[i], values[i]), def));
+      defs_.push_back(mayLackValue(values[i]) ? implies(eq(values[i], values[i]), def) : def);
       current[target.name()] = name;
     }
     return {trueTerm(), trueTerm()};

@@ -57,24 +57,28 @@ std::string Report::latexRows(const Term& t, int base, const std::string& prefix
 
 std::string Report::lines(const Term& t, std::size_t indent) const { return printLines(t, format_, indent); }
 
-std::string Report::words(const std::string& s) const {
+std::string Report::words(const std::string& s, bool inTexttt) const {
   if (format_ != Format::Latex) return s;
   std::string out;
-  bool code = false;  // inside `...`: code, set in typewriter type (a backtick would print as ‘)
+  // Inside `...` (or text already in \texttt): code, set in typewriter type (a backtick would
+  // print as ‘). The typewriter font has the ASCII glyphs themselves; `\textless` and its kin
+  // would ask for a math-encoded typewriter font that does not exist (a font warning).
+  bool tick = false;
   for (char c : s) {
+    const bool code = tick || inTexttt;
     switch (c) {
-      case '`': out += code ? "}" : "\\texttt{"; code = !code; break;
+      case '`': out += tick ? "}" : "\\texttt{"; tick = !tick; break;
       case '\\': out += "\\textbackslash{}"; break;
       case '{': case '}': case '_': case '#': case '&': case '%': case '$': out += std::string("\\") + c; break;
       case '^': out += "\\^{}"; break;
       case '~': out += "\\~{}"; break;
-      case '<': out += "\\textless{}"; break;
-      case '>': out += "\\textgreater{}"; break;
-      case '|': out += "\\textbar{}"; break;
+      case '<': out += code ? "{\\char60}" : "\\textless{}"; break;
+      case '>': out += code ? "{\\char62}" : "\\textgreater{}"; break;
+      case '|': out += code ? "{\\char124}" : "\\textbar{}"; break;
       default: out += c;
     }
   }
-  if (code) out += "}";
+  if (tick) out += "}";
   return out;
 }
 
@@ -100,7 +104,7 @@ void Report::formula(const std::string& title, const Term& wp, const std::vector
   if (format_ == Format::Latex) {
     if (!title.empty()) out_ += "\\noindent " + words(title) + "\\par\n";
     out_ += display("\\mathrm{wp} = ", wp);
-    if (!holeList.empty()) out_ += "\\noindent Holes: \\texttt{" + words(holeList) + "}\\par\n";
+    if (!holeList.empty()) out_ += "\\noindent Holes: \\texttt{" + words(holeList, true) + "}\\par\n";
     if (steps_) derivation(steps, "");
     return;
   }

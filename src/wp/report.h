@@ -48,7 +48,8 @@ class Report {
   std::string display(const std::string& prefix, const Term& t) const;
   std::string latexRows(const Term& t, int base, const std::string& prefix, const std::string& suffix) const;
   std::string lines(const Term& t, std::size_t indent) const;  // broken over lines (text, unicode)
-  std::string words(const std::string& s) const;  // plain text, escaped for LaTeX
+  // Plain text, escaped for LaTeX; `inTexttt` when the caller sets it in \texttt already.
+  std::string words(const std::string& s, bool inTexttt = false) const;
   std::vector<std::string> detailLines(const CheckOutcome& c) const;
   void derivation(const std::vector<Step>& steps, const std::string& indent);
 

@@ -34,7 +34,7 @@ function makeRoot() {
     fs.mkdirSync(path.join(root, path.dirname(f)), { recursive: true });
     fs.copyFileSync(f, path.join(root, f));
   }
-  const big = spawnSync("python3", ["bench/generate_world.py", "--objects", "300", "-o", path.join(root, "big.tp")]);
+  const big = spawnSync("python3", ["bench/generate_world.py", "--objects", "1000", "-o", path.join(root, "big.tp")]);
   if (big.status !== 0) throw new Error("cannot generate the large world: " + big.stderr);
   fs.symlinkSync("/etc/passwd", path.join(root, "escape.tp"));
   return root;

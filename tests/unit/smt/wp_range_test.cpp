@@ -85,7 +85,7 @@ TEST_CASE("range quantifiers print in the language and parse back to the same te
 TEST_CASE("range quantifiers in Gries's notation") {
   Term f = eq(iv("s"), sumA(intConst(0), iv("k")));
   CHECK(print(f, Format::Unicode) == "s = ⟨Σ j: 0 ≤ j < k: a(j)⟩");
-  CHECK(print(f, Format::Latex) == "s = \\langle \\Sigma j\\colon 0 \\leq j < k\\colon a\\left(j\\right) \\rangle");
+  CHECK(print(f, Format::Latex) == "s = \\langle \\Sigma j\\colon 0 \\leq j < k\\colon a(j) \\rangle");
   Term c = rangeQuantifier(Kind::Count, intConst(0), iv("n"), {"j", intSort()}, compare(Kind::Gt, aOf(iv("j")), intConst(0)));
   CHECK(print(c, Format::Unicode) == "⟨# j: 0 ≤ j < n: a(j) > 0⟩");
   CHECK(print(c) == "count j: Int | 0 <= j < n . a(j) > 0");
