@@ -117,7 +117,10 @@ TEST_CASE("the printed wp of every shipped outline and program parses back to an
       }
     for (const auto& p : l.unit.programs)
       for (const auto& o : wp::programObligations(p.spec, false)) all.emplace_back(o.formula, l.variables[p.name]);
-    for (const auto& [formula, variables] : all) {
+    for (const auto& entry : all) {
+      // Not a structured binding: clang 14 cannot capture one in the INFO lambda.
+      const wp::Term& formula = entry.first;
+      const std::string& variables = entry.second;
       std::string messages;
       auto back = readBack(file, formula, scratch, messages, variables);
       INFO(file, ": ", wp::print(formula));
