@@ -58,11 +58,15 @@ class SupportCheck {
         case wp::Kind::Prod:
         case wp::Kind::Count:
         case wp::Kind::Min:
-        case wp::Kind::Max:
-          // Its bounds are terms of the state, not a finite sort the grounder could expand.
-          report(DiagKind::PlanInfiniteQuantifier, span, wp::rangeSpelling(s.kind()),
+        case wp::Kind::Max: {
+          // Its bounds are terms of the state, not a finite sort the grounder could expand. The
+          // name is a local of its own block: a temporary in a case that `default:` jumps past
+          // made clang 14's AddressSanitizer report a use after scope at every walk.
+          const std::string name = wp::rangeSpelling(s.kind());
+          report(DiagKind::PlanInfiniteQuantifier, span, name,
                  "a `{}` over a range of `Int` cannot be expanded: the planner grounds only world sorts");
           return false;
+        }
         default: break;
       }
       return true;
