@@ -142,7 +142,13 @@ Value Evaluator::evalNode(const Term& t) {
       return Value::ofBool(a == b);
     }
     case Kind::Eq: case Kind::Ne: case Kind::Lt: case Kind::Le: case Kind::Gt: case Kind::Ge:
-      return comparison(t.kind(), eval(t.arg(0)), eval(t.arg(1)));
+    {
+      // In order: the lookups a counterexample shows are listed as they were made, and the
+      // order of a call's arguments is the compiler's (GCC and clang differ).
+      Value a = eval(t.arg(0));
+      Value b = eval(t.arg(1));
+      return comparison(t.kind(), a, b);
+    }
     case Kind::Add: case Kind::Sub: case Kind::Mul: case Kind::Div: case Kind::Mod: {
       std::vector<Value> vs;
       for (const auto& a : t.args()) vs.push_back(eval(a));

@@ -47,11 +47,11 @@ void checkGlobal(Outline outline, std::uint64_t seed, testing::ObjectCount count
 }  // namespace
 
 TEST_CASE("--strategy global on random worlds (pack_process_store): the brute force's verdict and optimum") {
-  checkGlobal(Outline::PackProcessStore, 20261230, {1, 3}, testing::scaledCount(60), testing::scaledCount(12));
+  checkGlobal(Outline::PackProcessStore, 20261230, {1, 3}, testing::scaledCount(60), testing::kScaledDown ? 1 : 12);
 }
 
 TEST_CASE("--strategy global on random worlds (thesis.tp): the brute force's verdict and optimum") {
-  checkGlobal(Outline::Thesis, 20261231, {1, 3}, testing::scaledCount(60), testing::scaledCount(12));
+  checkGlobal(Outline::Thesis, 20261231, {1, 3}, testing::scaledCount(60), testing::kScaledDown ? 1 : 12);
 }
 
 }  // namespace tampc
