@@ -84,7 +84,7 @@ list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/unknown/")
 list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/fail_deep_effect\\.tp$")
 # Nor the 3000-assignment sum, a test of time: z3's command line still pops the scope after the
 # check, which takes it minutes there.
-list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/long_sum\\.tp$")
+list(FILTER wp_programs EXCLUDE REGEX "/golden/wp/large/")
 add_test(NAME differential/wp-smt2-agrees-with-check
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/differential/wp_smt2_agreement.py
                  --tampc $<TARGET_FILE:tampc> --z3 ${Z3_EXECUTABLE} ${wp_programs}

@@ -82,11 +82,7 @@ class GlobalSearch {
       : program_(program), sources_(sources), initial_(initial), solver_(solverOptions(options)),
         queries_(view, bindings), walker_(program, queries_, solver_, sources, options.whileLimit),
         timeLimited_(options.timeoutSeconds.has_value()), started_(std::chrono::steady_clock::now()) {
-    std::optional<std::chrono::steady_clock::time_point> deadline;
-    if (options.timeoutSeconds)
-      deadline = started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(*options.timeoutSeconds));
-    budget_ = smt::Budget(deadline, options.solver.groundMemoryMB << 20);
+    budget_ = smt::Budget::forSearch(started_, options.timeoutSeconds, options.solver.groundMemoryMB);
     queries_.setBudget(&budget_);
     asserts_.setBudget(&budget_);
   }

@@ -56,10 +56,7 @@ class Search {
         finalDone_(program.final.isTrue()), started_(std::chrono::steady_clock::now()) {
     plan_.outline = program.name;
     plan_.strategy = "incremental";
-    if (options.timeoutSeconds)
-      deadline_ = started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(*options.timeoutSeconds));
-    budget_ = smt::Budget(deadline_, options.solver.groundMemoryMB << 20);
+    budget_ = smt::Budget::forSearch(started_, options.timeoutSeconds, options.solver.groundMemoryMB);
     queries_.setBudget(&budget_);
     asserts_.setBudget(&budget_);
   }
@@ -93,7 +90,7 @@ class Search {
     return {PlanOutcome::Kind::Unknown, explainNoPlan(labels_, core, NoPlan::Kind::Unknown, program_.name, sources_,
                                                       std::move(reason))};
   }
-  bool timedOut() const { return deadline_ && std::chrono::steady_clock::now() > *deadline_; }
+  bool timedOut() const { return budget_.expired(); }
   PlanOutcome finish(Ending ending);
 
   const OutlineProgram& program_;
@@ -132,8 +129,7 @@ class Search {
   bool finalDone_;
   PlanStats stats_;
   std::chrono::steady_clock::time_point started_;
-  std::optional<std::chrono::steady_clock::time_point> deadline_;
-  smt::Budget budget_;  // deadline_ and the memory budget, for every query queries_ makes
+  smt::Budget budget_;  // the deadline and the memory budget, for every query queries_ makes
 };
 
 // Depth-first over segments: prepare the next segment, solve it; on a conflict analyse it,

@@ -43,6 +43,14 @@ class Budget {
   Budget() = default;
   Budget(std::optional<Clock::time_point> deadline, std::size_t memoryBytes)
       : deadline_(deadline), memoryBytes_(memoryBytes) {}
+  // A search's budget: `--timeout` seconds counted from `start` (none without one), and
+  // `memoryMB` per query.
+  static Budget forSearch(Clock::time_point start, std::optional<double> seconds, std::size_t memoryMB) {
+    std::optional<Clock::time_point> deadline;
+    if (seconds)
+      deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
+    return Budget(deadline, memoryMB << 20);
+  }
 
   // `work` units done; reads the clock once per kCheckEvery units. Throws LimitReached(Time).
   void tick(std::size_t work = 1) {

@@ -223,8 +223,16 @@ Term withArgs(const Term& t, std::vector<Term> args) {
 // ---------------------------------------------------------------------------------------------
 
 void walk(const Term& t, const std::function<bool(const Term&)>& visit) {
-  if (!visit(t)) return;
-  for (const auto& a : t.args()) walk(a, visit);
+  // An explicit stack, children pushed last to first: the same preorder as recursion, without
+  // its depth (a program's value may be a sum of thousands of terms nested by substitution).
+  std::vector<const Term*> todo{&t};
+  while (!todo.empty()) {
+    const Term* u = todo.back();
+    todo.pop_back();
+    if (!visit(*u)) continue;
+    const auto& args = u->args();
+    for (auto a = args.rbegin(); a != args.rend(); ++a) todo.push_back(&*a);
+  }
 }
 
 std::size_t termSize(const Term& t) {

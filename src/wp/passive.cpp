@@ -67,20 +67,14 @@ namespace {
 
 // Whether a program's value may be ⊥ in ℤ, where `--check` reads it: a division, or the least or
 // greatest value of a range that may be empty (defined.h). Other terms always have a value there,
-// and their definitions stay plain equations (a guard would only lengthen the formula). An
-// explicit stack: a value may be a long sum.
+// and their definitions stay plain equations (a guard would only lengthen the formula).
 bool mayLackValue(const Term& value) {
-  std::vector<const Term*> todo{&value};
-  while (!todo.empty()) {
-    const Term* t = todo.back();
-    todo.pop_back();
-    switch (t->kind()) {
-      case Kind::Div: case Kind::Mod: case Kind::Min: case Kind::Max: return true;
-      default: break;
-    }
-    for (const auto& a : t->args()) todo.push_back(&a);
-  }
-  return false;
+  bool partial = false;
+  walk(value, [&](const Term& t) {
+    partial = partial || t.kind() == Kind::Div || t.kind() == Kind::Mod || t.kind() == Kind::Min || t.kind() == Kind::Max;
+    return !partial;
+  });
+  return partial;
 }
 
 // "No assertion fails" and "can end normally" of a passive statement (passive.h).

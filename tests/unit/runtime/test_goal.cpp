@@ -16,6 +16,7 @@
 #include "test_rng.h"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -364,21 +365,28 @@ bool groundTruth(const smt::WorldView& view, const runtime::State& state, const 
   return root.value.isTrue();
 }
 
-}  // namespace
+// What one run of the agreement check below counted.
+struct Tally {
+  int cases = 0, trueCases = 0, simplified = 0, divisions = 0, z3Cases = 0;
+};
 
-TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random formulas over partial worlds") {
-  Rng rng(20261217);
+// Random formulas over random partial worlds: the checker's evaluation is the reference, and
+// ground (before and after simplify, evaluated and folded) and the solver with m and here open
+// (told to leave every search to Z3 node by node) must agree with it. `divMod` lets the
+// formulas divide; `k` draws the Int parameter (extremes included, to reach overflow).
+Tally checkAgreement(Rng& rng, int worlds, int statesPerWorld, bool divMod,
+                     const std::function<std::int64_t(Rng&)>& k) {
   smt::SolverOptions z3Only;
   z3Only.alwaysZ3 = true;
   z3Only.alwaysStructural = true;
   smt::Solver solver(z3Only);
-  int cases = 0, trueCases = 0, simplified = 0, z3Cases = 0;
-  for (int w = 0; w < 120; ++w) {
+  Tally tally;
+  for (int w = 0; w < worlds; ++w) {
     world::World world = randomWorld(rng);
     world::Routes routes = world::Routes::compute(world.domain, {});
     smt::WorldView view(world, routes);
     runtime::GoalEvaluator evaluator(world, {});
-    for (int s = 0; s < 5; ++s) {
+    for (int s = 0; s < statesPerWorld; ++s) {
       runtime::ReplayedState replayed = randomState(rng, world);
       runtime::State state = groundState(replayed, view);
       auto pick = [&](BaseSort sort, std::size_t count) {
@@ -386,14 +394,18 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
       };
       smt::Value m = pick(BaseSort::Region, world.domain.regions().size());
       smt::Value here = pick(BaseSort::Base, world.domain.bases().size());
-      smt::Value k = smt::Value::integer(rng.chance(20) ? std::numeric_limits<std::int64_t>::max() - rng.range(0, 3)
-                                                        : rng.range(-2, 30));
+      smt::Value kv = smt::Value::integer(k(rng));
       smt::Value z = smt::Value::entity(BaseSort::Area, 0);
-      std::vector<std::pair<std::string, smt::Value>> vars{{"m", m}, {"here", here}, {"k", k}, {"z", z}};
-      runtime::GoalParams params{{"m", fromSmt(m)}, {"here", fromSmt(here)}, {"k", fromSmt(k)}, {"z", fromSmt(z)}};
+      std::vector<std::pair<std::string, smt::Value>> vars{{"m", m}, {"here", here}, {"k", kv}, {"z", z}};
+      runtime::GoalParams params{{"m", fromSmt(m)}, {"here", fromSmt(here)}, {"k", fromSmt(kv)}, {"z", fromSmt(z)}};
       for (int f = 0; f < 5; ++f) {
-        Formulas formulas(rng, !world.domain.areas().empty());
+        Formulas formulas(rng, !world.domain.areas().empty(), divMod);
         Term formula = formulas.boolean(rng.range(1, 5));
+        bool divides = false;
+        wp::walk(formula, [&](const Term& t) {
+          divides = divides || t.kind() == wp::Kind::Div || t.kind() == wp::Kind::Mod;
+          return !divides;
+        });
         Term simple = wp::simplify(formula);
         INFO("world ", w, " formula ", wp::print(formula), " simplified ", wp::print(simple));
         bool checker = evaluator.evaluate(formula, replayed, params).isTrue();
@@ -404,8 +416,7 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
         CHECK(groundTruth(view, state, formula, vars) == checker);
         CHECK(groundTruth(view, state, simple, vars) == checker);
         CHECK(evaluator.evaluate(simple, replayed, params).isTrue() == checker);
-        // The solver, told to leave every search to Z3 node by node, with m and here open: sat
-        // exactly when the checker finds the formula true for some region and base.
+        // Sat exactly when the checker finds the formula true for some region and base.
         Term open = withParameterHoles(simple);
         auto openHoles = wp::holes(open);
         if (!openHoles.empty()) {
@@ -425,100 +436,47 @@ TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random for
               some = evaluator.evaluate(simple, replayed, at).isTrue();
             }
           CHECK((r.status == smt::Status::Sat) == some);
-          z3Cases += r.usedZ3 ? 1 : 0;
+          tally.z3Cases += r.usedZ3 ? 1 : 0;
         }
-        ++cases;
-        trueCases += checker ? 1 : 0;
-        simplified += simple != formula ? 1 : 0;
+        ++tally.cases;
+        tally.trueCases += checker ? 1 : 0;
+        tally.simplified += simple != formula ? 1 : 0;
+        tally.divisions += divides ? 1 : 0;
       }
     }
   }
-  CHECK(cases == 3000);
-  CHECK(trueCases > 500);
-  CHECK(cases - trueCases > 500);
-  CHECK(simplified > 500);  // the simplifier did rewrite, not only pass formulas through
+  return tally;
+}
+
+}  // namespace
+
+TEST_CASE("ground, ground after simplify, Z3 and the checker agree on random formulas over partial worlds") {
+  Rng rng(20261217);
+  Tally t = checkAgreement(rng, 120, 5, false, [](Rng& r) -> std::int64_t {
+    return r.chance(20) ? std::numeric_limits<std::int64_t>::max() - r.range(0, 3) : r.range(-2, 30);
+  });
+  CHECK(t.cases == 3000);
+  CHECK(t.trueCases > 500);
+  CHECK(t.cases - t.trueCases > 500);
+  CHECK(t.simplified > 500);  // the simplifier did rewrite, not only pass formulas through
   // Z3 is really asked: 32 of the 3000 with this seed (none while only `m` was open, which
   // propagation decides by filtering its domain); the first of them found a wrong encoding of
   // Bool functions at undefined arguments in the residual solver.
-  CAPTURE(z3Cases);
-  CHECK(z3Cases >= 20);
+  CAPTURE(t.z3Cases);
+  CHECK(t.z3Cases >= 20);
 }
 
 TEST_CASE("with div and mod: the checker, ground, ground after simplify and Z3 agree, a zero divisor is undefined") {
   Rng rng(20261218);
-  smt::SolverOptions z3Only;
-  z3Only.alwaysZ3 = true;
-  z3Only.alwaysStructural = true;
-  smt::Solver solver(z3Only);
-  int cases = 0, trueCases = 0, divisions = 0, z3Cases = 0;
-  for (int w = 0; w < 50; ++w) {
-    world::World world = randomWorld(rng);
-    world::Routes routes = world::Routes::compute(world.domain, {});
-    smt::WorldView view(world, routes);
-    runtime::GoalEvaluator evaluator(world, {});
-    for (int s = 0; s < 4; ++s) {
-      runtime::ReplayedState replayed = randomState(rng, world);
-      runtime::State state = groundState(replayed, view);
-      auto pick = [&](BaseSort sort, std::size_t count) {
-        return smt::Value::entity(sort, static_cast<std::uint32_t>(rng.range(0, static_cast<int>(count) - 1)));
-      };
-      smt::Value m = pick(BaseSort::Region, world.domain.regions().size());
-      smt::Value here = pick(BaseSort::Base, world.domain.bases().size());
-      smt::Value k = smt::Value::integer(rng.chance(20) ? std::numeric_limits<std::int64_t>::min() + rng.range(0, 1)
-                                                        : rng.range(-5, 30));
-      smt::Value z = smt::Value::entity(BaseSort::Area, 0);
-      std::vector<std::pair<std::string, smt::Value>> vars{{"m", m}, {"here", here}, {"k", k}, {"z", z}};
-      runtime::GoalParams params{{"m", fromSmt(m)}, {"here", fromSmt(here)}, {"k", fromSmt(k)}, {"z", fromSmt(z)}};
-      for (int f = 0; f < 5; ++f) {
-        Formulas formulas(rng, !world.domain.areas().empty(), true);
-        Term formula = formulas.boolean(rng.range(1, 5));
-        bool divides = false;
-        wp::walk(formula, [&](const Term& t) {
-          divides = divides || t.kind() == wp::Kind::Div || t.kind() == wp::Kind::Mod;
-          return !divides;
-        });
-        Term simple = wp::simplify(formula);
-        INFO("world ", w, " formula ", wp::print(formula), " simplified ", wp::print(simple));
-        bool checker = evaluator.evaluate(formula, replayed, params).isTrue();
-        smt::GroundQuery query(view, state);
-        for (const auto& [name, value] : vars) query.bindVar(name, value);
-        CHECK(query.evaluate(formula).isTrue() == checker);
-        CHECK(query.evaluate(simple).isTrue() == checker);
-        CHECK(groundTruth(view, state, formula, vars) == checker);
-        CHECK(groundTruth(view, state, simple, vars) == checker);
-        CHECK(evaluator.evaluate(simple, replayed, params).isTrue() == checker);
-        Term open = withParameterHoles(simple);
-        if (!wp::holes(open).empty()) {
-          smt::GroundQuery z3Query(view, state);
-          for (const auto& [name, value] : vars)
-            if (name != "m" && name != "here") z3Query.bindVar(name, value);
-          for (const auto& h : wp::holes(open)) z3Query.addHole(h.name, h.sort);
-          z3Query.addConjunct(open, 0);
-          smt::SolveResult r = solver.solve(z3Query);
-          REQUIRE(r.status != smt::Status::Unknown);
-          bool some = false;
-          for (std::size_t mi = 0; mi < world.domain.regions().size() && !some; ++mi)
-            for (std::size_t bi = 0; bi < world.domain.bases().size() && !some; ++bi) {
-              runtime::GoalParams at = params;
-              at["m"] = fromSmt(smt::Value::entity(BaseSort::Region, static_cast<std::uint32_t>(mi)));
-              at["here"] = fromSmt(smt::Value::entity(BaseSort::Base, static_cast<std::uint32_t>(bi)));
-              some = evaluator.evaluate(simple, replayed, at).isTrue();
-            }
-          CHECK((r.status == smt::Status::Sat) == some);
-          z3Cases += r.usedZ3 ? 1 : 0;
-        }
-        ++cases;
-        trueCases += checker ? 1 : 0;
-        divisions += divides ? 1 : 0;
-      }
-    }
-  }
-  CHECK(cases == 1000);
-  CHECK(trueCases > 150);
-  CHECK(cases - trueCases > 150);
-  CHECK(divisions > 60);  // 83 of the 1000 with this seed: Int terms are a small part of the formulas
-  CAPTURE(z3Cases);
-  CHECK(z3Cases >= 5);
+  Tally t = checkAgreement(rng, 50, 4, true, [](Rng& r) -> std::int64_t {
+    return r.chance(20) ? std::numeric_limits<std::int64_t>::min() + r.range(0, 1) : r.range(-5, 30);
+  });
+  CHECK(t.cases == 1000);
+  CHECK(t.trueCases > 150);
+  CHECK(t.cases - t.trueCases > 150);
+  CHECK(t.divisions > 60);  // 83 of the 1000 with this seed: Int terms are a small part of the formulas
+  CAPTURE(t.z3Cases);
+  CHECK(t.z3Cases >= 5);
 }
 
 TEST_CASE("a goal the checker cannot judge is reported, never evaluated") {

@@ -11,6 +11,7 @@
 
 #include "frontend/frontend.h"
 #include "smt/validity.h"
+#include "wp_builders.h"
 #include "wp/lower.h"
 #include "wp/obligations.h"
 #include "wp/print.h"
@@ -23,24 +24,10 @@ namespace frontend = tampc::frontend;
 
 namespace {
 
-Term iv(const char* name) { return var(name, intSort()); }
-Term gt(Term a, Term b) { return compare(Kind::Gt, std::move(a), std::move(b)); }
-Term ge(Term a, Term b) { return compare(Kind::Ge, std::move(a), std::move(b)); }
+using namespace tampc::test;
 
-gcl::Command cmd(decltype(gcl::Command::node) node) { return gcl::Command{{}, std::move(node)}; }
-gcl::Command assign(Term target, Term value) { return cmd(gcl::Assign{{std::move(target)}, {std::move(value)}}); }
 gcl::Command check(Term condition, std::string name) {
   return cmd(gcl::Assert{gcl::AssertKind::Check, std::move(condition), "the assertion holds where it stands", std::move(name)});
-}
-
-Term wpOf(const gcl::Block& block, const Term& post) {
-  WpContext ctx;
-  return wp(block, post, ctx);
-}
-
-bool equivalent(const Term& a, const Term& b) {
-  ValidityChecker checker;
-  return checker.equivalent(a, b).verdict == Verdict::Valid;
 }
 
 bool valid(const Term& t) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "smt/validity.h"
+#include "wp_builders.h"
 #include "wp/arith.h"
 #include "wp/defined.h"
 #include "wp/print.h"
@@ -20,10 +21,7 @@ using tampc::smt::Verdict;
 
 namespace {
 
-Term iv(const char* name) { return var(name, intSort()); }
-Term ne(Term a, Term b) { return compare(Kind::Ne, std::move(a), std::move(b)); }
-Term le(Term a, Term b) { return compare(Kind::Le, std::move(a), std::move(b)); }
-Term lt(Term a, Term b) { return compare(Kind::Lt, std::move(a), std::move(b)); }
+using namespace tampc::test;
 
 Verdict verdict(const Term& claim, Arithmetic arithmetic = Arithmetic::Mathematical) {
   ValidityChecker checker(5000, arithmetic);

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "smt/validity.h"
+#include "wp_builders.h"
 #include "wp/obligations.h"
 #include "wp/print.h"
 #include "wp/wp.h"
@@ -15,26 +16,9 @@ using tampc::smt::Verdict;
 
 namespace {
 
+using namespace tampc::test;
+
 const Sort kObject{BaseSort::Object, false};
-
-Term iv(const char* name) { return var(name, intSort()); }
-Term lt(Term a, Term b) { return compare(Kind::Lt, std::move(a), std::move(b)); }
-Term gt(Term a, Term b) { return compare(Kind::Gt, std::move(a), std::move(b)); }
-Term ge(Term a, Term b) { return compare(Kind::Ge, std::move(a), std::move(b)); }
-Term le(Term a, Term b) { return compare(Kind::Le, std::move(a), std::move(b)); }
-
-gcl::Command cmd(decltype(gcl::Command::node) node) { return gcl::Command{{}, std::move(node)}; }
-gcl::Command assign(Term target, Term value) { return cmd(gcl::Assign{{std::move(target)}, {std::move(value)}}); }
-
-Term wpOf(const gcl::Block& block, const Term& post) {
-  WpContext ctx;
-  return wp(block, post, ctx);
-}
-
-bool equivalent(const Term& a, const Term& b) {
-  ValidityChecker checker;
-  return checker.equivalent(a, b).verdict == Verdict::Valid;
-}
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "frontend/frontend.h"
+#include "lowered_unit.h"
 #include "wp/lower.h"
 #include "wp/print.h"
 
@@ -11,21 +12,8 @@ using namespace tampc;
 
 namespace {
 
-struct Loaded {
-  frontend::SourceManager sources;
-  std::ostringstream messages;
-  frontend::Diagnostics diags{sources, messages};
-  wp::LoweredUnit unit;
-};
-
-void load(Loaded& l, const std::string& relative) {
-  frontend::LoadOptions options{{}, TAMPC_SOURCE_ROOT};
-  auto unit = frontend::loadUnit(std::string(TAMPC_SOURCE_ROOT) + "/" + relative, l.sources, l.diags, options);
-  REQUIRE(unit);
-  REQUIRE_MESSAGE(!l.diags.hasErrors(), l.messages.str());
-  l.unit = wp::lowerUnit(*unit, l.diags);
-  REQUIRE_MESSAGE(!l.diags.hasErrors(), l.messages.str());
-}
+using test::Loaded;
+using test::load;
 
 wp::Term wpOf(const wp::gcl::Block& body, const wp::Term& post) {
   wp::WpContext ctx;

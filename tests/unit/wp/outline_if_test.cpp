@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "frontend/frontend.h"
+#include "lowered_unit.h"
 #include "wp/initial.h"
 #include "wp/lower.h"
 #include "wp/print.h"
@@ -38,21 +39,8 @@ wp::gcl::Block overlapping(bool angelic) {
   return {wp::gcl::Command{{}, std::move(i)}};
 }
 
-struct Loaded {
-  frontend::SourceManager sources;
-  std::ostringstream messages;
-  frontend::Diagnostics diags{sources, messages};
-  wp::LoweredUnit unit;
-};
-
-void load(Loaded& l, const std::string& relative) {
-  frontend::LoadOptions options{{}, TAMPC_SOURCE_ROOT};
-  auto unit = frontend::loadUnit(std::string(TAMPC_SOURCE_ROOT) + "/" + relative, l.sources, l.diags, options);
-  REQUIRE(unit);
-  REQUIRE_MESSAGE(!l.diags.hasErrors(), l.messages.str());
-  l.unit = wp::lowerUnit(*unit, l.diags);
-  REQUIRE_MESSAGE(!l.diags.hasErrors(), l.messages.str());
-}
+using test::Loaded;
+using test::load;
 
 }  // namespace
 
