@@ -1,5 +1,7 @@
 #include "wp/search.h"
 
+#include "wp/arith.h"
+
 #include <algorithm>
 #include <functional>
 #include <set>
@@ -49,43 +51,75 @@ std::vector<Term> relevantAxioms(const std::vector<Term>& axioms, const Term& cl
 // ---------------------------------------------------------------------------------------------
 // Definitions
 
+namespace {
+
+// How often the binders occur in t, and the last one met.
+int binderUses(const Term& t, const std::vector<Binder>& binders, std::string& which) {
+  int uses = 0;
+  walk(t, [&](const Term& s) {
+    if (s.kind() == Kind::Var)
+      for (const auto& b : binders)
+        if (b.name == s.name()) {
+          ++uses;
+          which = b.name;
+        }
+    return true;
+  });
+  return uses;
+}
+
+// Whether the one occurrence of x in t can be solved for: a path of +, -, * and negation to it
+// (the other operands are free of binders, so they evaluate).
+bool invertible(const Term& t, const std::string& x) {
+  switch (t.kind()) {
+    case Kind::Var: return t.name() == x;
+    case Kind::Add: case Kind::Sub: case Kind::Mul: case Kind::Neg:
+      return std::any_of(t.args().begin(), t.args().end(), [&](const Term& a) { return occursFree(x, a) && invertible(a, x); });
+    default: return false;
+  }
+}
+
+}  // namespace
+
+std::optional<Definitions::Rule> Definitions::rule(const Term& axiom) {
+  Rule rule;
+  Term body = axiom;
+  if (body.kind() == Kind::Forall) {
+    rule.binders = body.binders();
+    body = body.body();
+  }
+  rule.guard = trueTerm();
+  if (body.kind() == Kind::Implies) {
+    rule.guard = body.arg(0);
+    body = body.arg(1);
+  }
+  auto equation = definingEquation(body);
+  if (!equation || !isIntOrBool(equation->first.sort())) return std::nullopt;
+  for (const auto& b : rule.binders)
+    if (b.sort.base != BaseSort::Int) return std::nullopt;
+  const Term& lhs = equation->first;
+  rule.function = lhs.name();
+  rule.pattern = lhs.args();
+  // Every binder must be fixed by the arguments (else the rule is a statement about all of its
+  // values, a lemma): by one in which it is the only binder, once, on an invertible path.
+  for (const auto& b : rule.binders) {
+    std::optional<std::size_t> by;
+    for (std::size_t i = 0; i < rule.pattern.size() && !by; ++i) {
+      std::string which;
+      if (binderUses(rule.pattern[i], rule.binders, which) == 1 && which == b.name && invertible(rule.pattern[i], b.name))
+        by = i;
+    }
+    if (!by) return std::nullopt;
+    rule.solvedBy.push_back(*by);
+  }
+  rule.rhs = equation->second;
+  return rule;
+}
+
 Definitions::Definitions(const std::vector<Term>& axioms) {
   for (const auto& axiom : axioms) {
-    Rule rule;
-    Term body = axiom;
-    if (body.kind() == Kind::Forall) {
-      rule.binders = body.binders();
-      body = body.body();
-    }
-    rule.guard = trueTerm();
-    if (body.kind() == Kind::Implies) {
-      rule.guard = body.arg(0);
-      body = body.arg(1);
-    }
-    auto equation = definingEquation(body);
-    bool ok = equation.has_value() && std::all_of(rule.binders.begin(), rule.binders.end(),
-                                                  [](const Binder& b) { return b.sort.base == BaseSort::Int; });
-    if (ok) {
-      const Term& lhs = equation->first;
-      ok = isIntOrBool(lhs.sort());
-      for (const auto& a : lhs.args()) {
-        bool binder = a.kind() == Kind::Var &&
-                      std::any_of(rule.binders.begin(), rule.binders.end(), [&](const Binder& b) { return b.name == a.name(); });
-        ok = ok && (a.kind() == Kind::IntConst || binder);
-      }
-      // Every binder must be fixed by the arguments, or the rule would be a statement about
-      // all of its values.
-      for (const auto& b : rule.binders)
-        ok = ok && std::any_of(lhs.args().begin(), lhs.args().end(),
-                               [&](const Term& a) { return a.kind() == Kind::Var && a.name() == b.name; });
-      if (ok) {
-        rule.pattern = lhs.args();
-        rule.rhs = equation->second;
-        rules_[lhs.name()].push_back(std::move(rule));
-        continue;
-      }
-    }
-    others_.push_back(axiom);
+    if (auto r = rule(axiom)) rules_[r->function].push_back(std::move(*r));
+    else others_.push_back(axiom);
   }
 }
 
@@ -117,50 +151,110 @@ class RuleScope : public Interpretation {
 
 }  // namespace
 
+namespace {
+
+// The value of x that makes t (x's one occurrence on an invertible path) equal v, or nothing
+// when none does (`2*e` at 3) or an operand has no value.
+std::optional<std::int64_t> invert(const Term& t, const std::string& x, std::int64_t v, Evaluator& ev) {
+  if (t.kind() == Kind::Var) return v;
+  std::size_t at = 0;
+  while (!occursFree(x, t.arg(at))) ++at;
+  auto operand = [&](std::size_t i) -> std::optional<std::int64_t> {
+    Value o = ev.eval(t.arg(i));
+    if (o.kind != Value::Kind::Int) return std::nullopt;
+    return o.number;
+  };
+  std::optional<std::int64_t> target;
+  switch (t.kind()) {
+    case Kind::Neg: target = checkedNeg(v); break;
+    case Kind::Sub: {
+      auto o = operand(1 - at);
+      if (o) target = at == 0 ? checkedArith(Kind::Add, v, *o) : checkedArith(Kind::Sub, *o, v);
+      break;
+    }
+    default: {  // + and *: the others folded, then v less (or over) them
+      std::optional<std::int64_t> others = t.kind() == Kind::Add ? 0 : 1;
+      for (std::size_t i = 0; i < t.arity() && others; ++i) {
+        if (i == at) continue;
+        auto o = operand(i);
+        others = o ? checkedArith(t.kind(), *others, *o) : std::nullopt;
+      }
+      if (!others) return std::nullopt;
+      if (t.kind() == Kind::Add) target = checkedArith(Kind::Sub, v, *others);
+      else if (*others != 0 && v % *others == 0) target = v / *others;
+    }
+  }
+  if (!target) return std::nullopt;
+  return invert(t.arg(at), x, *target, ev);
+}
+
+}  // namespace
+
 Value Definitions::applyRule(const Rule& rule, const std::vector<Value>& args, bool& applies) {
   applies = false;
   std::map<std::string, Value> bound;
-  for (std::size_t i = 0; i < rule.pattern.size(); ++i) {
-    const Term& p = rule.pattern[i];
-    if (p.kind() == Kind::IntConst) {
-      if (!(args[i] == Value::ofInt(p.intValue()))) return Value::unknown();
-      continue;
-    }
-    auto [it, fresh] = bound.emplace(p.name(), args[i]);
-    if (!fresh && !(it->second == args[i])) return Value::unknown();
-  }
   RuleScope scope(*this, bound);
-  Evaluator ev(scope);
+  std::uint64_t before = fuel_;
+  Evaluator ev(scope, fuel_);
+  auto spend = [&] { fuel_ -= std::min(fuel_, before - ev.remaining()); };
+  for (std::size_t k = 0; k < rule.binders.size(); ++k) {
+    const Value& v = args[rule.solvedBy[k]];
+    auto x = v.kind == Value::Kind::Int ? invert(rule.pattern[rule.solvedBy[k]], rule.binders[k].name, v.number, ev) : std::nullopt;
+    if (!x) return spend(), Value::unknown();
+    bound[rule.binders[k].name] = Value::ofInt(*x);
+  }
+  // The patterns again, with every binder known: each must give its argument back.
+  for (std::size_t i = 0; i < rule.pattern.size(); ++i)
+    if (!(ev.eval(rule.pattern[i]) == args[i])) return spend(), Value::unknown();
   Value guard = ev.eval(rule.guard);
-  if (guard.isFalse()) return Value::unknown();
+  if (guard.isFalse()) return spend(), Value::unknown();
   applies = true;  // or may apply: an unknown guard leaves the value unknown
-  if (!guard.known()) return Value::unknown();
-  return ev.eval(rule.rhs);
+  Value out = guard.known() ? ev.eval(rule.rhs) : Value::unknown();
+  spend();
+  return out;
 }
 
 Value Definitions::value(const std::string& function, const std::vector<Value>& args) {
   auto key = std::make_pair(function, args);
   if (auto it = memo_.find(key); it != memo_.end()) return it->second;
-  if (active_.count(key) > 0 || depth_ >= kMaxDepth) return Value::unknown();  // a cycle, or too deep
+  // A cycle, too deep, or out of fuel.
+  if (active_.count(key) > 0 || depth_ >= kMaxDepth || fuel_ == 0) return Value::unknown();
   auto rules = rules_.find(function);
   if (rules == rules_.end()) return Value::unknown();
   active_[key] = true;
   ++depth_;
   std::optional<Value> result;
-  bool conflict = false;
+  bool ok = true;
+  std::vector<const Rule*> open;  // applied, but without a value yet (a cycle through this point)
   for (const auto& rule : rules->second) {
     bool applies = false;
     Value v = applyRule(rule, args, applies);
     if (!applies) continue;
-    if (!v.known() || (result && !(*result == v))) conflict = true;
+    if (!v.known()) {
+      open.push_back(&rule);
+      continue;
+    }
+    if (result && !(*result == v)) contradicted_ = true, ok = false;
     result = v;
+  }
+  ok = ok && result.has_value();
+  // The rules that met this point again are checked with the value the others gave it.
+  if (ok && !open.empty()) {
+    memo_[key] = *result;
+    for (const Rule* rule : open) {
+      bool applies = false;
+      Value v = applyRule(*rule, args, applies);
+      if (!applies) continue;
+      if (v.known() && !(v == *result)) contradicted_ = true;
+      ok = ok && v == *result;
+    }
   }
   --depth_;
   active_.erase(key);
-  Value out = result && !conflict ? *result : Value::unknown();
   // Unknown because of depth is not memoised: a shallower start may still compute it.
-  if (out.known()) memo_[key] = out;
-  return out;
+  if (ok) memo_[key] = *result;
+  else memo_.erase(key);
+  return ok ? *result : Value::unknown();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -393,8 +487,9 @@ std::optional<SmallState> searchSmallCounterexample(const Term& claim, const std
 
   // Checked again from scratch: a fresh interpretation (its own definitions, nothing chosen on
   // the way) must make the claim false.
+  // Axioms that gave two values at a point on the way have no model there: no state is reported.
   SmallStateInterpretation check(found, relevant);
-  if (!Evaluator(check).eval(claim).isFalse()) return std::nullopt;
+  if (!Evaluator(check).eval(claim).isFalse() || check.contradicted() || defs.contradicted()) return std::nullopt;
   return found;
 }
 

@@ -29,10 +29,14 @@ namespace tampc::wp {
 // rest constrain only symbols the claim never mentions, so cannot change its validity).
 std::vector<Term> relevantAxioms(const std::vector<Term>& axioms, const Term& claim);
 
-// Functions defined by axioms `f(c1, ..., cn) == E` (a base case) and
-// `forall x1, ..., xn: Int. G ==> f(x1, ..., xn) == E` (a rule; G may be absent), E and G over
-// the xi and other functions. A value is computed where some axiom applies and every one that
-// applies gives the same value.
+// Functions defined by equations among the axioms: `forall x1, ..., xk: Int. G ==> f(p1, ..., pn)
+// == E` (G may be absent, and so may the binders), each argument pattern pi a term over the
+// binders, and each binder found by inverting a pattern in which it is the only binder
+// (`e + 1`, `2*e`, `n - 2`, `-k`: +, -, * by a binder-free factor, negation). A rule applies at
+// arguments v1..vn when the inverted binders give back every vi and G holds; a value is computed
+// where some rule applies and every rule that applies gives the same value (a rule that meets
+// the value being computed, `pow(0, 0) == pow(0*0, 0)`, is checked against the others' value).
+// Recursion deeper than kMaxDepth, and rule evaluations beyond kFuel nodes in all, are Unknown.
 class Definitions {
  public:
   explicit Definitions(const std::vector<Term>& axioms);
@@ -45,16 +49,25 @@ class Definitions {
   const std::vector<Term>& others() const { return others_; }
   Value value(const std::string& function, const std::vector<Value>& args);
 
-  // Deeper recursion than this is Unknown (and so is a cycle).
+  // Whether two rules gave different values somewhere (the axioms contradict each other).
+  bool contradicted() const { return contradicted_; }
+
+  // Deeper recursion than this is Unknown (and so is a cycle no other rule breaks).
   static constexpr int kMaxDepth = 2000;
+  // The evaluator nodes all rule applications may visit together.
+  static constexpr std::uint64_t kFuel = 4'000'000;
 
  private:
   struct Rule {
+    std::string function;
     std::vector<Binder> binders;
-    std::vector<Term> pattern;  // per argument: an Int literal or one of the binders
+    std::vector<Term> pattern;  // per argument: a term over the binders
+    // Per binder, in order: the argument whose pattern gives it by inversion.
+    std::vector<std::size_t> solvedBy;
     Term guard;                 // true when absent
     Term rhs;
   };
+  static std::optional<Rule> rule(const Term& axiom);
   Value applyRule(const Rule& rule, const std::vector<Value>& args, bool& applies);
 
   std::map<std::string, std::vector<Rule>> rules_;
@@ -62,6 +75,8 @@ class Definitions {
   std::map<std::pair<std::string, std::vector<Value>>, Value> memo_;
   std::map<std::pair<std::string, std::vector<Value>>, bool> active_;
   int depth_ = 0;
+  std::uint64_t fuel_ = kFuel;
+  bool contradicted_ = false;
 };
 
 struct SmallState {
@@ -90,6 +105,7 @@ class SmallStateInterpretation : public Interpretation {
   SmallStateInterpretation(const SmallState& state, const std::vector<Term>& axioms);
   Value name(const Term& t) override;
   Value apply(const Term& application, const std::vector<Value>& args) override;
+  bool contradicted() const { return definitions_.contradicted(); }
 
  private:
   std::map<std::string, Value> names_;
