@@ -1,7 +1,9 @@
 #include "wp/evaluate.h"
 
 #include "wp/arith.h"
+#include "wp/obligations.h"
 #include "wp/range.h"
+#include "wp/subst.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -190,15 +192,16 @@ std::optional<std::int64_t> Evaluator::limit(const Term& t, const std::vector<Te
   const std::string& x = binders[binder].name;
   std::optional<std::int64_t> out;
   for (const auto& g : guard) {
-    if (g.kind() < Kind::Lt || g.kind() > Kind::Ge) continue;
+    // x == e bounds x on both sides; other comparisons on one.
+    if (g.kind() != Kind::Eq && (g.kind() < Kind::Lt || g.kind() > Kind::Ge)) continue;
     bool left = g.arg(0).kind() == Kind::Var && g.arg(0).name() == x;
     bool right = g.arg(1).kind() == Kind::Var && g.arg(1).name() == x;
     if (left == right) continue;
     const Term& other = left ? g.arg(1) : g.arg(0);
     // x op other, with op turned round when x is on the right.
     Kind op = g.kind();
-    if (right) op = op == Kind::Lt ? Kind::Gt : op == Kind::Le ? Kind::Ge : op == Kind::Gt ? Kind::Lt : Kind::Le;
-    if ((op == Kind::Lt || op == Kind::Le) != upper) continue;
+    if (right && op != Kind::Eq) op = op == Kind::Lt ? Kind::Gt : op == Kind::Le ? Kind::Ge : op == Kind::Gt ? Kind::Lt : Kind::Le;
+    if (op != Kind::Eq && (op == Kind::Lt || op == Kind::Le) != upper) continue;
     std::optional<std::int64_t> n;
     if (!mentions(other, binders, unbound)) {
       Value v = eval(other);
@@ -246,24 +249,56 @@ Value Evaluator::rangeQuantifier(const Term& t) {
   return acc ? Value::ofInt(*acc) : Value::unknown();
 }
 
+std::optional<std::vector<Value>> Evaluator::binderValues(const Term& t, std::size_t binder) {
+  const Binder& b = t.binders()[binder];
+  std::vector<Value> values;
+  if (b.sort.base == BaseSort::Bool) return std::vector<Value>{Value::ofBool(false), Value::ofBool(true)};
+  if (b.sort.base != BaseSort::Int) return std::nullopt;  // world sorts: the entities are not known here
+  auto r = range(t, binder);
+  if (!r) return std::nullopt;
+  if (r->first <= r->second && r->second - r->first >= kMaxRange) return std::nullopt;
+  for (std::int64_t k = r->first; k <= r->second; ++k) values.push_back(Value::ofInt(k));
+  return values;
+}
+
+std::optional<std::vector<std::vector<Value>>> Evaluator::solutions(const Term& exists, std::size_t max) {
+  std::vector<std::vector<Value>> out;
+  std::vector<Value> current;
+  if (!collect(exists, 0, current, out, max)) return std::nullopt;
+  return out;
+}
+
+bool Evaluator::collect(const Term& t, std::size_t binder, std::vector<Value>& current,
+                        std::vector<std::vector<Value>>& out, std::size_t max) {
+  if (out.size() >= max) return true;
+  if (binder == t.binders().size()) {
+    Value r = eval(t.body());
+    if (r.isTrue()) out.push_back(current);
+    return r.known();
+  }
+  auto values = binderValues(t, binder);
+  if (!values) return false;
+  const Binder& b = t.binders()[binder];
+  for (const auto& v : *values) {
+    bound_[b.name].push_back(v);
+    current.push_back(v);
+    bool ok = collect(t, binder + 1, current, out, max);
+    current.pop_back();
+    bound_[b.name].pop_back();
+    if (!ok) return false;
+  }
+  return true;
+}
+
 Value Evaluator::instances(const Term& t, std::size_t binder) {
   if (binder == t.binders().size()) return eval(t.body());
   const Binder& b = t.binders()[binder];
-  std::vector<Value> values;
-  if (b.sort.base == BaseSort::Bool) {
-    values = {Value::ofBool(false), Value::ofBool(true)};
-  } else if (b.sort.base == BaseSort::Int) {
-    auto r = range(t, binder);
-    if (!r) return Value::unknown();
-    if (r->first <= r->second && r->second - r->first >= kMaxRange) return Value::unknown();
-    for (std::int64_t k = r->first; k <= r->second; ++k) values.push_back(Value::ofInt(k));
-  } else {
-    return Value::unknown();  // world sorts: the entities are not known here
-  }
+  auto values = binderValues(t, binder);
+  if (!values) return Value::unknown();
   bool isForall = t.kind() == Kind::Forall;
   bool unknown = false;
   auto& slot = bound_[b.name];
-  for (const auto& v : values) {
+  for (const auto& v : *values) {
     slot.push_back(v);
     Value r = instances(t, binder + 1);
     bound_[b.name].pop_back();
@@ -287,10 +322,13 @@ Value Overlay::apply(const Term& application, const std::vector<Value>& args) {
 
 namespace {
 
+std::optional<std::vector<Overlay>> loopExits(const gcl::Do& d, const Overlay& s);
+
 // Runs the commands from `at` on, from `state`, appending each way the run ends to `ends`.
 class Runner {
  public:
-  Runner(std::vector<RunEnd>& ends, std::size_t maxRuns) : ends_(ends), maxRuns_(maxRuns) {}
+  Runner(std::vector<RunEnd>& ends, std::size_t maxRuns, bool frameLoops)
+      : ends_(ends), maxRuns_(maxRuns), frameLoops_(frameLoops) {}
 
   // The rest of the program after each command, innermost block first: a branch's block goes
   // on with what follows its `if`.
@@ -319,7 +357,14 @@ class Runner {
   void step(const gcl::Abort&, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::Abort, span, s); }
   void step(const gcl::HoleIntro&, Span, Continuation& k, Overlay& s) { go(k, s); }
   void step(const gcl::ForallUpdate&, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::Unknown, span, s); }
-  void step(const gcl::Do& d, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::AtLoop, span, s, &d); }
+  // A loop stands for its invariant; framed, for every state it may exit in (its invariant
+  // and negated guard, over what it assigns), each a run of its own that goes on after it.
+  void step(const gcl::Do& d, Span span, Continuation& k, Overlay& s) {
+    if (!frameLoops_ || !Evaluator(s).eval(d.invariant).isTrue()) return end(RunEnd::Kind::AtLoop, span, s, &d);
+    auto exits = loopExits(d, s);
+    if (!exits) return end(RunEnd::Kind::Unknown, span, s);
+    for (auto& e : *exits) go(k, std::move(e));
+  }
   // A procedure call's results are known only through its contract: the run cannot go on.
   void step(const gcl::Havoc&, Span span, Continuation&, Overlay& s) { end(RunEnd::Kind::Unknown, span, s); }
   // An intermediate assertion ends what the obligation before it is about (obligations.cpp): a
@@ -380,13 +425,50 @@ class Runner {
 
   std::vector<RunEnd>& ends_;
   std::size_t maxRuns_;
+  bool frameLoops_;
 };
+
+// The states a loop may exit in from `s`: `exists w. P && !BB` solved over the names w it assigns
+// (a name fixed by an equation, `c == i*m + j`, after those it is computed from). Nothing when it
+// assigns an array or the exits cannot be enumerated.
+std::optional<std::vector<Overlay>> loopExits(const gcl::Do& d, const Overlay& s) {
+  constexpr std::size_t kMaxExits = 8;
+  std::vector<Term> targets;
+  for (const auto& b : d.branches) assignedTargets(b.body, targets);
+  Term exit = mkAnd(d.invariant, mkNot(gcl::guardsDisjunction(d.branches)));
+  std::vector<Term> parts;
+  conjunctsOf(exit, parts);
+  auto equated = [&](const Term& t) {
+    return std::any_of(parts.begin(), parts.end(), [&](const Term& p) {
+      return p.kind() == Kind::Eq && (p.arg(0).name() == t.name() || p.arg(1).name() == t.name());
+    });
+  };
+  std::stable_partition(targets.begin(), targets.end(), [&](const Term& t) { return !equated(t); });
+  std::vector<Binder> binders;
+  Substitution asVars;  // a state variable is solved for as a bound name of its own name
+  for (const auto& t : targets) {
+    if (t.arity() > 0) return std::nullopt;
+    binders.push_back(Binder{t.name(), t.sort()});
+    if (t.kind() != Kind::Var) asVars.update(StateUpdate{t.name(), {}, {}, Term{}, var(t.name(), t.sort())});
+  }
+  if (binders.empty()) return std::vector<Overlay>{s};
+  Overlay at = s;
+  auto found = Evaluator(at).solutions(exists(binders, asVars.empty() ? exit : asVars.apply(exit)), kMaxExits);
+  if (!found) return std::nullopt;
+  std::vector<Overlay> out;
+  for (const auto& values : *found) {
+    Overlay next = s;
+    for (std::size_t i = 0; i < binders.size(); ++i) next.setName(binders[i].name, values[i]);
+    out.push_back(std::move(next));
+  }
+  return out;
+}
 
 }  // namespace
 
-std::vector<RunEnd> run(const gcl::Block& block, Interpretation& initial, std::size_t maxRuns) {
+std::vector<RunEnd> run(const gcl::Block& block, Interpretation& initial, bool frameLoops, std::size_t maxRuns) {
   std::vector<RunEnd> ends;
-  Runner runner(ends, maxRuns);
+  Runner runner(ends, maxRuns, frameLoops);
   runner.go({{&block, 0}}, Overlay(&initial));
   return ends;
 }

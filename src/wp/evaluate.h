@@ -74,6 +74,11 @@ class Evaluator {
   std::uint64_t remaining() const { return budget_; }
   const std::vector<Lookup>& lookups() const { return lookups_; }
 
+  // The instances of `exists x1, ..., xn. body` (its binders over the ranges its guard gives,
+  // as for a quantifier) whose body is true, each a value per binder, at most `max` of them;
+  // nothing when a binder has no finite range or an instance cannot be evaluated.
+  std::optional<std::vector<std::vector<Value>>> solutions(const Term& exists, std::size_t max);
+
   // Quantifier instances are enumerated up to this many values of one binder.
   static constexpr std::int64_t kMaxRange = 256;
 
@@ -82,6 +87,9 @@ class Evaluator {
   Value quantifier(const Term& t);
   Value rangeQuantifier(const Term& t);
   Value instances(const Term& t, std::size_t binder);
+  std::optional<std::vector<Value>> binderValues(const Term& t, std::size_t binder);
+  bool collect(const Term& t, std::size_t binder, std::vector<Value>& current, std::vector<std::vector<Value>>& out,
+               std::size_t max);
   std::optional<std::pair<std::int64_t, std::int64_t>> range(const Term& t, std::size_t binder);
   std::optional<std::int64_t> limit(const Term& t, const std::vector<Term>& guard, std::size_t binder,
                                     std::size_t unbound, bool upper, std::size_t depth);
@@ -123,7 +131,11 @@ struct RunEnd {
 };
 
 // Every way `block` can run from `initial` (a demonic `if` whose guards both hold runs both), at
-// most `maxRuns` of them.
-std::vector<RunEnd> run(const gcl::Block& block, Interpretation& initial, std::size_t maxRuns = 64);
+// most `maxRuns` of them. A loop met ends the run (AtLoop) or, with `frameLoops` (a `decrease`
+// obligation, whose nested loops stand for their framed form) and its invariant true there, the
+// run goes on from each state the loop may exit in (up to 8: its invariant and negated guard,
+// solved over what it assigns where their ranges are finite).
+std::vector<RunEnd> run(const gcl::Block& block, Interpretation& initial, bool frameLoops = false,
+                        std::size_t maxRuns = 64);
 
 }  // namespace tampc::wp

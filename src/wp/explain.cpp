@@ -93,7 +93,9 @@ class Explainer {
 
   // The first run of the statements that ends where the claim breaks names the place.
   bool fromRuns() {
-    std::vector<RunEnd> ends = run(o_.parts.body, model_);
+    // In `decrease` (a ghost keeps the bound) a nested loop stands for its framed form: the
+    // run goes on from the states it may exit in, to the bound after the body.
+    std::vector<RunEnd> ends = run(o_.parts.body, model_, !o_.parts.ghost.empty());
     bool hasBody = !o_.parts.body.empty();
     for (auto& end : ends) {
       std::string where = place_(end.span);
@@ -124,6 +126,9 @@ class Explainer {
           e_.failing = "the bound `" + print(o_.parts.bound, format_) + "` does not decrease: it is " +
                        was.eval(o_.parts.bound).text() + " before the body and " + after.eval(o_.parts.bound).text() +
                        " after it";
+        } else if (!atLoop && !o_.parts.bound.isNull()) {
+          e_.failing = "the bound `" + print(o_.parts.bound, format_) + "` is " + after.eval(o_.parts.bound).text() +
+                       " while the loop runs: it must be at least 0";
         } else {
           e_.failing = sentence(parts, k, what, span, hasBody ? " " + label : "");
         }

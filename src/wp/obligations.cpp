@@ -113,8 +113,8 @@ void markLoop(std::vector<Obligation>& out, std::size_t first, const gcl::Do& lo
   }
 }
 
-// The targets the block may assign, each once: program variables, state variables and state
-// functions (by name), through calls and nested ifs and loops.
+}  // namespace
+
 void assignedTargets(const gcl::Block& block, std::vector<Term>& out) {
   auto add = [&](const Term& target) {
     bool seen = std::any_of(out.begin(), out.end(),
@@ -141,8 +141,6 @@ void assignedTargets(const gcl::Block& block, std::vector<Term>& out) {
         c.node);
   }
 }
-
-}  // namespace
 
 Term framedLoop(const gcl::Do& loop, const Term& post) {
   std::vector<Term> targets;

@@ -35,6 +35,10 @@ namespace tampc::wp {
 // when the loop's own preserve obligations hold; used for loops nested in a `decrease` (wp.h).
 Term framedLoop(const gcl::Do& loop, const Term& post);
 
+// The targets the block may assign, each once: program variables, state variables and state
+// functions (by name), through calls and nested ifs and loops.
+void assignedTargets(const gcl::Block& block, std::vector<Term>& out);
+
 // Appends the obligations of one loop whose postcondition is `post`.
 void addLoopObligations(const gcl::Do& loop, Span loopSpan, const Term& post, WpContext& context);
 

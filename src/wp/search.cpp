@@ -225,7 +225,11 @@ Value Definitions::value(const std::string& function, const std::vector<Value>& 
   ++depth_;
   std::optional<Value> result;
   bool ok = true;
-  std::vector<const Rule*> open;  // applied, but without a value yet (a cycle through this point)
+  // Applied, but without a value: through a cycle back to this point (checked again below with
+  // the value the others give it), or a chain that ends in overflow or too deep (`pow(b, 0) ==
+  // pow(b*b, 0)`, again and again), which is left unchecked: the value the others give is forced
+  // by them, and no rule is seen to disagree with it.
+  std::vector<const Rule*> open;
   for (const auto& rule : rules->second) {
     bool applies = false;
     Value v = applyRule(rule, args, applies);
@@ -245,8 +249,7 @@ Value Definitions::value(const std::string& function, const std::vector<Value>& 
       bool applies = false;
       Value v = applyRule(*rule, args, applies);
       if (!applies) continue;
-      if (v.known() && !(v == *result)) contradicted_ = true;
-      ok = ok && v == *result;
+      if (v.known() && !(v == *result)) contradicted_ = true, ok = false;
     }
   }
   --depth_;

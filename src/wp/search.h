@@ -8,7 +8,8 @@
 //
 // Expects: a closed claim and the file's axioms. Guarantees: a state it returns makes the claim
 // false by an exact evaluation, made again from scratch on the complete state; every function
-// value used is the one all axioms that apply there give; and the axioms that are not definitions
+// value used is forced by a defining axiom that applies there, and no other that applies and
+// can be computed gives another (so no two axioms are seen to contradict each other); and the axioms that are not definitions
 // (lemmas) hold on every small instance under the definitions (else the axioms contradict each
 // other there and no state is returned). So the state is a counterexample in every model of the
 // axioms whose functions are the defined ones. The search does not run, and returns nothing, for
@@ -34,8 +35,9 @@ std::vector<Term> relevantAxioms(const std::vector<Term>& axioms, const Term& cl
 // binders, and each binder found by inverting a pattern in which it is the only binder
 // (`e + 1`, `2*e`, `n - 2`, `-k`: +, -, * by a binder-free factor, negation). A rule applies at
 // arguments v1..vn when the inverted binders give back every vi and G holds; a value is computed
-// where some rule applies and every rule that applies gives the same value (a rule that meets
-// the value being computed, `pow(0, 0) == pow(0*0, 0)`, is checked against the others' value).
+// where some rule applies with a value, and no rule that applies gives another (a rule that
+// meets the value being computed, `pow(0, 0) == pow(0*0, 0)`, is checked against the others'
+// value; one whose own value overflows or recurses too deep is not checked).
 // Recursion deeper than kMaxDepth, and rule evaluations beyond kFuel nodes in all, are Unknown.
 class Definitions {
  public:

@@ -87,3 +87,67 @@ TEST_CASE("every state the search returns falsifies its claim (random linear cla
       }
   CHECK(found > 0);
 }
+
+namespace {
+
+Term pow(Term b, Term e) { return app(SymbolKind::Function, "pow", {std::move(b), std::move(e)}, intSort()); }
+
+// fast_power.tp's axioms: a base case, `pow(b, e + 1)` and `pow(b, 2*e)`, whose argument
+// patterns are solved for e.
+std::vector<Term> powAxioms() {
+  Term b = v("b"), e = v("e");
+  std::vector<Binder> be{{"b", intSort()}, {"e", intSort()}};
+  return {forall({{"b", intSort()}}, eq(pow(b, n(0)), n(1))),
+          forall(be, implies(compare(Kind::Ge, e, n(0)), eq(pow(b, add(e, n(1))), mul(b, pow(b, e))))),
+          forall(be, implies(compare(Kind::Ge, e, n(0)), eq(pow(b, mul(n(2), e)), pow(mul(b, b), e))))};
+}
+
+std::int64_t power(std::int64_t b, std::int64_t e) {
+  std::int64_t r = 1;
+  while (e-- > 0) r *= b;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("definitions invert argument patterns and agree with brute force") {
+  Definitions d(powAxioms());
+  CHECK(d.defines("pow"));
+  CHECK(d.recursive());
+  CHECK(d.others().empty());
+  // Every rule that applies is computed and must agree: pow(0, 0) meets itself through
+  // `pow(b, 2*e) == pow(b*b, e)` at e = 0 and is checked against the base case.
+  for (std::int64_t b = -4; b <= 4; ++b)
+    for (std::int64_t e = 0; e <= 12; ++e) {
+      INFO("pow(" << b << ", " << e << ")");
+      CHECK(d.value("pow", {Value::ofInt(b), Value::ofInt(e)}) == Value::ofInt(power(b, e)));
+    }
+  CHECK_FALSE(d.value("pow", {Value::ofInt(2), Value::ofInt(-1)}).known());
+  CHECK_FALSE(d.contradicted());
+  // A rule that disagrees with the others where both apply: no value, and the axioms are
+  // marked as contradicting each other.
+  std::vector<Term> wrong = powAxioms();
+  wrong.push_back(forall({{"e", intSort()}}, eq(pow(n(3), sub(v("e"), n(1))), v("e"))));
+  Definitions w(wrong);
+  CHECK_FALSE(w.value("pow", {Value::ofInt(3), Value::ofInt(2)}).known());
+  CHECK(w.contradicted());
+  // A binder no argument solves (`pow(b, e*e)`) makes the axiom a lemma, not a rule.
+  Definitions lemma({forall({{"e", intSort()}}, eq(pow(n(1), mul(v("e"), v("e"))), n(1)))});
+  CHECK_FALSE(lemma.defines("pow"));
+  CHECK(lemma.others().size() == 1);
+}
+
+TEST_CASE("the search refutes fast power's wrong bound, and not the right one") {
+  // decrease with the bound y div 2 (the odd branch: y - 1): false at y = 1.
+  Term inv = mkAnd({eq(mul(v("r"), pow(v("x"), v("y"))), pow(v("X"), v("Y"))), compare(Kind::Ge, v("y"), n(0)),
+                    compare(Kind::Ne, v("y"), n(0)), eq(intMod(v("y"), n(2)), n(1))});
+  Term wrong = implies(inv, compare(Kind::Lt, intDiv(sub(v("y"), n(1)), n(2)), intDiv(v("y"), n(2))));
+  REQUIRE(searchHelps(wrong, powAxioms()));
+  auto found = searchSmallCounterexample(wrong, powAxioms());
+  REQUIRE(found.has_value());
+  SmallStateInterpretation state(*found, powAxioms());
+  CHECK(Evaluator(state).eval(wrong).isFalse());
+  CHECK(Evaluator(state).eval(v("y")) == Value::ofInt(1));
+  Term right = implies(inv, compare(Kind::Lt, sub(v("y"), n(1)), v("y")));
+  CHECK_FALSE(searchSmallCounterexample(right, powAxioms(), SearchLimits{6, 100000}).has_value());
+}
