@@ -258,14 +258,30 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
       cite += (k == 0 ? from.size() == 1 ? "with step " : "with steps " : k + 1 == from.size() ? " and " : ", ") +
               std::to_string(from[k] + 1);
     std::string hint = head + (substitution.empty() ? "" : ", " + substitution) + (cite.empty() ? "" : ", " + cite);
-    bool simplified = !s.result.isNull() && s.result != s.raw;
+    // Each rewrite of the simplifier a row of its own, numbered within the step and named.
+    std::vector<std::pair<std::string, Term>> tidying;
+    for (std::size_t k = 0; k < s.simplification.size(); ++k) {
+      const SimplifyRow& row = s.simplification[k];
+      std::string names;
+      for (std::size_t r = 0; r < row.rules.size(); ++r) {
+        std::string rule = simplifyRuleText(row.rules[r], format_);
+        names += (r == 0 ? "" : latex ? ";\\ " : "; ") + rule;
+      }
+      std::string number = std::to_string(i + 1) + "." + std::to_string(k + 1);
+      std::string label = latex ? "\\mbox{simplification " + number + (names.empty() ? "}" : ": }" + names)
+                                : "simplification " + number + (names.empty() ? "" : ": " + names);
+      tidying.emplace_back(label, row.formula);
+    }
+    if (tidying.empty() && !s.result.isNull() && s.result != s.raw)
+      tidying.emplace_back(latex ? "\\mbox{simplification}" : "simplification", s.result);
     if (latex) {
       std::string latexHint = "\\mbox{" + words(head) + "}" + (substitution.empty() ? "" : ",\\ " + substitution) +
                               (cite.empty() ? "" : "\\mbox{, " + words(cite) + "}");
       out_ += "\\item " + words(name) + (state ? std::string(": $") + rule->latex + "$" : "") + "\n";
       out_ += "\\begin{flushleft}\n" + latexRows(s.post, 1, "\\mathrm{wp}(" + s.command + ",\\ ", ")");
       out_ += "$=\\quad \\{\\ " + latexHint + "\\ \\}$\\par\n" + latexRows(s.raw, 1, "", "");
-      if (simplified) out_ += "$=\\quad \\{\\ \\mbox{simplification}\\ \\}$\\par\n" + latexRows(s.result, 1, "", "");
+      for (const auto& [label, formula] : tidying)
+        out_ += "$=\\quad \\{\\ " + label + "\\ \\}$\\par\n" + latexRows(formula, 1, "", "");
       out_ += "\\end{flushleft}\n";
       continue;
     }
@@ -276,9 +292,9 @@ void Report::derivation(const std::vector<Step>& steps, const std::string& inden
     out_ += body + "wp(" + s.command + ", " + lines(s.post, body.size() + 4) + ")\n";
     out_ += pad + "  =   { " + hint + " }\n";
     out_ += body + lines(s.raw, body.size()) + "\n";
-    if (simplified) {
-      out_ += pad + "  =   { simplification }\n";
-      out_ += body + lines(s.result, body.size()) + "\n";
+    for (const auto& [label, formula] : tidying) {
+      out_ += pad + "  =   { " + label + " }\n";
+      out_ += body + lines(formula, body.size()) + "\n";
     }
   }
   if (latex) out_ += "\\end{enumerate}\n";

@@ -12,6 +12,23 @@ namespace tampc::wp {
 
 namespace {
 
+// While simplify(t, trace) runs: the rewrites so far, and the rules applied at the node being
+// simplified (a nested simplify() inside a rule counts as that node's).
+struct Tracer {
+  std::vector<SimplifyRewrite>* out = nullptr;
+  std::vector<SimplifyRule> rules;
+  int nested = 0;
+};
+thread_local Tracer* tracer = nullptr;
+
+// Notes that `rule` applied at the current node; returns `t`, the rule's result.
+Term by(SimplifyRule rule, Term t) {
+  if (tracer != nullptr && std::find(tracer->rules.begin(), tracer->rules.end(), rule) == tracer->rules.end())
+    tracer->rules.push_back(rule);
+  return t;
+}
+void note(SimplifyRule rule) { by(rule, Term{}); }
+
 Kind negatedComparison(Kind k);
 
 bool isComparison(const Term& t) { return t.kind() >= Kind::Eq && t.kind() <= Kind::Ge; }
@@ -82,11 +99,12 @@ Kind negatedComparison(Kind k) {
 }
 
 Term simplifyNot(const Term& a) {
-  if (a.kind() == Kind::BoolConst) return boolConst(!a.boolValue());
-  if (a.kind() == Kind::Not) return a.arg(0);
+  if (a.kind() == Kind::BoolConst) return by(SimplifyRule::NotConstant, boolConst(!a.boolValue()));
+  if (a.kind() == Kind::Not) return by(SimplifyRule::DoubleNegation, a.arg(0));
   // ¬(a < b) is a ≥ b only where both sides are defined: over ⊥ the comparison is false and its
   // negation true, while a ≥ b is false too.
-  if (isComparison(a) && sidesDefined(a)) return compare(negatedComparison(a.kind()), a.arg(0), a.arg(1));
+  if (isComparison(a) && sidesDefined(a))
+    return by(SimplifyRule::NegatedComparison, compare(negatedComparison(a.kind()), a.arg(0), a.arg(1)));
   return mkNot(a);
 }
 
@@ -95,16 +113,23 @@ Term simplifyJunction(bool isAnd, const std::vector<Term>& input) {
   Kind kind = isAnd ? Kind::And : Kind::Or;
   std::vector<Term> args;
   auto push = [&](const Term& a) -> bool {  // false when the whole junction is decided
-    if (a.kind() == Kind::BoolConst) return a.boolValue() == isAnd;  // the neutral element is dropped
-    if (std::any_of(args.begin(), args.end(), [&](const Term& b) { return sameAtom(a, b); })) return true;
+    if (a.kind() == Kind::BoolConst) {  // the neutral element is dropped
+      bool neutral = a.boolValue() == isAnd;
+      note(neutral ? (isAnd ? SimplifyRule::AndTrue : SimplifyRule::OrFalse) : (isAnd ? SimplifyRule::AndFalse : SimplifyRule::OrTrue));
+      return neutral;
+    }
+    if (std::any_of(args.begin(), args.end(), [&](const Term& b) { return sameAtom(a, b); }))
+      return note(SimplifyRule::Idempotence), true;
     for (const auto& b : args)
-      if (isAnd ? excludes(a, b) : isNegationOf(a, b)) return false;
+      if (isAnd ? excludes(a, b) : isNegationOf(a, b))
+        return note(isAnd ? SimplifyRule::Contradiction : SimplifyRule::ExcludedMiddle), false;
     args.push_back(a);
     return true;
   };
   for (const auto& a : input) {
     bool ok = true;
     if (a.kind() == kind) {
+      note(SimplifyRule::Associativity);
       for (const auto& inner : a.args())
         if (!(ok = push(inner))) break;
     } else {
@@ -144,6 +169,7 @@ Term simplifyArith(Kind kind, const std::vector<Term>& input) {
       bool leading = out.size() == 1;  // literals only so far: folding them is exact
       if (leading || joinable(prev, a.intValue()))
         if (auto r = checkedArith(kind, prev, a.intValue())) {
+          note(SimplifyRule::FoldArithmetic);
           out.back() = intConst(*r);
           continue;
         }
@@ -154,6 +180,7 @@ Term simplifyArith(Kind kind, const std::vector<Term>& input) {
   std::vector<Term> rest;
   for (const auto& a : out)
     if (!(a.kind() == Kind::IntConst && a.intValue() == unit)) rest.push_back(a);
+    else note(isAdd ? SimplifyRule::AddZero : SimplifyRule::MulOne);
   if (!isAdd) {
     // 0 * e and e * 0 (then 0 * f ...) are 0 when no factor is ⊥ and the product before the 0 is
     // a single factor (which cannot overflow).
@@ -161,14 +188,17 @@ Term simplifyArith(Kind kind, const std::vector<Term>& input) {
       if (rest[i].kind() == Kind::IntConst && rest[i].intValue() == 0) {
         bool defined = true;
         for (const auto& a : rest) defined = defined && provablyDefined(a);
-        if (defined) return intConst(0);
+        if (defined) return by(SimplifyRule::MulZero, intConst(0));
       }
   }
   if (rest.empty()) return intConst(unit);
   if (rest.size() == 1) return rest[0];
   if (rest.size() == 2) {
     bool literalFirst = rest[0].kind() == Kind::IntConst, literalSecond = rest[1].kind() == Kind::IntConst;
-    if (isAdd ? literalFirst && !literalSecond : literalSecond && !literalFirst) std::swap(rest[0], rest[1]);
+    if (isAdd ? literalFirst && !literalSecond : literalSecond && !literalFirst) {
+      note(SimplifyRule::LiteralOrder);
+      std::swap(rest[0], rest[1]);
+    }
   }
   return isAdd ? add(std::move(rest)) : mul(std::move(rest));
 }
@@ -204,8 +234,8 @@ constexpr std::uint64_t kContextNodes = 20000;
 // conjunct): its occurrences in t become true, occurrences of its negation false. Not under a
 // binder that rebinds one of its variables, where the same text means something else.
 Term assume(const Term& t, const Term& known, const std::vector<NameSort>& knownVars) {
-  if (sameAtom(t, known)) return trueTerm();
-  if (excludes(t, known)) return falseTerm();
+  if (sameAtom(t, known)) return by(SimplifyRule::Context, trueTerm());
+  if (excludes(t, known)) return by(SimplifyRule::Context, falseTerm());
   if (t.args().empty() || (!t.isBool() && t.kind() != Kind::Ite)) return t;
   if (isBinding(t.kind()))
     for (const auto& b : t.binders())
@@ -262,9 +292,11 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Implies: {
       const Term& a = args[0];
       const Term& b = args[1];
-      if (a.isTrue()) return b;
-      if (a.isFalse() || b.isTrue() || a == b) return trueTerm();
-      if (b.isFalse()) return simplifyNot(a);
+      if (a.isTrue()) return by(SimplifyRule::ImpliesTrueLeft, b);
+      if (a.isFalse()) return by(SimplifyRule::ImpliesFalseLeft, trueTerm());
+      if (b.isTrue()) return by(SimplifyRule::ImpliesTrueRight, trueTerm());
+      if (a == b) return by(SimplifyRule::ImpliesSelf, trueTerm());
+      if (b.isFalse()) return by(SimplifyRule::ImpliesFalseRight, simplifyNot(a));
       // a ⇒ b = a ⇒ b[a := true], for each conjunct of a.
       Term b2 = assumeAll(b, conjuncts(a));
       if (b2 != b) return simplifyNode(t, {a, b2});
@@ -273,23 +305,24 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Iff: {
       const Term& a = args[0];
       const Term& b = args[1];
-      if (a == b) return trueTerm();
-      if (isNegationOf(a, b)) return falseTerm();
-      if (a.isTrue()) return b;
-      if (b.isTrue()) return a;
-      if (a.isFalse()) return simplifyNot(b);
-      if (b.isFalse()) return simplifyNot(a);
+      if (a == b) return by(SimplifyRule::IffSelf, trueTerm());
+      if (isNegationOf(a, b)) return by(SimplifyRule::IffNegation, falseTerm());
+      if (a.isTrue()) return by(SimplifyRule::IffTrue, b);
+      if (b.isTrue()) return by(SimplifyRule::IffTrue, a);
+      if (a.isFalse()) return by(SimplifyRule::IffFalse, simplifyNot(b));
+      if (b.isFalse()) return by(SimplifyRule::IffFalse, simplifyNot(a));
       return iff(a, b);
     }
     case Kind::Ite: {
       const Term& c = args[0];
-      if (c.isTrue() || args[1] == args[2]) return args[1];
-      if (c.isFalse()) return args[2];
+      if (c.isTrue()) return by(SimplifyRule::IteTrue, args[1]);
+      if (args[1] == args[2]) return by(SimplifyRule::IteSame, args[1]);
+      if (c.isFalse()) return by(SimplifyRule::IteFalse, args[2]);
       if (args[1].isBool()) {
-        if (args[1].isTrue() && args[2].isFalse()) return c;
-        if (args[1].isFalse() && args[2].isTrue()) return simplifyNot(c);
-        if (args[2].isFalse()) return simplifyJunction(true, {c, args[1]});
-        if (args[1].isTrue()) return simplifyJunction(false, {c, args[2]});
+        if (args[1].isTrue() && args[2].isFalse()) return by(SimplifyRule::IteBool, c);
+        if (args[1].isFalse() && args[2].isTrue()) return by(SimplifyRule::IteBool, simplifyNot(c));
+        if (args[2].isFalse()) return by(SimplifyRule::IteBool, simplifyJunction(true, {c, args[1]}));
+        if (args[1].isTrue()) return by(SimplifyRule::IteBool, simplifyJunction(false, {c, args[2]}));
       }
       return withArgs(t, std::move(args));
     }
@@ -299,16 +332,17 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Le:
     case Kind::Gt:
     case Kind::Ge: {
-      if (auto decided = compareLiterals(t.kind(), args[0], args[1])) return boolConst(*decided);
+      if (auto decided = compareLiterals(t.kind(), args[0], args[1]))
+        return by(SimplifyRule::CompareLiterals, boolConst(*decided));
       if (args[0] == args[1]) {
         // x < x is false either way; x == x is true only when x is defined (false over ⊥).
         bool reflexive = t.kind() == Kind::Eq || t.kind() == Kind::Le || t.kind() == Kind::Ge;
-        if (!reflexive) return falseTerm();
-        if (provablyDefined(args[0])) return trueTerm();
+        if (!reflexive) return by(SimplifyRule::Irreflexive, falseTerm());
+        if (provablyDefined(args[0])) return by(SimplifyRule::Reflexive, trueTerm());
       }
       if (t.kind() == Kind::Eq && args[0].isBool()) {
-        if (args[1].isTrue()) return args[0];
-        if (args[0].isTrue()) return args[1];
+        if (args[1].isTrue()) return by(SimplifyRule::EqTrue, args[0]);
+        if (args[0].isTrue()) return by(SimplifyRule::EqTrue, args[1]);
       }
       return withArgs(t, std::move(args));
     }
@@ -316,9 +350,10 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Mul: return simplifyArith(t.kind(), args);
     case Kind::Sub: {
       if (args[0].kind() == Kind::IntConst && args[1].kind() == Kind::IntConst)
-        if (auto r = checkedArith(Kind::Sub, args[0].intValue(), args[1].intValue())) return intConst(*r);
-      if (args[0] == args[1] && provablyDefined(args[0])) return intConst(0);  // ⊥ - ⊥ is ⊥
-      if (args[1].kind() == Kind::IntConst && args[1].intValue() == 0) return args[0];
+        if (auto r = checkedArith(Kind::Sub, args[0].intValue(), args[1].intValue()))
+          return by(SimplifyRule::FoldArithmetic, intConst(*r));
+      if (args[0] == args[1] && provablyDefined(args[0])) return by(SimplifyRule::SubSelf, intConst(0));  // ⊥ - ⊥ is ⊥
+      if (args[1].kind() == Kind::IntConst && args[1].intValue() == 0) return by(SimplifyRule::SubZero, args[0]);
       return withArgs(t, std::move(args));
     }
     case Kind::Div:
@@ -327,14 +362,16 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       // (never `x div 0`, nor `x mod x` to 0, which is wrong at x = 0), and `a div 1` is a
       // (⊥ div 1 is ⊥). `a mod 1` to 0 is wrong on an undefined a, so it stays.
       if (args[0].kind() == Kind::IntConst && args[1].kind() == Kind::IntConst)
-        if (auto r = checkedArith(t.kind(), args[0].intValue(), args[1].intValue())) return intConst(*r);
-      if (t.kind() == Kind::Div && args[1].kind() == Kind::IntConst && args[1].intValue() == 1) return args[0];
+        if (auto r = checkedArith(t.kind(), args[0].intValue(), args[1].intValue()))
+          return by(SimplifyRule::FoldArithmetic, intConst(*r));
+      if (t.kind() == Kind::Div && args[1].kind() == Kind::IntConst && args[1].intValue() == 1)
+        return by(SimplifyRule::DivOne, args[0]);
       return withArgs(t, std::move(args));
     }
     case Kind::Neg: {
       const Term& a = args[0];
       if (a.kind() == Kind::IntConst)
-        if (auto r = checkedNeg(a.intValue())) return intConst(*r);
+        if (auto r = checkedNeg(a.intValue())) return by(SimplifyRule::FoldArithmetic, intConst(*r));
       // No -(-a) = a: for a = INT64_MIN the inner negation overflows (⊥), a does not.
       return neg(a);
     }
@@ -342,8 +379,8 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
     case Kind::Exists: {
       const Term& body = args[0];
       // ∀x. true and ∃x. false hold over any domain, even an empty world sort.
-      if (t.kind() == Kind::Forall && body.isTrue()) return trueTerm();
-      if (t.kind() == Kind::Exists && body.isFalse()) return falseTerm();
+      if (t.kind() == Kind::Forall && body.isTrue()) return by(SimplifyRule::ForallTrue, trueTerm());
+      if (t.kind() == Kind::Exists && body.isFalse()) return by(SimplifyRule::ExistsFalse, falseTerm());
       return withArgs(t, std::move(args));
     }
     case Kind::Sum:
@@ -358,8 +395,8 @@ Term simplifyNode(const Term& t, std::vector<Term> args) {
       if (r.arg(0).kind() != Kind::IntConst || r.arg(1).kind() != Kind::IntConst) return r;
       std::int64_t lo = r.arg(0).intValue(), hi = r.arg(1).intValue();
       bool extreme = t.kind() == Kind::Min || t.kind() == Kind::Max;
-      if (hi <= lo && !extreme) return intConst(t.kind() == Kind::Prod ? 1 : 0);
-      if (lo < hi && hi - 1 == lo && t.kind() != Kind::Count) return simplify(rangeBodyAt(r, r.arg(0)));
+      if (hi <= lo && !extreme) return by(SimplifyRule::EmptyRange, intConst(t.kind() == Kind::Prod ? 1 : 0));
+      if (lo < hi && hi - 1 == lo && t.kind() != Kind::Count) return by(SimplifyRule::OnePoint, simplify(rangeBodyAt(r, r.arg(0))));
       return r;
     }
     default: return withArgs(t, std::move(args));
@@ -375,7 +412,13 @@ Term simplifyShared(const Term& t, std::unordered_map<const TermNode*, Term>& do
   std::vector<Term> args;
   args.reserve(t.arity());
   for (const auto& a : t.args()) args.push_back(simplifyShared(a, done));
+  // Traced at the top level only: a node's own rewrite, the node with its simplified arguments
+  // before and its result after.
+  bool traced = tracer != nullptr && tracer->nested == 0;
+  if (traced) tracer->rules.clear();
+  Term before = traced ? withArgs(t, args) : Term{};
   Term result = simplifyNode(t, std::move(args));
+  if (traced && result != before) tracer->out->push_back({tracer->rules, before, result});
   done.emplace(t.node(), result);
   return result;
 }
@@ -383,6 +426,23 @@ Term simplifyShared(const Term& t, std::unordered_map<const TermNode*, Term>& do
 }  // namespace
 
 Term simplify(const Term& t) {
+  std::unordered_map<const TermNode*, Term> done;
+  if (tracer == nullptr) return simplifyShared(t, done);
+  struct Nested {
+    Nested() { ++tracer->nested; }
+    ~Nested() { --tracer->nested; }
+  } nested;
+  return simplifyShared(t, done);
+}
+
+Term simplify(const Term& t, std::vector<SimplifyRewrite>* trace) {
+  if (trace == nullptr) return simplify(t);
+  Tracer here{trace, {}, 0};
+  struct Restore {
+    Tracer* outer;
+    ~Restore() { tracer = outer; }
+  } restore{tracer};
+  tracer = &here;
   std::unordered_map<const TermNode*, Term> done;
   return simplifyShared(t, done);
 }

@@ -12,10 +12,16 @@
 // body (only where that is valid for an empty domain too). The rules that are wrong on ⊥ apply
 // only where wp::provablyDefined says every side has a value: `x = x`, `x ≤ x` and `x - x`, ¬
 // pushed into a comparison (¬(a < b) = a ≥ b), and `a < b ∨ a ≥ b` = true.
+#include <vector>
+
 #include "wp/formula.h"
+#include "wp/simplify_rules.h"
 
 namespace tampc::wp {
 
 Term simplify(const Term& t);
+// The same, and each rewrite it makes, in order, appended to `trace` (null: none kept), for
+// `--steps` (simplify_rules.h names the rules).
+Term simplify(const Term& t, std::vector<SimplifyRewrite>* trace);
 
 }  // namespace tampc::wp

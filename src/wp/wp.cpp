@@ -108,9 +108,11 @@ Term finish(WpContext& ctx, int depth, std::string rule, const char* equation, s
             const Term& post, const Term& raw, Span span) {
   if (raw.depth() > kMaxTermDepth) throw TermTooDeep(span, raw.depth());
   if (ctx.sizeBudget != 0 && raw.treeSize() > ctx.sizeBudget) throw ExpandedTooLarge();
-  Term result = ctx.simplify ? simplify(raw) : raw;
-  if (ctx.steps != nullptr)
-    ctx.steps->push_back(Step{std::move(rule), equation, std::move(command), post, raw, result, depth});
+  if (ctx.steps == nullptr) return ctx.simplify ? simplify(raw) : raw;
+  std::vector<SimplifyRewrite> rewrites;
+  Term result = ctx.simplify ? simplify(raw, &rewrites) : raw;
+  ctx.steps->push_back(Step{std::move(rule), equation, std::move(command), post, raw, result, depth,
+                            simplificationRows(raw, result, rewrites)});
   return result;
 }
 
@@ -150,7 +152,7 @@ class Transformer {
         if (p.closed == 0 || !p.formula.isTrue()) ctx_.asserts->push_back(std::move(p));
       }
     }
-    if (ctx_.steps != nullptr) ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, r, r, depth});
+    if (ctx_.steps != nullptr) ctx_.steps->push_back(Step{"sequence", "2.21", print(b, ctx_.format), post, r, r, depth, {}});
     return r;
   }
 

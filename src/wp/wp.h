@@ -25,6 +25,7 @@
 
 #include "wp/gcl.h"
 #include "wp/print.h"
+#include "wp/simplify_rules.h"
 
 namespace tampc::wp {
 
@@ -39,6 +40,8 @@ struct Step {
   Term raw;              // the rule's result as the rule writes it
   Term result;           // after simplification
   int depth = 0;         // nesting, for indentation
+  // The simplification from raw to result, one row per rewrite (simplify_rules.h).
+  std::vector<SimplifyRow> simplification;
 };
 
 // A proof obligation: a closed claim that must be valid (true in every state).

@@ -107,3 +107,37 @@ TEST_CASE("simplify is an equivalence and never grows a formula") {
   CHECK(changed > 400);
   CHECK(undecided <= 6);
 }
+
+TEST_CASE("the traced simplification of --steps: same result, and every row is an equivalent formula") {
+  RandomFormulas gen(20261218);
+  ValidityChecker checker(5000, tampc::wp::Arithmetic::Machine);
+  int rows = 0, unnamed = 0, fallbacks = 0;
+  for (int i = 0; i < 150; ++i) {
+    Term f = gen.formula(3 + i % 2);
+    std::vector<SimplifyRewrite> rewrites;
+    Term s = simplify(f, &rewrites);
+    INFO("formula: " << print(f));
+    CHECK(s == simplify(f));
+    std::vector<SimplifyRow> steps = simplificationRows(f, s, rewrites);
+    if (s == f) {
+      CHECK(steps.empty());
+      continue;
+    }
+    REQUIRE_FALSE(steps.empty());
+    CHECK(steps.back().formula == s);
+    Term previous = f;
+    for (const auto& row : steps) {
+      INFO("row: " << print(row.formula));
+      ++rows;
+      unnamed += row.rules.empty();
+      CHECK(row.formula != previous);
+      CHECK(checker.equivalent(f, row.formula).verdict != Verdict::Fails);
+      previous = row.formula;
+    }
+    // The generic last row appears only where replacing the rewritten nodes missed.
+    fallbacks += !rewrites.empty() && steps.back().rules.empty();
+  }
+  CHECK(rows > 200);
+  CHECK(unnamed <= rows / 20);
+  CHECK(fallbacks <= 3);
+}
