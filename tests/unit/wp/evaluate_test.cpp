@@ -108,6 +108,53 @@ TEST_CASE("a run of statements follows every enabled branch and stops at a loop"
   CHECK(Evaluator(swapped[0].state).eval(v("y")) == Value::ofInt(1));
 }
 
+TEST_CASE("framed, a run goes on from each state a nested loop may exit in") {
+  using namespace tampc::wp::gcl;
+  // wrong_nested_bound.tp's outer body: the inner loop, then i := i + 1.
+  Do inner;
+  inner.invariant = mkAnd({compare(Kind::Le, n(0), v("j")), compare(Kind::Le, v("j"), v("m")),
+                           eq(v("c"), add(mul(v("i"), v("m")), v("j")))});
+  inner.branches = {Guarded{compare(Kind::Lt, v("j"), v("m")),
+                            {Command{{}, Assign{{v("j"), v("c")}, {add(v("j"), n(1)), add(v("c"), n(1))}}}}, {}}};
+  inner.index = 2;
+  Block body{Command{{}, Assign{{v("j")}, {n(0)}}}, Command{{}, inner}, Command{{}, Assign{{v("i")}, {add(v("i"), n(1))}}}};
+  Given g;
+  g.names = {{"i", Value::ofInt(1)}, {"m", Value::ofInt(2)}, {"c", Value::ofInt(2)}};
+  auto stopped = run(body, g);
+  REQUIRE(stopped.size() == 1);
+  CHECK(stopped[0].kind == RunEnd::Kind::AtLoop);
+  auto framed = run(body, g, true);
+  REQUIRE(framed.size() == 1);  // j == m and c == i*m + j: one exit
+  CHECK(framed[0].kind == RunEnd::Kind::Normal);
+  CHECK(Evaluator(framed[0].state).eval(v("j")) == Value::ofInt(2));
+  CHECK(Evaluator(framed[0].state).eval(v("c")) == Value::ofInt(4));
+  CHECK(Evaluator(framed[0].state).eval(v("i")) == Value::ofInt(2));
+  // The invariant false where the loop starts: the run ends there, framed or not.
+  g.names["c"] = Value::ofInt(7);
+  auto broken = run(body, g, true);
+  REQUIRE(broken.size() == 1);
+  CHECK(broken[0].kind == RunEnd::Kind::AtLoop);
+}
+
+TEST_CASE("solutions of an exists: ranges from comparisons and equations, in order") {
+  Given g;
+  g.names["n"] = Value::ofInt(3);
+  // exists x, y. 0 <= x && x < n && y == 2*x: three solutions.
+  Term e = exists({{"x", intSort()}, {"y", intSort()}},
+                  mkAnd({compare(Kind::Le, n(0), v("x")), compare(Kind::Lt, v("x"), v("n")), eq(v("y"), mul(n(2), v("x")))}));
+  auto found = Evaluator(g).solutions(e, 8);
+  REQUIRE(found.has_value());
+  REQUIRE(found->size() == 3);
+  CHECK((*found)[2] == std::vector<Value>{Value::ofInt(2), Value::ofInt(4)});
+  CHECK(Evaluator(g).solutions(e, 2)->size() == 2);
+  // y unbounded (no equation): no finite enumeration.
+  Term open = exists({{"x", intSort()}, {"y", intSort()}}, mkAnd(compare(Kind::Le, n(0), v("x")), compare(Kind::Lt, v("x"), v("y"))));
+  CHECK_FALSE(Evaluator(g).solutions(open, 8).has_value());
+  // A forall whose guard fixes its binder by an equation is evaluated at that one point.
+  Term one = forall({{"x", intSort()}}, implies(eq(v("x"), add(v("n"), n(1))), compare(Kind::Gt, v("x"), n(3))));
+  CHECK(Evaluator(g).eval(one).isTrue());
+}
+
 TEST_CASE("the explanation names the false conjunct after the body and both states") {
   using namespace tampc::wp::gcl;
   // countdown's wrong invariant s + i == n && i > 0, body i, s := i - 1, s + 1, at i = 1.
