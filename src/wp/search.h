@@ -2,7 +2,7 @@
 // A search for small counterexamples, beside Z3 (docs/wp.md, "Small counterexamples"). Z3 seldom
 // finds a model of recursive axioms (`forall n: Int. n >= 2 ==> fib(n) == fib(n - 1) + fib(n - 2)`
 // has no finite one it can build), so a false obligation over them came out `unknown (timeout)`.
-// Here functions defined by axioms of the recursive-definition shape are computed, and small
+// Here functions defined by equations among the axioms are computed (Definitions), and small
 // integer states (|x| <= 16, tried by growing magnitude), arrays (functions no axiom mentions) as
 // small finite maps, are tried by evaluating the obligation (evaluate.h).
 //
