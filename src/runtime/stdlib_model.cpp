@@ -85,7 +85,7 @@ void StdlibModel::preferLeastBlockingSlots(smt::GroundQuery& q, const std::vecto
         if (!occupied[b.blocked.index]) ++blockedFree[b.blocker.index];
     }
     auto key = [&](const Value& v) { return v.tag == Value::Tag::Entity ? blockedFree[v.index()] : 0; };
-    auto& values = q.holes()[*q.findHole(h.name)].domain;
+    auto& values = q.holes()[*q.findHole(h.name)].domain.edit();
     std::stable_sort(values.begin(), values.end(), [&](const Value& a, const Value& b) { return key(a) < key(b); });
   }
 }

@@ -122,8 +122,13 @@ std::uint32_t GroundQuery::addHole(const std::string& name, Sort sort) {
   auto index = static_cast<std::uint32_t>(holes_.size());
   HoleInfo info{name, sort, {}, world_.finite(sort.base)};
   if (info.finite) {
-    info.domain = world_.entities(sort.base);
-    if (sort.optional) info.domain.push_back(Value::none());
+    if (sort.optional) {
+      std::vector<Value> values = world_.entities(sort.base);
+      values.push_back(Value::none());
+      info.domain = std::move(values);
+    } else {
+      info.domain = HoleDomain::shared(world_.entities(sort.base));
+    }
   }
   holes_.push_back(std::move(info));
   holeIds_[name] = index;

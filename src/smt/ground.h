@@ -176,10 +176,44 @@ class SpanArena {
   std::size_t used_ = 0, capacity_ = 0;
 };
 
+// A hole's candidate values, in the order the search tries them. A domain that is its sort's
+// whole entity list shares the world's list instead of copying it: a Path hole's is every route
+// (285,000 values on a 1000-object world), and every query declares a few such holes. The
+// first change copies it (`edit`, or assigning a list).
+class HoleDomain {
+ public:
+  HoleDomain() = default;
+  static HoleDomain shared(const std::vector<Value>& whole) {
+    HoleDomain d;
+    d.shared_ = &whole;
+    return d;
+  }
+  HoleDomain(std::vector<Value> values) : own_(std::move(values)) {}  // NOLINT: a list is a domain
+
+  const std::vector<Value>& values() const { return shared_ ? *shared_ : own_; }
+  std::vector<Value>& edit() {
+    if (shared_) {
+      own_ = *shared_;
+      shared_ = nullptr;
+    }
+    return own_;
+  }
+  std::size_t size() const { return values().size(); }
+  bool empty() const { return values().empty(); }
+  const Value& front() const { return values().front(); }
+  const Value& operator[](std::size_t i) const { return values()[i]; }
+  std::vector<Value>::const_iterator begin() const { return values().begin(); }
+  std::vector<Value>::const_iterator end() const { return values().end(); }
+
+ private:
+  const std::vector<Value>* shared_ = nullptr;  // the world's, which outlives every query
+  std::vector<Value> own_;
+};
+
 struct HoleInfo {
   std::string name;      // unique within the query (`slot#3`)
   Sort sort;
-  std::vector<Value> domain;  // for finite sorts; narrowed by unary facts
+  HoleDomain domain;     // for finite sorts; narrowed by unary facts
   bool finite = true;         // false for Int holes: only Z3 can choose those
 };
 

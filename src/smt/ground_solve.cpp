@@ -15,7 +15,7 @@ struct Work {
   GroundQuery& q;
   std::vector<GId> roots;                 // one per conjunct of the subset
   std::vector<std::optional<GId>> defs;   // per hole: the term that defines it
-  std::vector<std::vector<Value>> domains;
+  std::vector<HoleDomain> domains;
 };
 
 bool mentions(const GNode& n, std::uint32_t hole) {
@@ -54,7 +54,7 @@ void eliminateDefinitions(Work& w) {
   std::optional<Value> common;
   // Over an empty domain there is no assignment, so no common value.
   bool same = forEachTuple(
-      hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]]; },
+      hs.size(), [&](std::size_t i) -> const std::vector<Value>& { return w.domains[hs[i]].values(); },
       [&](std::span<const Value> tuple) {
         for (std::size_t i = 0; i < hs.size(); ++i) assignment[hs[i]] = tuple[i];
         auto v = w.q.eval(id, assignment);
@@ -262,7 +262,7 @@ bool filterUnary(Work& w, std::size_t i, std::uint32_t h) {
     if (value && value->isTrue()) kept.push_back(v);
   }
   bool narrowed = kept.size() != w.domains[h].size();
-  w.domains[h] = std::move(kept);
+  if (narrowed) w.domains[h] = std::move(kept);  // an unchanged domain stays shared (ground.h)
   return narrowed;
 }
 
@@ -371,7 +371,7 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   GroundAnswer answer;
   if (search.exhausted) {  // too large for this search: what propagation left goes to Z3
     answer.roots = w.roots;
-    answer.domains = w.domains;
+    for (const auto& d : w.domains) answer.domains.push_back(d.values());
     answer.defs = w.defs;
     return answer;
   }
