@@ -50,9 +50,14 @@ void execute(const gcl::Block& block, State& state, smt::GroundQuery& q, Plan& p
             if (!q.evaluate(n.condition).isTrue())
               throw std::logic_error(fmt::format("the chosen values violate {} ({})", n.origin, wp::print(n.condition)));
           } else if constexpr (std::is_same_v<T, gcl::Call>) {
-            State before = state;
+            // The state before the call is read through the journal, not copied.
+            const bool journaling = state.journaling();
+            state.setJournaling(true);
+            const std::size_t mark = state.mark();
             execute(n.body, state, q, plan, steps, taken);
-            steps.record(n, before, state, q, plan);
+            steps.record(n, State::At(state, mark), state, q, plan);
+            state.setJournaling(journaling);
+            if (!journaling) state.dropJournal(mark);
           } else if constexpr (std::is_same_v<T, gcl::If>) {
             // An outline's `if` is the solver's choice: its guards carry the selectors of the
             // choice holes (gcl.h), so the model enables exactly the branch the solver chose.

@@ -28,11 +28,13 @@ namespace {
 constexpr std::size_t kMaxLearnedPerPosition = 64;
 
 // One segment on the search stack: where the walk was before and after it, the state it started
-// on, and what it chose.
+// on (as a mark of the state's undo journal: the search's state is the node's start state while
+// the node is prepared, solved and analysed, and backtracking to it undoes the writes since),
+// and what it chose.
 struct Node {
   Cursor before;
   Cursor after;
-  State state;
+  std::size_t journal = 0;  // state_'s mark at its start
   std::size_t steps = 0;  // of the plan, before it
   Segment segment;
   std::vector<Requirement> base;  // the segment's own requirements
@@ -54,6 +56,7 @@ class Search {
         context_{program, sources, queries_, walker_, asserts_, labels_, refuter_},
         analysis_(refuter_, queries_, labels_, sources, options.nogoods), cursor_(walker_.start()), state_(initial),
         finalDone_(program.final.isTrue()), started_(std::chrono::steady_clock::now()) {
+    state_.setJournaling(true);
     plan_.outline = program.name;
     plan_.strategy = "incremental";
     if (options.timeoutSeconds)
@@ -179,7 +182,9 @@ PlanOutcome Search::finish(Ending ending) {
   if (leastTravel_) outcome.leastTravel = leastTravel_->total;
   if (kind == PlanOutcome::Kind::Found) {
     outcome.plan = std::move(plan_);
-    outcome.finalState = state_;
+    outcome.finalState = std::move(state_);
+    outcome.finalState.setJournaling(false);
+    outcome.finalState.dropJournal(0);
   } else {
     outcome.noPlan = std::move(noPlan);
   }
@@ -192,7 +197,7 @@ PlanOutcome Search::finish(Ending ending) {
 std::optional<Search::Ending> Search::prepare(Node& node) {
   node.before = cursor_;
   node.finalBefore = finalDone_;
-  node.state = state_;
+  node.journal = state_.mark();
   node.steps = plan_.steps.size();
   Advance next = walker_.next(cursor_, state_);
   if (next.kind == Advance::Kind::Undecided) return unknown(std::move(next.reason));
@@ -223,12 +228,12 @@ smt::SolveResult Search::solve(Node& node) {
   if (options_.progress)
     options_.progress(Progress{stack_.size(), node.segment.loop, node.segment.loopIteration,
                                node.segment.loopIterations, stats_.backtracks});
-  GroundQuery q = queries_.make(node.state);
+  GroundQuery q = queries_.make(state_);
   std::vector<Requirement> all = node.base;
   const auto& learned = learnedAt(node.segment.position);
   all.insert(all.end(), learned.begin(), learned.end());
   QueryBuilder::declareHoles(q, all, node.segment.holes);
-  model_.preferLeastBlockingSlots(q, node.segment.holes, node.state);
+  model_.preferLeastBlockingSlots(q, node.segment.holes, state_);
   QueryBuilder::assertAll(q, all);
   // Blocking clauses: one earlier choice of this segment's own holes each.
   for (std::size_t k = 0; k < node.blocked.size(); ++k) {
@@ -253,7 +258,7 @@ smt::SolveResult Search::solve(Node& node) {
 
 std::optional<Nogood> Search::analyze(const Node& node, const std::vector<std::size_t>& core) {
   labels_.atDepth(stack_.size());  // the failed segment is not on the stack; its ancestors are
-  auto nogood = analysis_.analyze(Conflict{node.segment, node.state, node.base, learnedAt(node.segment.position), core});
+  auto nogood = analysis_.analyze(Conflict{node.segment, state_, node.base, learnedAt(node.segment.position), core});
   if (nogood) ++stats_.nogoods[static_cast<std::size_t>(nogood->kind)];
   return nogood;
 }
@@ -350,7 +355,7 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, con
 }
 
 void Search::restore(const Node& parent) {
-  state_ = parent.state;
+  state_.undoTo(parent.journal);
   cursor_ = parent.before;
   plan_.steps.resize(parent.steps);
   finalDone_ = parent.finalBefore;
@@ -362,7 +367,6 @@ void Search::commit(Node node) {
   finalDone_ = node.finalBefore || node.segment.final;
   GroundQuery q = queries_.make(state_);
   for (const auto& [name, value] : node.model) q.fixHole(name, value);
-  state_ = node.state;
   TakenBranches taken;
   execute(node.segment.block, state_, q, plan_, steps_, &taken);
   std::set<std::string> read = holesRead(node.segment.block, taken);

@@ -51,13 +51,35 @@ Value State::read(std::size_t symbol, std::span<const Value> args) const {
   return cell ? cells_[*cell] : Value::undefined();
 }
 
+void State::set(std::size_t cell, Value value) {
+  if (cells_[cell] == value) return;
+  if (journaling_) journal_.push_back(Change{cell, cells_[cell]});
+  cells_[cell] = value;
+}
+
 void State::write(std::size_t symbol, std::span<const Value> args, Value value) {
-  if (auto cell = cellIndex(symbol, args)) cells_[*cell] = value;
+  if (auto cell = cellIndex(symbol, args)) set(*cell, value);
 }
 
 void State::fill(std::size_t symbol, Value value) {
   std::size_t end = symbol + 1 < offsets_.size() ? offsets_[symbol + 1] : cells_.size();
-  for (std::size_t i = offsets_[symbol]; i < end; ++i) cells_[i] = value;
+  for (std::size_t i = offsets_[symbol]; i < end; ++i) set(i, value);
+}
+
+void State::undoTo(std::size_t mark) {
+  while (journal_.size() > mark) {
+    cells_[journal_.back().cell] = journal_.back().old;
+    journal_.pop_back();
+  }
+}
+
+Value State::At::read(std::size_t symbol, std::span<const Value> args) const {
+  auto cell = state_.cellIndex(symbol, args);
+  if (!cell) return Value::undefined();
+  // The first change after the mark holds the value the cell had at the mark.
+  for (std::size_t i = mark_; i < state_.journal_.size(); ++i)
+    if (state_.journal_[i].cell == *cell) return state_.journal_[i].old;
+  return state_.cells_[*cell];
 }
 
 std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::WorldView& world,
@@ -101,9 +123,7 @@ std::optional<State> initialState(const frontend::ast::Unit& unit, const smt::Wo
 
 void State::copyCells(std::size_t from, std::size_t to) {
   auto end = [&](std::size_t symbol) { return symbol + 1 < offsets_.size() ? offsets_[symbol + 1] : cells_.size(); };
-  std::copy(cells_.begin() + static_cast<std::ptrdiff_t>(offsets_[from]),
-            cells_.begin() + static_cast<std::ptrdiff_t>(end(from)),
-            cells_.begin() + static_cast<std::ptrdiff_t>(offsets_[to]));
+  for (std::size_t i = offsets_[from], j = offsets_[to]; i < end(from); ++i, ++j) set(j, cells_[i]);
 }
 
 std::vector<bool> State::held(smt::BaseSort sort, std::size_t entityCount) const {

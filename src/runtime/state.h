@@ -14,6 +14,12 @@
 //
 // Every declared symbol f also has a constant twin `initial(f)` (wp/initial.h) holding f's
 // initial table, which `initial(f)` in an outline or action reads; `held` ignores the twins.
+//
+// A state may keep an undo journal: while it is on, every write that changes a cell records the
+// cell's old value, so the incremental search returns to an earlier state by undoing the writes
+// made since (`undoTo` a `mark`) instead of keeping a copy of the whole state per search node
+// (a thousand objects: 2000 nodes of 100 KB each), and a state as it was at a mark can be read
+// without a copy (`At`).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,14 +58,43 @@ class State : public smt::StateView {
 
   bool operator==(const State& other) const { return cells_ == other.cells_; }
 
+  // The undo journal (above). Turning it off keeps what it holds.
+  void setJournaling(bool on) { journaling_ = on; }
+  bool journaling() const { return journaling_; }
+  std::size_t mark() const { return journal_.size(); }
+  // Undoes every write since `mark` (one of this state's marks, not undone past yet).
+  void undoTo(std::size_t mark);
+  // Forgets the writes since `mark` without undoing them.
+  void dropJournal(std::size_t mark) { journal_.resize(mark); }
+
+  // The state as it was at `mark`: reads the cells through the journal. Valid while the state
+  // lives and is not undone past the mark.
+  class At : public smt::StateView {
+   public:
+    At(const State& state, std::size_t mark) : state_(state), mark_(mark) {}
+    Value read(std::size_t symbol, std::span<const Value> args) const override;
+    std::optional<std::size_t> symbolId(const std::string& name) const override { return state_.symbolId(name); }
+
+   private:
+    const State& state_;
+    std::size_t mark_;
+  };
+
  private:
+  struct Change {
+    std::size_t cell;
+    Value old;
+  };
   std::optional<std::size_t> cellIndex(std::size_t symbol, std::span<const Value> args) const;
+  void set(std::size_t cell, Value value);
 
   std::vector<StateSymbol> symbols_;
   std::vector<std::size_t> offsets_;  // first cell of each symbol
   std::vector<std::vector<std::size_t>> dims_;  // entity count per argument
   std::vector<Value> cells_;
   std::unordered_map<std::string, std::size_t> ids_;
+  bool journaling_ = false;
+  std::vector<Change> journal_;
 };
 
 // The scene's initial state for the unit's `state` declarations. Reports every declaration with

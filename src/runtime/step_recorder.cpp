@@ -88,7 +88,7 @@ ArgValue StepRecorder::argValue(const Value& value, const ActionSignature& actio
                                      param.key(), action.name));
 }
 
-void StepRecorder::record(const gcl::Call& call, const State& before, const State& after, smt::GroundQuery& q,
+void StepRecorder::record(const gcl::Call& call, const smt::StateView& before, const State& after, smt::GroundQuery& q,
                           Plan& plan) const {
   auto found = actions_.find(call.action);
   if (found == actions_.end())

@@ -36,7 +36,7 @@ class StepRecorder {
   StepRecorder(const ActionSignatures& actions, const State& state, const smt::WorldView& view);
 
   // Appends the steps of `call`, executed from `before` to `after`, to `plan`.
-  void record(const wp::gcl::Call& call, const State& before, const State& after, smt::GroundQuery& q,
+  void record(const wp::gcl::Call& call, const smt::StateView& before, const State& after, smt::GroundQuery& q,
               Plan& plan) const;
 
  private:
