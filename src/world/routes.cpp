@@ -1,6 +1,8 @@
 #include "world/routes.h"
 
 #include <algorithm>
+#include <functional>
+#include <tuple>
 
 namespace tampc::world {
 
@@ -22,43 +24,53 @@ Routes Routes::compute(const Domain& domain, const EdgeFilter& allowed) {
   std::vector<Entry>& t = routes.table_;
   t.assign(n * n, Entry{});
 
-  // The direct step between two bases: the shortest allowed parallel path, the first on ties.
-  // `direct` is kept apart from `t` because Floyd–Warshall overwrites t with multi-path routes.
-  std::vector<std::uint32_t> direct(n * n, kNoIndex);
+  // The direct steps from each base, by neighbour in index order: the shortest allowed parallel
+  // path to it, the first declared on ties.
+  struct Step {
+    std::uint32_t to;
+    std::uint32_t path;
+  };
+  std::vector<std::vector<Step>> steps(n);
   const auto& paths = domain.paths();
   for (std::uint32_t p = 0; p < paths.size(); ++p) {
     const Path& path = paths[p];
     if (allowed && !allowed(path)) continue;
-    for (auto [u, v] : {std::pair{path.a.index, path.b.index}, std::pair{path.b.index, path.a.index}}) {
-      std::uint32_t& best = direct[u * n + v];
-      if (best == kNoIndex || path.length < paths[best].length) best = p;
-    }
+    steps[path.a.index].push_back({path.b.index, p});
+    steps[path.b.index].push_back({path.a.index, p});
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    t[i * n + i] = Entry{0, 0, static_cast<std::uint32_t>(i), kNoIndex};
-    for (std::size_t j = 0; j < n; ++j) {
-      if (std::uint32_t p = direct[i * n + j]; p != kNoIndex) {
-        t[i * n + j].length = paths[p].length;
-        t[i * n + j].hops = 1;
-      }
-    }
+  for (auto& from : steps) {
+    std::stable_sort(from.begin(), from.end(), [&](const Step& x, const Step& y) {
+      return x.to != y.to ? x.to < y.to : paths[x.path].length < paths[y.path].length;
+    });
+    from.erase(std::unique(from.begin(), from.end(), [](const Step& x, const Step& y) { return x.to == y.to; }),
+               from.end());
   }
 
-  // Floyd–Warshall over (length, hops) compared lexicographically: rules 1 and 2.
-  for (std::size_t k = 0; k < n; ++k) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const Entry& ik = t[i * n + k];
-      if (ik.length == kNone) continue;
-      for (std::size_t j = 0; j < n; ++j) {
-        const Entry& kj = t[k * n + j];
-        if (kj.length == kNone) continue;
-        std::int64_t length = 0;
-        if (__builtin_add_overflow(ik.length, kj.length, &length)) continue;
-        std::uint32_t hops = ik.hops + kj.hops;
-        Entry& ij = t[i * n + j];
-        if (ij.length == kNone || length < ij.length || (length == ij.length && hops < ij.hops)) {
-          ij.length = length;
-          ij.hops = hops;
+  // Rules 1 and 2: Dijkstra from every base over (length, hops) compared lexicographically. Every
+  // path is longer than 0, so each step adds a positive pair. O(bases × paths × log bases), where
+  // Floyd–Warshall took bases³ (a thousand-object world has 534 bases).
+  using Item = std::tuple<std::int64_t, std::uint32_t, std::uint32_t>;  // length, hops, base
+  std::vector<Item> heap;
+  for (std::size_t i = 0; i < n; ++i) {
+    Entry* row = &t[i * n];
+    row[i] = Entry{0, 0, static_cast<std::uint32_t>(i), kNoIndex};
+    heap.assign(1, Item{0, 0, static_cast<std::uint32_t>(i)});
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+      auto [length, hops, u] = heap.back();
+      heap.pop_back();
+      if (length != row[u].length || hops != row[u].hops) continue;  // a stale entry
+      for (const Step& step : steps[u]) {
+        // A step back along the route to u is not a simple path and may overflow; it is never
+        // shorter, so it is skipped (every simple path fits, world.h).
+        std::int64_t through = 0;
+        if (__builtin_add_overflow(length, paths[step.path].length, &through)) continue;
+        Entry& v = row[step.to];
+        if (v.length == kNone || through < v.length || (through == v.length && hops + 1 < v.hops)) {
+          v.length = through;
+          v.hops = hops + 1;
+          heap.emplace_back(through, hops + 1, step.to);
+          std::push_heap(heap.begin(), heap.end(), std::greater<>{});
         }
       }
     }
@@ -68,10 +80,9 @@ Routes Routes::compute(const Domain& domain, const EdgeFilter& allowed) {
   // smallest neighbour of i on some optimal route. Any optimal route's tail is itself optimal, so
   // choosing the smallest first step at every base yields the lexicographically smallest sequence.
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t nb = 0; nb < n; ++nb) {
-      std::uint32_t p = direct[i * n + nb];
-      if (p == kNoIndex) continue;
-      const std::int64_t step = paths[p].length;
+    for (const Step& s : steps[i]) {
+      const std::size_t nb = s.to;
+      const std::int64_t step = paths[s.path].length;
       for (std::size_t j = 0; j < n; ++j) {
         Entry& ij = t[i * n + j];
         const Entry& rest = t[nb * n + j];
@@ -79,7 +90,7 @@ Routes Routes::compute(const Domain& domain, const EdgeFilter& allowed) {
         // Written as a difference: both are positive, so it cannot overflow where a sum could.
         if (rest.length == ij.length - step && rest.hops + 1 == ij.hops) {
           ij.next = static_cast<std::uint32_t>(nb);
-          ij.firstPath = p;
+          ij.firstPath = s.path;
         }
       }
     }

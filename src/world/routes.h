@@ -1,7 +1,8 @@
 #pragma once
-// All-pairs shortest routes between bases (thesis 6.1.1.2, DESIGN.md §3): Floyd–Warshall with
-// route reconstruction, over the whole placement graph or over the paths an EdgeFilter allows
-// (a path invariant such as `!crosses(?p, food_prep)` removes the paths that cross the area).
+// All-pairs shortest routes between bases (thesis 6.1.1.2, DESIGN.md §3): Dijkstra from every
+// base with route reconstruction, over the whole placement graph or over the paths an
+// EdgeFilter allows (a path invariant such as `!crosses(?p, food_prep)` removes the paths that
+// cross the area).
 //
 // Which route is "the" shortest route, when several are equally short, is fixed:
 //   1. the smallest total length;
@@ -11,11 +12,12 @@
 // the one declared first among equally short ones.
 //
 // Lengths are int64. A loaded Domain keeps the sum of all lengths within int64 (world.h), and a
-// shortest route is a simple path, so every route length fits; Floyd–Warshall candidates that
-// would overflow (possible only for non-simple concatenations) are skipped, which is exact.
+// shortest route is a simple path, so every route length fits; a candidate that would overflow
+// (possible only for a walk that is not simple) is skipped, which is exact.
 //
-// Cost: O(n³) to compute for n bases and n² table entries; distance() and hops() are O(1),
-// route() is O(number of paths on the route).
+// Cost: O(n · m log n) to compute for n bases and m paths (Dijkstra from every base), plus
+// O(n² · d) to pick the first steps (d the most paths at one base), and n² table entries;
+// distance() and hops() are O(1), route() is O(number of paths on the route).
 #include <cstdint>
 #include <functional>
 #include <optional>

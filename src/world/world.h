@@ -107,8 +107,9 @@ struct EntityRef {
 // The largest sum of all path lengths a domain may have. Every route is a simple path, so no
 // route length can exceed it, and route arithmetic never overflows (routes.h relies on this).
 inline constexpr std::int64_t kMaxTotalLength = INT64_MAX;
-// Routes keep a few n×n tables; beyond this many bases they would be slow to build and large.
-inline constexpr std::size_t kMaxBases = 1024;
+// Routes keep an n×n table (24 bytes an entry: 100 MB at this many bases); beyond it the table
+// would be larger than the rest of a run. A generated world of 2000 objects has 1068 bases.
+inline constexpr std::size_t kMaxBases = 2048;
 
 class Domain {
  public:

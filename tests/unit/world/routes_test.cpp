@@ -1,6 +1,7 @@
-// Floyd–Warshall with reconstruction, checked against an independent Dijkstra (lengths and hop
-// counts) on a few hundred random graphs, and against exhaustive enumeration of simple paths on
-// small graphs (the tie-breaking rule of routes.h, including the base sequence).
+// The routes (Dijkstra from every base, with reconstruction), checked against an independent
+// Dijkstra (lengths and hop counts) on a few hundred random graphs, and against exhaustive
+// enumeration of simple paths on small graphs (the tie-breaking rule of routes.h, including the
+// base sequence).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -156,7 +157,7 @@ std::optional<std::tuple<std::int64_t, std::size_t, std::vector<std::uint32_t>>>
   return best;
 }
 
-TEST_CASE("Floyd-Warshall agrees with Dijkstra on random graphs, with and without a filter") {
+TEST_CASE("the routes agree with Dijkstra on random graphs, with and without a filter") {
   std::mt19937 rng(20240611);
   for (int round = 0; round < 300; ++round) {
     std::uint32_t n = 2 + round % 30;
@@ -230,8 +231,8 @@ TEST_CASE("lengths do not wrap: 2000000000 + 2000000000 and sums near the int64 
   CHECK(routes.route(BaseId{2}, BaseId{0})->length == std::int64_t{4000000000});
   CHECK(!routes.reachable(BaseId{0}, BaseId{3}));
 
-  // Two paths of almost half the range each: the route over both fits exactly; Floyd–Warshall's
-  // candidate b0->b1->b0->b1 would overflow and must simply be skipped.
+  // Two paths of almost half the range each: the route over both fits exactly; the
+  // walk b0->b1->b0->b1 would overflow and must simply be skipped.
   Domain big;
   RegionId rb = big.addRegion(Region{"r", std::nullopt, {}});
   for (int i = 0; i < 3; ++i) big.addBase(Base{"b" + std::to_string(i), rb, std::nullopt, {}});
