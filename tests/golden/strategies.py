@@ -56,6 +56,7 @@ SEARCH_LIMITS = {
 }
 
 SLOW = {
+    "plan/generated_200": "200 objects: one global query of 400 iterations",
     "plan/ground_memory_budget": "10 or 20 objects",
     "plan/pps_10blokiranja_10predmeta": "10 or 20 objects",
     "plan/pps_10blokiranja_20predmeta": "10 or 20 objects",
