@@ -17,7 +17,9 @@ std::size_t State::add(StateSymbol symbol, const smt::WorldView& world, Value in
   std::vector<std::size_t> dims;
   std::size_t cells = 1;
   for (const auto& s : symbol.args) {
-    dims.push_back(world.entities(s.base).size());
+    // A cell per value's index: a Path's is `from * bases + to` over every ordered pair, while
+    // the sort lists only the reachable ones (a count of those would misplace or drop cells).
+    dims.push_back(s.base == BaseSort::Path ? world.baseCount() * world.baseCount() : world.entities(s.base).size());
     cells *= dims.back();
   }
   offsets_.push_back(cells_.size());
