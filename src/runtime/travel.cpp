@@ -114,6 +114,7 @@ class Measurer {
   CellValues unsure_;
   std::int64_t least_ = 0;
   std::vector<Stage> stages_;
+  std::vector<LeastTravel::Part> parts_;
 };
 
 void Measurer::setCell(const Cell& cell, std::vector<Value> values) {
@@ -256,6 +257,7 @@ bool Measurer::straight(const Segment& segment, Piece& piece) {
   auto growth = leastGrowth(piece.effects, piece.reqs, open);
   if (!growth || !addLeast(*growth)) return false;
   stages_.push_back({segment.position, nullptr, least_});
+  parts_.push_back({nullptr, *growth});
   std::vector<std::pair<Cell, std::vector<Value>>> ends;
   for (const auto& target : piece.targets) {
     if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(piece.effects, piece.reqs, open, target));
@@ -381,8 +383,10 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
   }
   auto firstExtra = leastFirstExtra(candidates, piece.reqs, openCells(atStart));
   if (!firstExtra) return false;
-  if (!wp::addTo(later, firstExtra->value_or(0)) || !addLeast(later)) return false;
+  costs.firstExtra = firstExtra->value_or(0);
+  if (!wp::addTo(later, costs.firstExtra) || !addLeast(later)) return false;
   stages_.push_back({std::nullopt, loop, least_});
+  parts_.push_back({loop, later});
   for (auto& [cell, values] : atEnd) {
     if (values.empty()) return false;
     setCell(cell, std::move(values));
@@ -413,6 +417,7 @@ std::optional<LeastTravel> Measurer::measure(const std::vector<Segment>& segment
     }
   }
   travel.total = least_;
+  travel.parts = std::move(parts_);
   for (const auto& stage : stages_) {
     if (stage.loop) travel.loops[stage.loop].after = least_ - stage.through;
     else travel.afterSegment[*stage.position] = least_ - stage.through;
@@ -445,6 +450,34 @@ std::optional<LeastTravel> measureLeastTravel(SearchContext& context, const Stat
   return measurer.measure(segments, travel);
 }
 
+std::string travelTerms(const SearchContext& context, const LeastTravel& travel, std::int64_t start) {
+  std::vector<std::string> terms;
+  if (start != 0) terms.push_back(fmt::format("{} at the start", start));
+  std::int64_t straight = 0;
+  for (const auto& part : travel.parts) {
+    if (!part.loop) {
+      straight += part.least;
+      continue;
+    }
+    const LeastTravel::Loop& costs = travel.loops.at(part.loop);
+    if (costs.later.empty()) continue;
+    auto [low, high] = std::minmax_element(costs.later.begin(), costs.later.end(),
+                                           [](const auto& a, const auto& b) { return a.second < b.second; });
+    std::string each = low->second == high->second ? fmt::format("each at least {}", low->second)
+                                                   : fmt::format("each at least {} to {} by its element", low->second,
+                                                                 high->second);
+    if (costs.firstExtra > 0) each += fmt::format(", the first {} more", costs.firstExtra);
+    if (costs.firstExtra < 0) each += fmt::format(", the first {} less", -costs.firstExtra);
+    std::size_t n = costs.later.size();
+    terms.push_back(fmt::format("{} in the {} iteration{} of {}, {}", part.least, n, n == 1 ? "" : "s",
+                                loopPlace(part.loop->title, part.loop->span, context.sources), each));
+  }
+  if (straight != 0) terms.push_back(fmt::format("{} in the steps outside loops", straight));
+  std::string out;
+  for (const auto& t : terms) out += (out.empty() ? "" : "; ") + t;
+  return out;
+}
+
 std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTravel& travel, const State& initial) {
   // A plan without steps checks no `require always`; one that grows the variable has a step.
   const std::size_t measured = *initial.symbolId(travel.bound.symbol);
@@ -463,6 +496,8 @@ std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTra
     out.source = span;
     out.reason = fmt::format("`require always` `{}` cannot hold: every plan ends with `{}` at least {}",
                              out.requirement, travel.bound.symbol, total);
+    if (std::string terms = travelTerms(context, travel, initial.read(measured, {}).v); !terms.empty())
+      out.reason += ": " + terms;
     return out;
   }
   return std::nullopt;

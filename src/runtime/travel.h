@@ -43,13 +43,27 @@ struct LeastTravel {
   struct Loop {
     std::vector<std::pair<smt::Value, std::int64_t>> later;
     std::int64_t after = 0;
+    std::int64_t firstExtra = 0;  // the first iteration's least cost minus its element's later one
   };
   std::map<const ForeachNode*, Loop> loops;
   std::unordered_map<Position, std::int64_t, PositionHash> afterSegment;
+  // What the total is made of, in program order, for the no-plan that names it: each loop's
+  // least (its later costs and its first's extra) and each straight segment's least growth.
+  struct Part {
+    const ForeachNode* loop = nullptr;  // none: a straight segment
+    std::int64_t least = 0;
+  };
+  std::vector<Part> parts;
 };
 
 std::optional<LeastTravel> measureLeastTravel(SearchContext& context, const State& initial);
 
+// What the least travel is made of, for messages: "120 in the 20 iterations of `foreach ...`
+// (line 20), each at least 6; ...", from `start`, the variable's initial value.
+std::string travelTerms(const SearchContext& context, const LeastTravel& travel, std::int64_t start);
+
+// "no plan" when the least travel breaks a bound on the measured variable, the message saying
+// what the bound is made of (travelTerms).
 // "no plan" when the least travel breaks a bound on the measured variable.
 std::optional<NoPlan> travelExceeds(const SearchContext& context, const LeastTravel& travel, const State& initial);
 

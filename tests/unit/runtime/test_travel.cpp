@@ -160,7 +160,14 @@ TEST_CASE("travelExceeds: no plan below the least travel, nothing at it") {
     CHECK(exceeds->outline == "pack_process_store");
     CHECK(exceeds->requirement == "traveled <= max_length");
     CHECK(exceeds->reason ==
-          "`require always` `traveled <= max_length` cannot hold: every plan ends with `traveled` at least 24");
+          "`require always` `traveled <= max_length` cannot hold: every plan ends with `traveled` at least 24: "
+          "12 in the 2 iterations of `foreach o in Object where waiting0(o)` (line 13), each at least 6 to 10 by its "
+          "element, the first 4 less; 12 in the 2 iterations of `foreach o in Object where waiting0(o)` (line 19), "
+          "each at least 8, the first 4 less");
+    // The terms named add up to the bound: 10 + 6 - 4 and 8 + 8 - 4.
+    std::int64_t sum = 0;
+    for (const auto& part : travel->parts) sum += part.least;
+    CHECK(sum == travel->total);
   }
 }
 
