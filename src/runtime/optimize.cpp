@@ -52,7 +52,12 @@ OptimizeOutcome optimizeLength(const OutlineProgram& program, const smt::WorldVi
   PlanOptions round = options;
   round.triesRestrictions = false;  // a bound's "no plan" is the proof; its blame is not shown
   round.travelFirst = true;          // the bound is tight: prune with it from the first segment
-  result.outcome = plan(program, view, initial, bindings, options, sources);
+  // What each round proves holds in every later one: their bounds only tighten (planner.h).
+  LearnedNogoods learned;
+  round.keepLearned = &learned;
+  PlanOptions first = options;
+  first.keepLearned = &learned;
+  result.outcome = plan(program, view, initial, bindings, first, sources);
   ++result.stats.rounds;
   if (result.outcome.kind != PlanOutcome::Kind::Found) return result;
   ++result.stats.plans;

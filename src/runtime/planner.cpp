@@ -62,6 +62,10 @@ class Search {
     budget_ = smt::Budget(deadline_, options.solver.groundMemoryMB << 20);
     queries_.setBudget(&budget_);
     asserts_.setBudget(&budget_);
+    if (options.keepLearned) queries_.adopt(options.keepLearned->constants);
+    if (options.keepLearned)
+      for (const auto& kept : options.keepLearned->entries)
+        learned_[kept.position].push_back(Requirement{kept.term, labels_.add(kept.label, kept.label.depth)});
   }
 
   PlanOutcome run();
@@ -340,6 +344,13 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, con
       Term t = wp::wp(effectsOf(parent.segment.block), wp::mkNot(nogood->term), ctx);
       list.push_back(Requirement{std::move(t), labels_.copy(nogood->label)});
       ++stats_.learned;
+      if (options_.keepLearned) {
+        Label kept = labels_[list.back().label];
+        kept.restriction.reset();
+        kept.cause.reset();
+        options_.keepLearned->entries.push_back({parent.segment.position, list.back().term, std::move(kept)});
+        options_.keepLearned->constants = queries_.constants();
+      }
       return;
     }
   }

@@ -49,6 +49,8 @@
 #include <vector>
 
 #include "frontend/source.h"
+#include "runtime/cursor.h"
+#include "runtime/labels.h"
 #include "runtime/plan.h"
 #include "runtime/plan_writer.h"
 #include "runtime/state.h"
@@ -71,6 +73,20 @@ struct Progress {
   std::size_t backtracks = 0;          // so far
 };
 
+// Nogoods one search proved, for a later search of the same outline under a bound that is only
+// tighter (the optimizer's rounds, optimize.h): each is a requirement of its position there too,
+// since a state from which no completion exists under the weaker bound has none under the
+// stronger. Kept with its label, so the later search can name it like its own.
+struct LearnedNogoods {
+  struct Entry {
+    Position position;
+    wp::Term term;  // over the state at the position's start, holes existential
+    Label label;    // its ids into the earlier search's labels cleared
+  };
+  std::vector<Entry> entries;
+  std::map<std::string, smt::Value> constants;  // the entity constants they mention (query.h)
+};
+
 struct PlanOptions {
   std::function<void(const Progress&)> progress;  // called before each query; may be empty
   std::optional<std::uint64_t> maxBacktracks;  // none = unlimited
@@ -85,6 +101,9 @@ struct PlanOptions {
   // bound known to be tight (the optimizer's rounds), where the first conflict would otherwise
   // come only at the last iteration, after every order has been tried once.
   bool travelFirst = false;
+  // When set: the search starts with these nogoods learned, and adds those it learns. Only for a
+  // program whose plans are among those of the program that learned them (optimize.h).
+  LearnedNogoods* keepLearned = nullptr;
 };
 
 struct PlanStats {

@@ -38,6 +38,10 @@ class QueryBuilder {
 
   // A value as a term: a literal for Bool, Int and none, an entity constant for an entity.
   wp::Term constant(smt::Value value, wp::Sort sort);
+  // The constants given out so far, and those of another builder's table taken over (the
+  // nogoods one search hands to the next mention them; planner.h, LearnedNogoods).
+  const std::map<std::string, smt::Value>& constants() const { return entities_; }
+  void adopt(const std::map<std::string, smt::Value>& constants) { entities_.insert(constants.begin(), constants.end()); }
 
  private:
   const smt::WorldView& view_;

@@ -35,6 +35,7 @@ void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const s
   // conflict that ended the first when the restriction was its cause, and a no-plan answer costs
   // at most about twice its search.
   PlanOptions without = options;
+  without.keepLearned = nullptr;  // the program without the clause has more plans: nothing carries over
   without.triesRestrictions = false;
   std::uint64_t backtracks = outcome.stats.backtracks + 50;
   without.maxBacktracks = options.maxBacktracks ? std::min(*options.maxBacktracks, backtracks) : backtracks;

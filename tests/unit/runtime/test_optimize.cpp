@@ -3,6 +3,7 @@
 // optimal, the checker accepts it, and "no plan" is given exactly where the brute force has none.
 #include <doctest/doctest.h>
 
+#include "least_travel_dp.h"
 #include "random_plan.h"
 #include "random_worlds.h"
 
@@ -51,6 +52,59 @@ TEST_CASE("--optimize length on random worlds (pack_process_store): the brute fo
 TEST_CASE("--optimize length on random worlds (thesis.tp): the brute force's least travel, proved") {
   checkOptimum(Outline::Thesis, 20261222, {1, 3}, testing::scaledCount(200), testing::scaledCount(40));
   checkOptimum(Outline::Thesis, 20261223, {4, 4}, testing::scaledCount(30), testing::scaledCount(10));
+}
+
+}  // namespace tampc
+
+namespace tampc {
+namespace {
+
+// Issue 13's target: worlds of five to eight objects, where the orders alone are 120 to 40,320
+// per loop, against LeastTravelDp (BruteForce's rules, memoised by state). First the DP against
+// BruteForce itself where the enumeration is still quick, so the faster one is the same oracle.
+void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count, int worlds, int minProved) {
+  testing::Rng rng(seed);
+  int proved = 0;
+  for (int i = 0; i < worlds; ++i) {
+    testing::RandomWorld w = testing::generate(rng, count);
+    std::optional<std::int64_t> least = testing::LeastTravelDp(w, outline).leastTravel();
+    testing::RandomPlanRequest r;
+    r.outlinePath = outline == Outline::Thesis ? "outlines/thesis.tp" : "outlines/pack_process_store.tp";
+    r.optimize = true;
+    testing::PlannerAnswer answer = testing::planRandomWorld(w, r);
+    CAPTURE(i);
+    CAPTURE(w.maxLength);
+    CAPTURE(w.text);
+    CAPTURE(answer.problems);
+    REQUIRE(answer.kind != runtime::PlanOutcome::Kind::Unknown);
+    CHECK((answer.kind == runtime::PlanOutcome::Kind::Found) == least.has_value());
+    if (answer.kind != runtime::PlanOutcome::Kind::Found || !least) continue;
+    CHECK(answer.checkerAccepts);
+    REQUIRE(answer.optimality);
+    CHECK(answer.optimality->optimal);
+    CHECK(answer.total == *least);
+    ++proved;
+  }
+  CHECK(proved >= minProved);
+}
+
+}  // namespace
+
+TEST_CASE("LeastTravelDp: the brute force's least travel on worlds of one to four objects") {
+  for (Outline outline : {Outline::PackProcessStore, Outline::Thesis}) {
+    testing::Rng rng(20261226);
+    for (int i = 0; i < testing::scaledCount(120); ++i) {
+      testing::RandomWorld w = testing::generate(rng, i % 2 ? testing::ObjectCount{4, 4} : testing::ObjectCount{1, 3});
+      CAPTURE(i);
+      CAPTURE(w.text);
+      CHECK(testing::LeastTravelDp(w, outline).leastTravel() == BruteForce(w, outline).leastTravel());
+    }
+  }
+}
+
+TEST_CASE("--optimize length on random worlds of 5-8 objects: the least travel, proved") {
+  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(10), testing::scaledCount(5));
+  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(10), testing::scaledCount(5));
 }
 
 }  // namespace tampc

@@ -1,0 +1,98 @@
+#pragma once
+// The least travel of a random world (random_worlds.h) by dynamic programming over the states
+// the outline's rules reach, for worlds of five to eight objects, where BruteForce's enumeration
+// of every order and every slot (orders × slots^objects per phase) takes hours.
+//
+// The rules are BruteForce's (random_worlds.h's header lists them), applied to the same
+// Placement; only the search differs: the least travel still to come depends on the phase, the
+// objects done in it, where every object stands and where the robot is, not on how the run got
+// there, so it is computed once per such state. The bound `require always traveled <= max_length`
+// (thesis.tp: `<`) is checked on the least total: travel only grows, so a plan keeps it after
+// every step exactly when it keeps it at its end. Shares nothing with the planner.
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "random_worlds.h"
+
+namespace tampc::testing {
+
+class LeastTravelDp : Placement {
+ public:
+  LeastTravelDp(const RandomWorld& w, Outline outline) : Placement(w), thesis_(outline == Outline::Thesis) {}
+
+  // The least travel of every plan, or none when there is none.
+  std::optional<std::int64_t> leastTravel() {
+    std::int64_t least = kNoRoute;
+    if (auto held = heldAtStart()) {
+      // The outlines' first `if`: the held object goes down on some free, clear slot.
+      for (int s = 0; s < slots(); ++s) {
+        if (occupied(s) || !clear(s) || w_.dist[w_.robot][w_.slotBase[s]] == kNoRoute) continue;
+        loc_[*held] = s;
+        least = std::min(least, add(w_.dist[w_.robot][w_.slotBase[s]], rest(kMachine, 0, w_.slotBase[s])));
+        loc_[*held].reset();
+      }
+    } else {
+      least = rest(kMachine, 0, w_.robot);
+    }
+    if (least == kNoRoute || !(thesis_ ? least < w_.maxLength : least <= w_.maxLength)) return std::nullopt;
+    return least;
+  }
+
+ private:
+  static std::int64_t add(std::int64_t a, std::int64_t b) { return a == kNoRoute || b == kNoRoute ? kNoRoute : a + b; }
+
+  // The least travel from here to the end: the phase `region`, the waiting objects `done` in it
+  // (a bit each, by their place in waiting_), the robot at base `robot`, the objects as loc_ says.
+  std::int64_t rest(int region, unsigned done, int robot) {
+    const unsigned all = (1u << waiting_.size()) - 1;
+    if (done == all) return region == kStorage ? 0 : rest(kStorage, 0, robot);
+    std::vector<int> key{region, static_cast<int>(done), robot};
+    for (const auto& l : loc_) key.push_back(l ? *l : -1);
+    if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+    std::int64_t least = kNoRoute;
+    for (std::size_t i = 0; i < waiting_.size(); ++i) {
+      if (done & (1u << i)) continue;
+      int o = waiting_[i];
+      auto from = loc_[o];
+      if (!from || !clear(*from)) continue;                               // pickup
+      if (thesis_ && region == kMachine && !largestOutside(o)) continue;  // thesis.tp's size rule
+      int pickupBase = w_.slotBase[*from];
+      if (w_.dist[robot][pickupBase] == kNoRoute) continue;
+      for (int s = 0; s < slots(); ++s) {
+        // findPlace, before the pickup.
+        if (!w_.inRegion(s, region) || occupied(s) || !clear(s)) continue;
+        if (thesis_ && !blocksNoFreeSlot(s, region)) continue;
+        loc_[o].reset();
+        // place, once o is lifted
+        if (!occupied(s) && clear(s) && w_.dist[pickupBase][w_.slotBase[s]] != kNoRoute) {
+          loc_[o] = s;
+          std::int64_t legs = w_.dist[robot][pickupBase] + w_.dist[pickupBase][w_.slotBase[s]];
+          least = std::min(least, add(legs, rest(region, done | (1u << i), w_.slotBase[s])));
+        }
+        loc_[o] = from;
+      }
+    }
+    memo_.emplace(std::move(key), least);
+    return least;
+  }
+  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
+  bool blocksNoFreeSlot(int slot, int region) const {
+    for (int s = 0; s < slots(); ++s)
+      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
+    return true;
+  }
+  // thesis.tp's packing rule: no waiting object outside the machine is larger than o.
+  bool largestOutside(int o) const {
+    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
+      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
+      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
+    }
+    return true;
+  }
+
+  bool thesis_ = false;
+  std::map<std::vector<int>, std::int64_t> memo_;
+};
+
+}  // namespace tampc::testing
