@@ -56,6 +56,10 @@ SEARCH_LIMITS = {
 }
 
 SLOW = {
+    "examples/depot": "40 objects",
+    "examples/depot_json": "40 objects",
+    "examples/depot_too_short": "40 objects",
+    "examples/depot_too_short_json": "40 objects",
     "plan/ground_memory_budget": "10 or 20 objects",
     "plan/pps_10blokiranja_10predmeta": "10 or 20 objects",
     "plan/pps_10blokiranja_20predmeta": "10 or 20 objects",
