@@ -59,10 +59,13 @@ class Search {
     budget_ = smt::Budget::forSearch(started_, options.timeoutSeconds, options.solver.groundMemoryMB);
     queries_.setBudget(&budget_);
     asserts_.setBudget(&budget_);
-    if (options.keepLearned) queries_.adopt(options.keepLearned->constants);
-    if (options.keepLearned)
+    // An earlier search's nogoods (planner.h, LearnedNogoods): learned here before the first
+    // query, with the entity constants they name.
+    if (options.keepLearned) {
+      queries_.adopt(options.keepLearned->constants);
       for (const auto& kept : options.keepLearned->entries)
         learned_[kept.position].push_back(Requirement{kept.term, labels_.add(kept.label, kept.label.depth)});
+    }
   }
 
   PlanOutcome run();
