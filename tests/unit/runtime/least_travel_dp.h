@@ -6,9 +6,11 @@
 // The rules are BruteForce's (random_worlds.h's header lists them), applied to the same
 // Placement; only the search differs: the least travel still to come depends on the phase, the
 // objects done in it, where every object stands and where the robot is, not on how the run got
-// there, so it is computed once per such state. The bound `require always traveled <= max_length`
+// there, so it is computed once per such state (stateKey: objects that no rule tells apart count
+// by their slots alone). The bound `require always traveled <= max_length`
 // (thesis.tp: `<`) is checked on the least total: travel only grows, so a plan keeps it after
 // every step exactly when it keeps it at its end. Shares nothing with the planner.
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <vector>
@@ -47,8 +49,7 @@ class LeastTravelDp : Placement {
   std::int64_t rest(int region, unsigned done, int robot) {
     const unsigned all = (1u << waiting_.size()) - 1;
     if (done == all) return region == kStorage ? 0 : rest(kStorage, 0, robot);
-    std::vector<int> key{region, static_cast<int>(done), robot};
-    for (const auto& l : loc_) key.push_back(l ? *l : -1);
+    std::vector<int> key = stateKey(region, done, robot);
     if (auto it = memo_.find(key); it != memo_.end()) return it->second;
     std::int64_t least = kNoRoute;
     for (std::size_t i = 0; i < waiting_.size(); ++i) {
@@ -75,6 +76,30 @@ class LeastTravelDp : Placement {
     }
     memo_.emplace(std::move(key), least);
     return least;
+  }
+  // The state as far as the travel still to come depends on it. The objects done in this phase
+  // count only by the slots they stand on: no rule of the rest of the run reads which object
+  // stands where once it is done (the size rule reads only waiting objects outside the
+  // machine). In the storing phase the objects still to do count by their slots too, since no
+  // rule there reads an object's size or start. Objects that do not wait never move after the
+  // put-down, so the scene fixes them.
+  std::vector<int> stateKey(int region, unsigned done, int robot) const {
+    std::vector<int> doneSlots, todoSlots;
+    for (std::size_t i = 0; i < waiting_.size(); ++i) {
+      const auto& l = loc_[waiting_[i]];
+      ((done & (1u << i)) ? doneSlots : todoSlots).push_back(l ? *l : -1);
+    }
+    std::sort(doneSlots.begin(), doneSlots.end());
+    std::vector<int> key{region, robot};
+    if (region == kStorage) {
+      std::sort(todoSlots.begin(), todoSlots.end());
+    } else {
+      key.push_back(static_cast<int>(done));  // which objects are still to do, each at its start
+    }
+    key.insert(key.end(), todoSlots.begin(), todoSlots.end());
+    key.push_back(-2);
+    key.insert(key.end(), doneSlots.begin(), doneSlots.end());
+    return key;
   }
   // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
   bool blocksNoFreeSlot(int slot, int region) const {

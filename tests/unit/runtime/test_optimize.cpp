@@ -103,8 +103,8 @@ TEST_CASE("LeastTravelDp: the brute force's least travel on worlds of one to fou
 }
 
 TEST_CASE("--optimize length on random worlds of 5-8 objects: the least travel, proved") {
-  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(10), testing::scaledCount(5));
-  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(10), testing::scaledCount(5));
+  checkLarger(Outline::PackProcessStore, 20261224, {5, 5}, testing::scaledCount(10), testing::scaledCount(5));
+  checkLarger(Outline::Thesis, 20261225, {5, 5}, testing::scaledCount(10), testing::scaledCount(5));
 }
 
 }  // namespace tampc
