@@ -82,7 +82,7 @@ class LeastTravelDp : Placement {
   // stands where once it is done (the size rule reads only waiting objects outside the
   // machine). In the storing phase the objects still to do count by their slots too, since no
   // rule there reads an object's size or start. Objects that do not wait never move after the
-  // put-down, so the scene fixes them.
+  // put-down, but where the put-down left one differs between the runs the memo serves.
   std::vector<int> stateKey(int region, unsigned done, int robot) const {
     std::vector<int> doneSlots, todoSlots;
     for (std::size_t i = 0; i < waiting_.size(); ++i) {
@@ -99,6 +99,9 @@ class LeastTravelDp : Placement {
     key.insert(key.end(), todoSlots.begin(), todoSlots.end());
     key.push_back(-2);
     key.insert(key.end(), doneSlots.begin(), doneSlots.end());
+    key.push_back(-2);
+    for (std::size_t o = 0; o < w_.objects.size(); ++o)  // where the put-down left the held one
+      if (!w_.objects[o].waiting) key.push_back(loc_[o] ? *loc_[o] : -1);
     return key;
   }
   // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
