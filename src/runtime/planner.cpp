@@ -62,6 +62,13 @@ class Search {
     budget_ = smt::Budget::forSearch(started_, options.timeoutSeconds, options.solver.groundMemoryMB);
     queries_.setBudget(&budget_);
     asserts_.setBudget(&budget_);
+    // An earlier search's nogoods (planner.h, LearnedNogoods): learned here before the first
+    // query, with the entity constants they name.
+    if (options.keepLearned) {
+      queries_.adopt(options.keepLearned->constants);
+      for (const auto& kept : options.keepLearned->entries)
+        learned_[kept.position].push_back(Requirement{kept.term, labels_.add(kept.label, kept.label.depth)});
+    }
   }
 
   PlanOutcome run();
@@ -341,6 +348,13 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, con
       Term t = wp::wp(effectsOf(parent.segment.block), wp::mkNot(nogood->term), ctx);
       list.push_back(Requirement{std::move(t), labels_.copy(nogood->label)});
       ++stats_.learned;
+      if (options_.keepLearned) {
+        Label kept = labels_[list.back().label];
+        kept.restriction.reset();
+        kept.cause.reset();
+        options_.keepLearned->entries.push_back({parent.segment.position, list.back().term, std::move(kept)});
+        options_.keepLearned->constants = queries_.constants();
+      }
       return;
     }
   }
