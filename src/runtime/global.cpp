@@ -6,6 +6,7 @@
 #include "runtime/cursor.h"
 #include "runtime/execute.h"
 #include "runtime/explain.h"
+#include "runtime/global_frames.h"
 #include "runtime/labels.h"
 #include "runtime/query.h"
 #include "runtime/step_recorder.h"
@@ -102,9 +103,10 @@ class GlobalSearch {
   static smt::SolverOptions solverOptions(const PlanOptions& options) {
     smt::SolverOptions solver = options.solver;
     solver.alwaysZ3 = true;  // one query, and Z3 does the search
+    solver.bitVectors = true;  // and Z3's preprocessing: z3_residual_solver.cpp
     return solver;
   }
-  std::vector<Requirement> requirements(std::vector<Segment>& segments);
+  std::vector<std::vector<Requirement>> ownRequirements(std::vector<Segment>& segments);
   PlanOutcome execute(const std::vector<Segment>& segments, const std::vector<std::pair<std::string, Value>>& model);
   PlanOutcome finish(PlanOutcome::Kind kind, const std::vector<std::size_t>& core, std::string reason = {});
 
@@ -122,37 +124,23 @@ class GlobalSearch {
   smt::Budget budget_;
 };
 
-// Every segment's requirements, regressed through the effects of the segments before it, so
-// each is a formula over the initial state. Regressing from the last segment backwards lets
-// each requirement pass each earlier segment's effects once.
-std::vector<Requirement> GlobalSearch::requirements(std::vector<Segment>& segments) {
+// Every segment's requirements, over the state at its start.
+std::vector<std::vector<Requirement>> GlobalSearch::ownRequirements(std::vector<Segment>& segments) {
   std::vector<std::vector<Requirement>> own(segments.size());
   for (std::size_t k = 0; k < segments.size(); ++k) {
     labels_.nextSegment(k);
     segments[k].sites = asserts_.of(segments[k].block);
     own[k] = labels_.requirementsOf(segments[k].sites, segments[k].where, segments[k].iteration);
   }
-  std::vector<Requirement> pending;
-  wp::WpContext ctx;
-  for (std::size_t k = segments.size(); k-- > 0;) {
-    gcl::Block effects = effectsOf(segments[k].block);
-    for (auto& r : pending) {
-      budget_.checkClock();
-      r.term = wp::wp(effects, r.term, ctx);
-    }
-    pending.insert(pending.end(), own[k].begin(), own[k].end());
-  }
-  return pending;
+  return own;
 }
 
 PlanOutcome GlobalSearch::run() {
   std::vector<Segment> segments = unrollAll(walker_, initial_, program_.final.isTrue());
-  std::vector<Requirement> all = requirements(segments);
   std::vector<wp::NameSort> holes;
   for (const auto& s : segments) holes.insert(holes.end(), s.holes.begin(), s.holes.end());
-  smt::GroundQuery q = queries_.make(initial_);
-  QueryBuilder::declareHoles(q, all, holes);
-  QueryBuilder::assertAll(q, all);
+  std::unique_ptr<FramedQuery> framed = framedQuery(segments, ownRequirements(segments), initial_, queries_, labels_);
+  smt::GroundQuery& q = framed->query;
   smt::SolveResult result = solver_.solve(q);
   ++stats_.queries;
   if (result.status == smt::Status::Unsat) return finish(PlanOutcome::Kind::NoPlan, result.core);

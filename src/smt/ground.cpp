@@ -104,7 +104,7 @@ GroundQuery::~GroundQuery() {
   lists.push_back(std::move(nodes_));
 }
 
-GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(state) {
+GroundQuery::GroundQuery(const WorldView& world, const StateView& state) : world_(world), state_(&state) {
   if (auto& lists = recycledNodeLists(); !lists.empty()) {
     nodes_ = std::move(lists.back());
     lists.pop_back();
@@ -136,14 +136,36 @@ std::optional<std::uint32_t> GroundQuery::findHole(const std::string& name) cons
   return it->second;
 }
 
+std::uint64_t GroundQuery::cellKey(std::size_t symbol, std::span<const Value> args) {
+  std::uint64_t key = symbol * 0x9e3779b97f4a7c15ull;
+  for (const Value& v : args) key = (key ^ (static_cast<std::uint64_t>(v.v) * 31 + static_cast<std::uint64_t>(v.tag))) * 0x100000001b3ull;
+  return key;
+}
+
 void GroundQuery::openCell(std::size_t symbol, std::vector<Value> args, std::uint32_t hole) {
+  openIndex_[cellKey(symbol, args)].push_back(static_cast<std::uint32_t>(openCells_.size()));
+  auto& holes = openHoles_[symbol];
+  if (!std::binary_search(holes.begin(), holes.end(), hole)) holes.insert(std::lower_bound(holes.begin(), holes.end(), hole), hole);
   openCells_.push_back(OpenCell{symbol, std::move(args), hole});
 }
 
 const GroundQuery::OpenCell* GroundQuery::openCell(std::size_t symbol, std::span<const Value> args) const {
-  for (const auto& c : openCells_)
+  auto it = openIndex_.find(cellKey(symbol, args));
+  if (it == openIndex_.end()) return nullptr;
+  for (std::uint32_t i : it->second) {
+    const OpenCell& c = openCells_[i];
     if (c.symbol == symbol && std::equal(c.args.begin(), c.args.end(), args.begin(), args.end())) return &c;
+  }
   return nullptr;
+}
+
+void GroundQuery::setState(const StateView& state) {
+  state_ = &state;
+  // Symbol ids come from the view: cached by name and by term node, and the quantifier shapes
+  // that failed to index may index on another view.
+  stateIds_.clear();
+  stateNodes_.clear();
+  shapeCache_.clear();
 }
 
 void GroundQuery::addConjunct(const wp::Term& formula, std::size_t label) {
@@ -182,7 +204,7 @@ Value GroundQuery::valueOf(const Term& t, Env& env) {
       if (t.symbol() == wp::SymbolKind::State && openCells_.empty()) {
         auto id = stateIds_.find(t.name());
         if (id == stateIds_.end()) {
-          auto symbol = state_.symbolId(t.name());
+          auto symbol = state_->symbolId(t.name());
           if (!symbol) break;
           id = stateIds_.emplace(t.name(), *symbol).first;
         }
@@ -338,9 +360,12 @@ GId GroundQuery::make(GKind kind, std::span<const GId> args, std::uint32_t a) {
     holeScratch_.swap(mergeScratch_);
   }
   if (kind == GKind::Lookup && lookups_[a].state)  // it may read any open cell of its symbol
-    for (const auto& c : openCells_)
-      if (c.symbol == lookups_[a].symbol && !std::binary_search(holeScratch_.begin(), holeScratch_.end(), c.hole))
-        holeScratch_.insert(std::lower_bound(holeScratch_.begin(), holeScratch_.end(), c.hole), c.hole);
+    if (auto open = openHoles_.find(lookups_[a].symbol); open != openHoles_.end()) {
+      mergeScratch_.clear();
+      std::set_union(holeScratch_.begin(), holeScratch_.end(), open->second.begin(), open->second.end(),
+                     std::back_inserter(mergeScratch_));
+      holeScratch_.swap(mergeScratch_);
+    }
   GNode n;
   n.kind = kind;
   n.a = a;
@@ -392,7 +417,7 @@ Value GroundQuery::apply(const LookupFn& fn, std::span<const Value> args) const 
     for (const auto& arg : args)
       if (arg.tag != Value::Tag::Entity && arg.tag != Value::Tag::Int && arg.tag != Value::Tag::Bool)
         hasCell = false;  // a state function of `none`
-    if (hasCell) v = state_.read(fn.symbol, args);
+    if (hasCell) v = state_->read(fn.symbol, args);
   }
   if (fn.boolean && !v.defined()) return Value::boolean(false);
   return v;
@@ -480,7 +505,7 @@ std::size_t GroundQuery::stateSymbol(const Term& t) {
   if (byNode == stateNodes_.end()) {
     auto cached = stateIds_.find(t.name());
     if (cached == stateIds_.end()) {
-      auto id = state_.symbolId(t.name());
+      auto id = state_->symbolId(t.name());
       if (!id) throw GroundError(fmt::format("state `{}` has no value", t.name()));
       cached = stateIds_.emplace(t.name(), *id).first;
     }

@@ -181,6 +181,10 @@ struct HoleInfo {
   Sort sort;
   std::vector<Value> domain;  // for finite sorts; narrowed by unary facts
   bool finite = true;         // false for Int holes: only Z3 can choose those
+  // Never eliminated by a defining equation `?h == T` (ground_solve.h, step 2): a state cell of
+  // the global strategy's frames, whose definition is its transition; substituting it would
+  // copy every earlier transition into every later conjunct.
+  bool keep = false;
 };
 
 // One tracked assertion: a grounded conjunct and the label it is reported by.
@@ -226,6 +230,11 @@ class GroundQuery {
   // (conflict generalisation); declare every open cell before adding conjuncts.
   void openCell(std::size_t symbol, std::vector<Value> args, std::uint32_t hole);
   bool hasOpenCells() const { return !openCells_.empty(); }
+  // The view the conjuncts added from now on read their state symbols through (the global
+  // strategy grounds each frame's conjuncts through its own view, which numbers the symbols
+  // apart). Every view of one query must read a symbol id alike: nodes already made keep the ids
+  // they got, and Lookups are evaluated through the current view.
+  void setState(const StateView& state);
 
   // Grounds a term in which every hole and variable has a value (effects on the concrete
   // state); throws GroundError when something is left open.
@@ -248,6 +257,8 @@ class GroundQuery {
   // Whether the Lookups of `table` are Bool-valued: formulas, false (never undefined) at `none`
   // or undefined arguments.
   bool lookupIsBool(std::uint32_t table) const { return lookups_[table].boolean; }
+  // Whether `table` reads a state symbol (else a world builtin, fixed for the query).
+  bool lookupIsState(std::uint32_t table) const { return lookups_[table].state; }
   // Evaluates a Lookup with concrete arguments.
   Value lookup(std::uint32_t table, std::span<const Value> args) const;
   // The hole of the open cell a Lookup of `table` reads at `args`, if that cell is open.
@@ -303,7 +314,7 @@ class GroundQuery {
   std::uint32_t lookupTable(bool state, std::size_t symbol, bool boolean);
 
   const WorldView& world_;
-  const StateView& state_;
+  const StateView* state_;
   Budget* budget_ = nullptr;
   std::size_t bytes_ = 0;                      // formulaBytes()
   std::optional<std::size_t> grounding_;       // the label addConjunct is grounding, for messages
@@ -336,6 +347,11 @@ class GroundQuery {
     std::uint32_t hole = 0;
   };
   std::vector<OpenCell> openCells_;
+  // openCells_ by a hash of (symbol, args), and each symbol's open holes (sorted): the global
+  // strategy opens thousands of cells, which a scan per read made quadratic.
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> openIndex_;
+  std::unordered_map<std::size_t, std::vector<std::uint32_t>> openHoles_;
+  static std::uint64_t cellKey(std::size_t symbol, std::span<const Value> args);
   bool indexing_ = true;
   std::vector<MemberSet> sets_;
   // indexedSet's cache, by (symbol, relation): the state is fixed for the query's life.

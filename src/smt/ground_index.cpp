@@ -137,8 +137,7 @@ std::optional<GroundQuery::IndexedShape> GroundQuery::indexedShape(const Term& t
   }
   shape.symbol = stateSymbol(*shape.function);
   if (world_.entities(t.binders()[0].sort.base).empty()) return fail();
-  for (const auto& c : openCells_)
-    if (c.symbol == shape.symbol) return fail();
+  if (openHoles_.count(shape.symbol)) return fail();
   return shape;
 }
 

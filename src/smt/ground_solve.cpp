@@ -32,7 +32,7 @@ void eliminateDefinitions(Work& w) {
       for (int side = 0; side < 2 && !changed; ++side) {
         const GNode& h = w.q.node(n.args[side]);
         GId other = n.args[1 - side];
-        if (h.kind != GKind::Hole || w.defs[h.a] || mentions(w.q.node(other), h.a)) continue;
+        if (h.kind != GKind::Hole || w.defs[h.a] || w.q.holes()[h.a].keep || mentions(w.q.node(other), h.a)) continue;
         std::uint32_t hole = h.a;
         w.defs[hole] = other;
         for (std::size_t j = 0; j < w.roots.size(); ++j)
@@ -286,9 +286,9 @@ std::optional<GroundAnswer> propagate(Work& w, std::vector<std::size_t>& multi, 
         applied[i] = true;
         continue;
       }
-      for (auto h : n.holes)
-        if (!holes[h].finite) return GroundAnswer{};  // an Int hole: Z3's job
-      if (n.holes.size() == 1) {
+      // A conjunct over an Int hole has no domain to filter or search: Z3's job.
+      bool overInt = std::any_of(n.holes.begin(), n.holes.end(), [&](std::uint32_t h) { return !holes[h].finite; });
+      if (n.holes.size() == 1 && !overInt) {
         std::uint32_t h = n.holes[0];
         progress = filterUnary(w, i, h) || progress;
         applied[i] = true;
@@ -306,6 +306,8 @@ std::optional<GroundAnswer> propagate(Work& w, std::vector<std::size_t>& multi, 
   }
   for (std::size_t i : multi)
     for (auto h : w.q.node(w.roots[i]).holes) needed[h] = true;
+  for (std::size_t h = 0; h < needed.size(); ++h)
+    if (needed[h] && !holes[h].finite) return GroundAnswer{};  // TooLarge: decideGround hands it to Z3
   return std::nullopt;
 }
 
@@ -362,7 +364,14 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   for (const auto& h : holes) w.domains.push_back(h.domain);
   std::vector<std::size_t> multi;
   std::vector<bool> needed(holes.size(), false);
-  if (auto decided = propagate(w, multi, needed)) return std::move(*decided);  // step 3
+  if (auto decided = propagate(w, multi, needed)) {  // step 3
+    if (decided->status == GroundAnswer::Status::TooLarge) {  // an Int hole: what is left goes to Z3
+      decided->roots = w.roots;
+      decided->domains = w.domains;
+      decided->defs = w.defs;
+    }
+    return std::move(*decided);
+  }
   // Step 4.
   Search search{w, {}, {}, std::vector<std::optional<Value>>(holes.size()), 0, effortLimit, false};
   planSearch(search, multi, needed);

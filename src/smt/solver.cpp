@@ -55,13 +55,6 @@ Status Solver::check(GroundQuery& query, std::size_t effortLimit, unsigned resou
 SolveResult Solver::solveWithZ3(GroundQuery& query, const GroundAnswer& residual, unsigned resourceLimit,
                                 unsigned timeLimitMs) {
   ++stats_.z3Queries;
-  // A hole of sort Int leaves no roots to encode; saying so needs no Z3, so the module stays unloaded.
-  if (residual.roots.size() != query.conjuncts().size()) {
-    SolveResult result;
-    result.usedZ3 = true;
-    result.reason = "a hole of sort Int cannot be grounded";
-    return result;
-  }
   if (!z3_) z3_ = z3Backend().makeResidualSolver(options_);
   return z3_->solve(query, residual, resourceLimit, timeLimitMs);
 }

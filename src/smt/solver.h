@@ -47,6 +47,7 @@ struct SolverOptions {
   std::size_t valueLimit = 1u << 16;    // node by node: most argument tuples of one Lookup
   bool alwaysZ3 = false;                // propagate, but leave every search to Z3 (tests compare)
   bool alwaysStructural = false;        // with alwaysZ3: encode every conjunct node by node, no tables
+  bool bitVectors = false;              // entities as Z3 bit-vectors, not integers (z3_residual_solver.cpp)
   std::size_t groundMemoryMB = kDefaultGroundMemoryMB;  // the memory budget of one query (budget.h)
 };
 

@@ -33,65 +33,148 @@ bool forEachAssignment(const GroundQuery& query, const std::vector<std::vector<V
   return true;
 }
 
+// How entity values reach Z3: Int constants (the entity's index, `none` -1), or bit-vectors of
+// `bits` bits (`none` all ones) when SolverOptions::bitVectors is set. Index variables of holes
+// take the same sort. Z3's arithmetic solver pays for every equality atom between integer
+// variables (the global strategy's frames, thousands of cells: about 6 ms per conflict), where a
+// bit-vector equality is a few clauses of its SAT core.
+class EntityCoding {
+ public:
+  EntityCoding(z3::context& ctx, unsigned bits) : ctx_(ctx), bits_(bits) {}
+  bool bitVectors() const { return bits_ > 0; }
+  z3::expr value(std::int64_t index) const {
+    return bits_ ? ctx_.bv_val(static_cast<std::uint64_t>(index), bits_) : ctx_.int_val(index);
+  }
+  z3::expr none() const { return bits_ ? ctx_.bv_val(~std::uint64_t{0} >> (64 - bits_), bits_) : ctx_.int_val(-1); }
+  z3::expr variable(const std::string& name) const {
+    return bits_ ? ctx_.bv_const(name.c_str(), bits_) : ctx_.int_const(name.c_str());
+  }
+  z3::expr below(const z3::expr& v, std::size_t n) const {
+    return bits_ ? z3::ult(v, value(static_cast<std::int64_t>(n))) : v >= 0 && v < static_cast<int>(n);
+  }
+  // The index a model gives a variable (0 when it gives none).
+  std::size_t indexIn(const z3::expr& v) const {
+    std::uint64_t u = 0;
+    std::int64_t i = 0;
+    if (bits_ ? v.is_numeral_u64(u) : (v.is_numeral_i64(i) && i >= 0 && (u = static_cast<std::uint64_t>(i), true)))
+      return static_cast<std::size_t>(u);
+    return 0;
+  }
+
+ private:
+  z3::context& ctx_;
+  unsigned bits_;
+};
+
+// Enough bits for every entity index of `world` and `none` beside them; a Path is numbered
+// `from * bases + to` (ground.h).
+unsigned entityBits(const WorldView& world) {
+  std::uint64_t largest = world.baseCount() * world.baseCount();
+  for (int s = 0; s <= static_cast<int>(BaseSort::Error); ++s) {
+    auto sort = static_cast<BaseSort>(s);
+    if (sort == BaseSort::Int || sort == BaseSort::Bool || sort == BaseSort::None || sort == BaseSort::Error) continue;
+    for (const Value& v : world.entities(sort)) largest = std::max<std::uint64_t>(largest, static_cast<std::uint64_t>(v.v) + 1);
+  }
+  unsigned bits = 1;
+  while ((std::uint64_t{1} << bits) < largest + 2) ++bits;
+  return bits;
+}
+
 // The ground DAG as a Z3 formula, node by node, for a conjunct whose table over its holes would
-// be too large (a requirement over many open cells, as conflict generalisation builds). A hole
-// is a Z3 variable tied to its index variable's choice from its domain; a Lookup is an
-// uninterpreted function defined, by one equation each, on the argument tuples its arguments can
-// take (computed bottom-up from the holes' domains), with an open cell's row being that cell's
-// variable. Every value carries a definedness flag, since an atom over an undefined value is
-// false (ground.h). The equations are asserted in the caller's scope.
+// be too large (a requirement over many open cells, as conflict generalisation builds, or the
+// global strategy's whole outline). A hole is a Z3 variable tied to its index variable's choice
+// from its domain (the index itself for a whole entity sort); a Lookup is a case split over the
+// argument tuples its arguments can take (computed bottom-up from the holes' domains), with an
+// open cell's row being that cell's variable. Every value carries a definedness flag, since an
+// atom over an undefined value is false (ground.h). The hole links are asserted in the caller's
+// scope.
 class StructuralEncoder {
  public:
   StructuralEncoder(z3::context& ctx, z3::solver& solver, GroundQuery& query, const GroundAnswer& residual,
-                    const std::vector<z3::expr>& indexVars, std::size_t limit)
-      : ctx_(ctx), solver_(solver), query_(query), residual_(residual), indexVars_(indexVars), limit_(limit) {}
+                    const std::vector<z3::expr>& indexVars, std::size_t limit, const EntityCoding& coding)
+      : ctx_(ctx), solver_(solver), query_(query), residual_(residual), indexVars_(indexVars), limit_(limit),
+        coding_(coding) {}
 
   // Nothing when a Lookup's arguments take more than `limit` values.
   std::optional<z3::expr> formula(GId id) {
     auto e = encode(id);
     if (!e) return std::nullopt;
-    return e->boolean ? e->defined && e->value : ctx_.bool_val(false);
+    return e->sort == ZSort::Bool ? e->defined && e->value : ctx_.bool_val(false);
   }
 
  private:
+  // An undefined constant has no sort of its own: `as` gives it the one its use needs.
+  enum class ZSort : std::uint8_t { Bool, Int, Entity, Undefined };
   struct Encoded {
     z3::expr value;
     z3::expr defined;
-    bool boolean;
+    ZSort sort;
   };
 
   Encoded constant(Value v) {
     switch (v.tag) {
-      case Value::Tag::Bool: return {ctx_.bool_val(v.isTrue()), ctx_.bool_val(true), true};
-      case Value::Tag::None: return {ctx_.int_val(-1), ctx_.bool_val(true), false};
-      case Value::Tag::Int:
-      case Value::Tag::Entity: return {ctx_.int_val(static_cast<int64_t>(v.v)), ctx_.bool_val(true), false};
+      case Value::Tag::Bool: return {ctx_.bool_val(v.isTrue()), ctx_.bool_val(true), ZSort::Bool};
+      case Value::Tag::None: return {coding_.none(), ctx_.bool_val(true), ZSort::Entity};
+      case Value::Tag::Int: return {ctx_.int_val(static_cast<int64_t>(v.v)), ctx_.bool_val(true), ZSort::Int};
+      case Value::Tag::Entity: return {coding_.value(v.v), ctx_.bool_val(true), ZSort::Entity};
       case Value::Tag::Undefined: break;
     }
-    return {ctx_.int_val(0), ctx_.bool_val(false), false};
+    return {ctx_.int_val(0), ctx_.bool_val(false), ZSort::Undefined};
   }
 
-  // `e` with a Z3 sort matching `boolean` (an undefined value has no sort of its own).
-  Encoded as(Encoded e, bool boolean) {
-    if (e.boolean == boolean) return e;
-    return boolean ? Encoded{ctx_.bool_val(false), ctx_.bool_val(false), true}
-                   : Encoded{ctx_.int_val(0), ctx_.bool_val(false), false};
+  // `e` in Z3 sort `sort`: itself, or undefined when it has another (an undefined value).
+  Encoded as(Encoded e, ZSort sort) {
+    if (e.sort == sort) return e;
+    switch (sort) {
+      case ZSort::Bool: return {ctx_.bool_val(false), ctx_.bool_val(false), ZSort::Bool};
+      case ZSort::Entity: return {coding_.value(0), ctx_.bool_val(false), ZSort::Entity};
+      default: return {ctx_.int_val(0), ctx_.bool_val(false), sort};
+    }
+  }
+  // The sort two values are compared or joined in: the first that has one.
+  static ZSort joined(const Encoded& a, const Encoded& b) { return a.sort != ZSort::Undefined ? a.sort : b.sort; }
+  static ZSort sortOf(const Value& v) {
+    return v.tag == Value::Tag::Bool ? ZSort::Bool : v.tag == Value::Tag::Int ? ZSort::Int : ZSort::Entity;
   }
 
   std::optional<Encoded> hole(std::uint32_t h) {
     if (residual_.defs[h]) return encode(*residual_.defs[h]);
     if (auto it = holes_.find(h); it != holes_.end()) return it->second;
+    if (!query_.holes()[h].finite) {  // an Int hole is its own variable, with no domain to index
+      Encoded e{indexVars_[h], ctx_.bool_val(true), ZSort::Int};
+      holes_.emplace(h, e);
+      return e;
+    }
     const auto& domain = residual_.domains[h];
-    bool boolean = !domain.empty() && domain.front().tag == Value::Tag::Bool;
-    z3::expr v = boolean ? ctx_.bool_const(fmt::format("v{}", h).c_str()) : ctx_.int_const(fmt::format("v{}", h).c_str());
+    ZSort sort = domain.empty() ? ZSort::Undefined : sortOf(domain.front());
+    // A domain of a whole entity sort (a frame's cell, a hole nothing narrowed) lists the
+    // entities by index, `none` last: the value is the index itself, with no table to link them.
+    std::size_t entities = domain.size();
+    if (entities > 0 && domain.back().tag == Value::Tag::None) --entities;
+    bool byIndex = entities > 0;
+    for (std::size_t i = 0; i < entities && byIndex; ++i)
+      byIndex = domain[i].tag == Value::Tag::Entity && domain[i].v == static_cast<std::int64_t>(i);
+    if (byIndex) {
+      const z3::expr& index = indexVars_[h];
+      z3::expr value = entities == domain.size()
+                           ? index
+                           : z3::ite(index == coding_.value(static_cast<std::int64_t>(entities)), coding_.none(), index);
+      Encoded e{value, ctx_.bool_val(true), ZSort::Entity};
+      holes_.emplace(h, e);
+      return e;
+    }
+    std::string name = fmt::format("v{}", h);
+    z3::expr v = sort == ZSort::Bool   ? ctx_.bool_const(name.c_str())
+                 : sort == ZSort::Int ? ctx_.int_const(name.c_str())
+                                      : coding_.variable(name);
     z3::expr_vector among(ctx_);
     for (std::size_t i = 0; i < domain.size(); ++i) {
-      z3::expr value = as(constant(domain[i]), boolean).value;
-      solver_.add(z3::implies(indexVars_[h] == static_cast<int>(i), v == value));
+      z3::expr value = as(constant(domain[i]), sort).value;
+      solver_.add(z3::implies(indexVars_[h] == coding_.value(static_cast<std::int64_t>(i)), v == value));
       among.push_back(v == value);
     }
     if (!domain.empty()) solver_.add(z3::mk_or(among));
-    Encoded e{v, ctx_.bool_val(!domain.empty()), boolean};
+    Encoded e{v, ctx_.bool_val(!domain.empty()), sort};
     holes_.emplace(h, e);
     return e;
   }
@@ -115,37 +198,39 @@ class StructuralEncoder {
       args.push_back(*e);
     }
     z3::expr yes = ctx_.bool_val(true);
-    auto truth = [&](const Encoded& a) { return a.boolean ? a.defined && a.value : ctx_.bool_val(false); };
+    auto truth = [&](const Encoded& a) { return a.sort == ZSort::Bool ? a.defined && a.value : ctx_.bool_val(false); };
     auto defined = [&] {
       z3::expr d = yes;
       for (const auto& a : args) d = d && a.defined;
       return d;
     };
     switch (n.kind) {
-      case GKind::Not: return Encoded{!truth(args[0]), yes, true};
+      case GKind::Not: return Encoded{!truth(args[0]), yes, ZSort::Bool};
       case GKind::And:
       case GKind::Or: {
         z3::expr_vector parts(ctx_);
         for (const auto& a : args) parts.push_back(truth(a));
-        return Encoded{n.kind == GKind::And ? z3::mk_and(parts) : z3::mk_or(parts), yes, true};
+        return Encoded{n.kind == GKind::And ? z3::mk_and(parts) : z3::mk_or(parts), yes, ZSort::Bool};
       }
       case GKind::Ite: {
-        bool boolean = args[1].boolean || args[2].boolean;
-        Encoded a = as(args[1], boolean), b = as(args[2], boolean);
+        ZSort sort = joined(args[1], args[2]);
+        Encoded a = as(args[1], sort), b = as(args[2], sort);
         z3::expr c = truth(args[0]);
-        return Encoded{z3::ite(c, a.value, b.value), z3::ite(c, a.defined, b.defined), boolean};
+        return Encoded{z3::ite(c, a.value, b.value), z3::ite(c, a.defined, b.defined), sort};
       }
       case GKind::Eq:
-      case GKind::Ne:
+      case GKind::Ne: {
+        ZSort sort = joined(args[0], args[1]);
+        if (sort == ZSort::Undefined) return Encoded{ctx_.bool_val(false), yes, ZSort::Bool};
+        Encoded a = as(args[0], sort), b = as(args[1], sort);
+        z3::expr atom = n.kind == GKind::Eq ? a.value == b.value : a.value != b.value;
+        return Encoded{a.defined && b.defined && atom, yes, ZSort::Bool};
+      }
       case GKind::Lt:
-      case GKind::Le: {
-        bool boolean = args[0].boolean && args[1].boolean;
-        Encoded a = as(args[0], boolean), b = as(args[1], boolean);
-        z3::expr atom = n.kind == GKind::Eq   ? a.value == b.value
-                        : n.kind == GKind::Ne ? a.value != b.value
-                        : n.kind == GKind::Lt ? a.value < b.value
-                                              : a.value <= b.value;
-        return Encoded{defined() && atom, yes, true};
+      case GKind::Le: {  // over Int only (the checker refuses another sort)
+        Encoded a = as(args[0], ZSort::Int), b = as(args[1], ZSort::Int);
+        z3::expr atom = n.kind == GKind::Lt ? a.value < b.value : a.value <= b.value;
+        return Encoded{a.defined && b.defined && atom, yes, ZSort::Bool};
       }
       case GKind::Add:
       case GKind::Mul:
@@ -157,41 +242,47 @@ class StructuralEncoder {
         auto fits = [&](const z3::expr& e) {
           inRange = inRange && e >= ctx_.int_val(INT64_MIN) && e <= ctx_.int_val(INT64_MAX);
         };
-        z3::expr total = as(args[0], false).value;
+        z3::expr total = as(args[0], ZSort::Int).value;
         if (n.kind == GKind::Neg) {
           total = -total;
           fits(total);
         }
         for (std::size_t i = 1; i < args.size(); ++i) {
-          z3::expr next = as(args[i], false).value;
+          z3::expr next = as(args[i], ZSort::Int).value;
           total = n.kind == GKind::Add ? total + next : n.kind == GKind::Sub ? total - next : total * next;
           fits(total);
         }
-        return Encoded{total, defined() && inRange, false};
+        return Encoded{total, defined() && inRange, ZSort::Int};
       }
       case GKind::Div:
       case GKind::Mod: {
         // Z3's Euclidean div and mod, defined where the divisor is not 0 and (div) the quotient
         // fits in 64 bits, as the grounder's checkedDiv and checkedMod.
-        z3::expr a = as(args[0], false).value, b = as(args[1], false).value;
+        z3::expr a = as(args[0], ZSort::Int).value, b = as(args[1], ZSort::Int).value;
         z3::expr q = n.kind == GKind::Div ? a / b : z3::mod(a, b);
         z3::expr ok = b != ctx_.int_val(0) && q >= ctx_.int_val(INT64_MIN) && q <= ctx_.int_val(INT64_MAX);
-        return Encoded{q, defined() && ok, false};
+        return Encoded{q, defined() && ok, ZSort::Int};
       }
       case GKind::InDomain: {
         const HoleInfo& info = query_.holes()[n.a];
-        if (!info.finite) return Encoded{args[0].defined, yes, true};
+        if (!info.finite) return Encoded{args[0].defined, yes, ZSort::Bool};
         z3::expr_vector in(ctx_);
-        for (const Value& v : info.domain) in.push_back(args[0].value == as(constant(v), args[0].boolean).value);
-        return Encoded{args[0].defined && (in.empty() ? ctx_.bool_val(false) : z3::mk_or(in)), yes, true};
+        for (const Value& v : info.domain) {
+          Encoded c = constant(v), a = as(args[0], c.sort);
+          in.push_back(a.defined && a.value == c.value);
+        }
+        return Encoded{args[0].defined && (in.empty() ? ctx_.bool_val(false) : z3::mk_or(in)), yes, ZSort::Bool};
       }
       case GKind::Member: {  // as the expansion it stands for: one equality per value of the set
         const MemberSet& set = query_.memberSet(n.a);
         z3::expr_vector in(ctx_);
-        for (const Value& v : set.values) in.push_back(args[0].value == as(constant(v), args[0].boolean).value);
+        for (const Value& v : set.values) {
+          Encoded c = constant(v), a = as(args[0], c.sort);
+          in.push_back(a.defined && a.value == c.value);
+        }
         z3::expr member = in.empty() ? ctx_.bool_val(false) : z3::mk_or(in);
         z3::expr test = set.negate ? !member : member;
-        return Encoded{z3::ite(args[0].defined, test, ctx_.bool_val(set.whenUndefined)), yes, true};
+        return Encoded{z3::ite(args[0].defined, test, ctx_.bool_val(set.whenUndefined)), yes, ZSort::Bool};
       }
       default: break;
     }
@@ -234,6 +325,12 @@ class StructuralEncoder {
     if (n.kind != GKind::Lookup) return std::nullopt;
     auto sets = argumentSets(n);
     if (!sets) return std::nullopt;
+    if (!query_.lookupIsState(n.a)) {
+      const WorldRows& rows = worldRows(n.a, *sets);
+      for (const auto& [v, tuples] : rows.byValue) out.push_back(v);
+      if (rows.undefined) out.push_back(Value::undefined());
+      return out;
+    }
     bool fits = forEachTuple(*sets, [&](std::span<const Value> tuple) {
       if (auto open = query_.openCellHole(n.a, tuple)) {
         auto cell = holeValues(*open);
@@ -267,8 +364,11 @@ class StructuralEncoder {
     return sets;
   }
 
-  // The table as an uninterpreted function with its definedness, defined on every tuple the
-  // arguments can take.
+  // The table as a case split on the arguments, over every tuple they can take: a Bool function
+  // is the disjunction of the tuples where it holds (most world relations hold on few tuples:
+  // `blocks`), any other the values' ite chain, tuples of one value joined. An uninterpreted
+  // function defined row by row said the same, but Z3 propagated nothing back from its value
+  // to its arguments: the global strategy's frames drowned in congruence closure.
   std::optional<Encoded> lookup(const GNode& n) {
     auto sets = argumentSets(n);
     if (!sets) return std::nullopt;
@@ -278,45 +378,122 @@ class StructuralEncoder {
       if (!e) return std::nullopt;
       args.push_back(*e);
     }
-    std::vector<std::pair<std::vector<Value>, Encoded>> rows;
+    // By the table's sort, not only by its rows: at arguments that are all undefined there are
+    // no rows, and a Bool function read as an Int made `false == in(loc(holding), ?m)` false
+    // with the hand empty (the differential test of test_goal.cpp found it).
+    if (!query_.lookupIsState(n.a)) return worldLookup(n, *sets, args);
+    ZSort sort = query_.lookupIsBool(n.a) ? ZSort::Bool : ZSort::Undefined;
+    std::vector<std::pair<z3::expr, Encoded>> rows;  // (the arguments are this tuple, the row)
     bool encoded = forEachTuple(*sets, [&](std::span<const Value> tuple) {
       if (std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); })) return true;
       auto open = query_.openCellHole(n.a, tuple);
       std::optional<Encoded> row = open ? hole(*open) : constant(query_.lookup(n.a, tuple));
       if (!row) return false;
-      rows.emplace_back(std::vector<Value>(tuple.begin(), tuple.end()), *row);
+      if (sort == ZSort::Undefined) sort = row->sort;
+      rows.emplace_back(match(args, tuple), *row);
       return true;
     });
     if (!encoded) return std::nullopt;
-    // By the table's sort, not only by its rows: at arguments that are all undefined there are
-    // no rows, and a Bool function read as an Int made `false == in(loc(holding), ?m)` false
-    // with the hand empty (the differential test of test_goal.cpp found it).
-    bool boolean = query_.lookupIsBool(n.a) ||
-                   std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.second.boolean; });
-    std::string key = fmt::format("f{}_{}", n.a, boolean ? "b" : "i");
-    z3::sort_vector domain(ctx_);
-    for (const auto& a : args) domain.push_back(a.boolean ? ctx_.bool_sort() : ctx_.int_sort());
-    for (const auto& a : args) key += a.boolean ? "b" : "i";
-    z3::func_decl f = ctx_.function(key.c_str(), domain, boolean ? ctx_.bool_sort() : ctx_.int_sort());
-    z3::func_decl d = ctx_.function((key + "_defined").c_str(), domain, ctx_.bool_sort());
-    auto& done = defined_[key];
-    for (const auto& [tuple, row] : rows) {
-      if (!done.insert(tuple).second) continue;
-      z3::expr_vector at(ctx_);
-      for (std::size_t i = 0; i < tuple.size(); ++i) at.push_back(as(constant(tuple[i]), args[i].boolean).value);
-      Encoded r = as(row, boolean);
-      solver_.add(f(at) == r.value);
-      solver_.add(d(at) == r.defined);
-    }
-    z3::expr_vector at(ctx_);
     z3::expr all = ctx_.bool_val(true);
-    for (const auto& a : args) {
-      at.push_back(a.value);
-      all = all && a.defined;
+    for (const auto& a : args) all = all && a.defined;
+    return joinRows(rows, sort, all);
+  }
+
+  // A world function's rows over a product of argument sets, grouped by value: computed once per
+  // function and sets, since every frame reads `base(loc(o))` and `blocks(loc(o), ?slot)` again
+  // (a relation over two slots has 10^4 tuples, of which tens hold).
+  struct WorldRows {
+    std::vector<std::pair<Value, std::vector<std::vector<Value>>>> byValue;  // defined values only
+    bool undefined = false;  // some tuple has no value
+  };
+  struct SetsLess {
+    bool operator()(const std::pair<std::uint32_t, std::vector<std::vector<Value>>>& a,
+                    const std::pair<std::uint32_t, std::vector<std::vector<Value>>>& b) const {
+      if (a.first != b.first) return a.first < b.first;
+      return std::lexicographical_compare(a.second.begin(), a.second.end(), b.second.begin(), b.second.end(),
+                                          [](const auto& x, const auto& y) {
+                                            return std::lexicographical_compare(x.begin(), x.end(), y.begin(), y.end(), valueLess);
+                                          });
     }
-    // A Bool function is a formula, never ⊥: false where an argument or the cell is undefined.
-    if (boolean) return Encoded{all && d(at) && f(at), ctx_.bool_val(true), true};
-    return Encoded{f(at), all && d(at), boolean};
+  };
+  const WorldRows& worldRows(std::uint32_t table, const std::vector<std::vector<Value>>& sets) {
+    auto key = std::pair{table, sets};
+    if (auto it = worldRows_.find(key); it != worldRows_.end()) return it->second;
+    WorldRows rows;
+    forEachTuple(sets, [&](std::span<const Value> tuple) {
+      if (std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); })) return true;
+      Value v = query_.lookup(table, tuple);
+      if (!v.defined()) {
+        rows.undefined = true;
+        return true;
+      }
+      auto same = std::find_if(rows.byValue.begin(), rows.byValue.end(), [&](const auto& r) { return r.first == v; });
+      if (same == rows.byValue.end()) same = rows.byValue.insert(rows.byValue.end(), {v, {}});
+      same->second.emplace_back(tuple.begin(), tuple.end());
+      return true;
+    });
+    return worldRows_.emplace(std::move(key), std::move(rows)).first->second;
+  }
+
+  std::optional<Encoded> worldLookup(const GNode& n, const std::vector<std::vector<Value>>& sets,
+                                     const std::vector<Encoded>& args) {
+    const WorldRows& table = worldRows(n.a, sets);
+    ZSort sort = query_.lookupIsBool(n.a) ? ZSort::Bool : ZSort::Undefined;
+    std::vector<std::pair<z3::expr, Encoded>> rows;
+    for (const auto& [v, tuples] : table.byValue) {
+      Encoded c = constant(v);
+      if (sort == ZSort::Bool && !v.isTrue()) continue;  // the disjunction needs the tuples that hold
+      if (sort == ZSort::Undefined) sort = c.sort;
+      z3::expr_vector matches(ctx_);
+      for (const auto& tuple : tuples) matches.push_back(match(args, tuple));
+      rows.emplace_back(z3::mk_or(matches), c);
+    }
+    z3::expr all = ctx_.bool_val(true);
+    for (const auto& a : args) all = all && a.defined;
+    return joinRows(rows, sort, all);
+  }
+
+  // The arguments are `tuple`.
+  z3::expr match(const std::vector<Encoded>& args, std::span<const Value> tuple) {
+    z3::expr_vector at(ctx_);
+    for (std::size_t i = 0; i < tuple.size(); ++i) {
+      Encoded c = constant(tuple[i]);
+      at.push_back(as(args[i], c.sort).value == c.value);
+    }
+    return z3::mk_and(at);
+  }
+
+  // A Lookup from its rows (when the arguments match, the row's value), with `all` the
+  // arguments' definedness.
+  Encoded joinRows(std::vector<std::pair<z3::expr, Encoded>>& rows, ZSort sort, const z3::expr& all) {
+    if (sort == ZSort::Bool) {  // a formula, never undefined: false where an argument or the cell is
+      z3::expr_vector holds(ctx_);
+      for (auto& [when, row] : rows) {
+        Encoded r = as(row, ZSort::Bool);
+        if (r.value.is_false() || r.defined.is_false()) continue;
+        holds.push_back(when && r.defined && r.value);
+      }
+      return Encoded{all && (holds.empty() ? ctx_.bool_val(false) : z3::mk_or(holds)), ctx_.bool_val(true), ZSort::Bool};
+    }
+    if (sort == ZSort::Undefined) return constant(Value::undefined());  // undefined at every tuple
+    // Rows of one known value share a branch; a row of an open cell is its own.
+    std::vector<std::pair<z3::expr, z3::expr_vector>> byValue;  // (value, the tuples that give it)
+    z3::expr value = as(constant(Value::undefined()), sort).value;
+    z3::expr_vector defined(ctx_);
+    for (auto& [when, row] : rows) {
+      Encoded r = as(row, sort);
+      if (r.defined.is_false()) continue;
+      defined.push_back(r.defined.is_true() ? when : when && r.defined);
+      if (!r.defined.is_true() || !r.value.is_numeral()) {
+        value = z3::ite(when, r.value, value);
+        continue;
+      }
+      auto same = std::find_if(byValue.begin(), byValue.end(), [&](const auto& b) { return z3::eq(b.first, r.value); });
+      if (same == byValue.end()) same = byValue.insert(byValue.end(), {r.value, z3::expr_vector(ctx_)});
+      same->second.push_back(when);
+    }
+    for (auto& [known, matches] : byValue) value = z3::ite(z3::mk_or(matches), known, value);
+    return Encoded{value, all && (defined.empty() ? ctx_.bool_val(false) : z3::mk_or(defined)), sort};
   }
 
   z3::context& ctx_;
@@ -325,22 +502,18 @@ class StructuralEncoder {
   const GroundAnswer& residual_;
   const std::vector<z3::expr>& indexVars_;
   std::size_t limit_;
+  const EntityCoding& coding_;
   std::unordered_map<GId, Encoded> memo_;
   std::unordered_map<std::uint32_t, Encoded> holes_;
   std::unordered_map<GId, std::vector<Value>> values_;
-  struct TupleLess {
-    bool operator()(const std::vector<Value>& a, const std::vector<Value>& b) const {
-      return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), valueLess);
-    }
-  };
-  std::map<std::string, std::set<std::vector<Value>, TupleLess>> defined_;
+  std::map<std::pair<std::uint32_t, std::vector<std::vector<Value>>>, WorldRows, SetsLess> worldRows_;
 };
 
 // One Z3 context and one reused solver for the whole run.
 class Z3Session final : public Z3ResidualSolver {
  public:
   explicit Z3Session(const SolverOptions& options)
-      : options_(options), solver_(z3::tactic(context_, "smt").mk_solver()) {
+      : options_(options), solver_(makeSolver(context_, options)) {
     z3::params p(context_);
     if (options_.timeoutMs > 0) p.set("timeout", options_.timeoutMs);
     p.set("unsat_core", true);
@@ -382,13 +555,16 @@ class Z3Session final : public Z3ResidualSolver {
 
     // Holes that propagation did not define, each an index into its narrowed domain.
     const auto& domains = residual.domains;
+    EntityCoding coding(ctx, options_.bitVectors ? entityBits(query.world()) : 0);
     std::vector<z3::expr> vars;
+    // An Int hole's variable is its value (structural encoding only: it has no table).
     for (std::size_t h = 0; h < holes.size(); ++h) {
-      vars.push_back(ctx.int_const(fmt::format("h{}", h).c_str()));
-      if (!residual.defs[h]) solver.add(vars.back() >= 0 && vars.back() < static_cast<int>(domains[h].size()));
+      std::string name = fmt::format("h{}", h);
+      vars.push_back(holes[h].finite ? coding.variable(name) : ctx.int_const(name.c_str()));
+      if (!residual.defs[h] && holes[h].finite) solver.add(coding.below(vars.back(), domains[h].size()));
     }
     z3::expr_vector assumptions(ctx);
-    StructuralEncoder structural(ctx, solver, query, residual, vars, options_.valueLimit);
+    StructuralEncoder structural(ctx, solver, query, residual, vars, options_.valueLimit, coding);
     for (std::size_t c = 0; c < residual.roots.size(); ++c) {
       GId rootId = residual.roots[c];
       const GNode& root = query.node(rootId);
@@ -401,10 +577,12 @@ class Z3Session final : public Z3ResidualSolver {
           auto v = query.eval(rootId, a);
           if (!v || !v->isTrue()) return;
           z3::expr row = ctx.bool_val(true);
-          for (std::size_t i = 0; i < at.size(); ++i) row = row && vars[root.holes[i]] == static_cast<int>(at[i]);
+          for (std::size_t i = 0; i < at.size(); ++i)
+            row = row && vars[root.holes[i]] == coding.value(static_cast<std::int64_t>(at[i]));
           rows.push_back(row);
         };
-        bool fits = !options_.alwaysStructural &&
+        bool overInt = std::any_of(root.holes.begin(), root.holes.end(), [&](std::uint32_t h) { return !holes[h].finite; });
+        bool fits = !options_.alwaysStructural && !overInt &&
                     forEachAssignment(query, domains, root.holes, options_.tableLimit, addRow);
         if (fits) {
           table = rows.empty() ? ctx.bool_val(false) : z3::mk_or(rows);
@@ -469,11 +647,17 @@ class Z3Session final : public Z3ResidualSolver {
         z3::model model = solver.get_model();
         std::vector<std::optional<Value>> assignment(holes.size());
         for (std::size_t h = 0; h < holes.size(); ++h) {
+          if (!residual.defs[h] && !holes[h].finite) {
+            z3::expr v = model.eval(vars[h], true);
+            std::int64_t value = 0;
+            if (v.is_numeral()) v.is_numeral_i64(value);
+            assignment[h] = Value::integer(value);
+            continue;
+          }
           if (residual.defs[h] || domains[h].empty()) continue;
-          z3::expr v = model.eval(vars[h], true);
-          int index = v.is_numeral() ? v.get_numeral_int() : 0;
-          if (index < 0 || static_cast<std::size_t>(index) >= domains[h].size()) index = 0;
-          assignment[h] = domains[h][static_cast<std::size_t>(index)];
+          std::size_t index = coding.indexIn(model.eval(vars[h], true));
+          if (index >= domains[h].size()) index = 0;
+          assignment[h] = domains[h][index];
         }
         for (std::size_t h = 0; h < holes.size(); ++h)
           if (residual.defs[h]) assignment[h] = query.eval(*residual.defs[h], assignment);
@@ -497,6 +681,16 @@ class Z3Session final : public Z3ResidualSolver {
         break;
     }
     return result;
+  }
+
+  // With bit-vector entities (the global strategy's one query), equalities that define a frame's
+  // cells are solved away and the rest bit-blasted before the SMT core sees it: the thesis's
+  // 10-object pair took 37 s in the plain `smt` tactic, 1.1 s so (z3 4.8.12, the dumped query).
+  static z3::solver makeSolver(z3::context& ctx, const SolverOptions& options) {
+    if (!options.bitVectors) return z3::tactic(ctx, "smt").mk_solver();
+    z3::tactic pipeline = z3::tactic(ctx, "simplify") & z3::tactic(ctx, "propagate-values") &
+                          z3::tactic(ctx, "solve-eqs") & z3::tactic(ctx, "bit-blast") & z3::tactic(ctx, "smt");
+    return pipeline.mk_solver();
   }
 
   SolverOptions options_;
