@@ -6,11 +6,10 @@
 // every segment of the unrolled outline is known before the query: each `foreach` iteration with
 // its own element hole (`assert #remaining(?o#k)` and `#remaining(?o#k) := false`, so the
 // elements of the iterations are all different and the order of the loop is the solver's
-// choice), the holes of every iteration renamed apart, `require final` at the end. Each
-// segment's requirements (labels.h) are regressed by wp through the effects of every segment
-// before it, so all of them are formulas over the initial state and the holes of all
-// iterations; the state between iterations is the wp of those effects, a term of the holes. The
-// conjunction is grounded on the initial state and handed to Z3 (SolverOptions::alwaysZ3: the
+// choice), the holes of every iteration renamed apart, `require final` at the end. The state
+// between the segments is a frame of solver constants per segment start (global_frames.h), each
+// segment's requirements (labels.h) grounded in its frame, and the whole conjunction handed to
+// Z3 with entities as bit-vectors (SolverOptions::alwaysZ3 and bitVectors: the
 // finite search propagates but never searches), one query. Z3 is reached only through
 // smt::Solver.
 //
