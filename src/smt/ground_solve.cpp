@@ -353,6 +353,15 @@ GroundAnswer modelOf(Search& search) {
   return answer;
 }
 
+// What propagation left, handed to Z3 (GroundAnswer::Status::TooLarge).
+GroundAnswer leftForZ3(const Work& w) {
+  GroundAnswer answer;
+  answer.roots = w.roots;
+  for (const auto& d : w.domains) answer.domains.push_back(d.values());
+  answer.defs = w.defs;
+  return answer;
+}
+
 }  // namespace
 
 GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& subset, std::size_t effortLimit) {
@@ -365,11 +374,7 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   std::vector<std::size_t> multi;
   std::vector<bool> needed(holes.size(), false);
   if (auto decided = propagate(w, multi, needed)) {  // step 3
-    if (decided->status == GroundAnswer::Status::TooLarge) {  // an Int hole: what is left goes to Z3
-      decided->roots = w.roots;
-      decided->domains = w.domains;
-      decided->defs = w.defs;
-    }
+    if (decided->status == GroundAnswer::Status::TooLarge) return leftForZ3(w);  // an Int hole
     return std::move(*decided);
   }
   // Step 4.
@@ -378,12 +383,7 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   bool found = query.hasOpenCells() ? !search.runDynamic(multi) : search.run(0);
   if (found) return modelOf(search);
   GroundAnswer answer;
-  if (search.exhausted) {  // too large for this search: what propagation left goes to Z3
-    answer.roots = w.roots;
-    for (const auto& d : w.domains) answer.domains.push_back(d.values());
-    answer.defs = w.defs;
-    return answer;
-  }
+  if (search.exhausted) return leftForZ3(w);  // too large for this search
   answer.status = GroundAnswer::Status::Unsat;
   answer.failed = multi;
   return answer;
