@@ -33,16 +33,19 @@ void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const s
   if (outcome.kind != PlanOutcome::Kind::NoPlan || !restriction || !restriction->source.valid()) return;
   // A second search no larger than the first (and 50 backtracks more): enough to get past the
   // conflict that ended the first when the restriction was its cause, and a no-plan answer costs
-  // at most about twice its search.
+  // at most about twice its search. Bounded by backtracks, not by the first search's time: a
+  // clock-based bound made the answer depend on the machine's load (the same no-plan named the
+  // restriction on a quiet machine and not on a busy one). Only the user's --timeout is a clock.
   PlanOptions without = options;
   without.keepLearned = nullptr;  // the program without the clause has more plans: nothing carries over
   without.triesRestrictions = false;
   std::uint64_t backtracks = outcome.stats.backtracks + 50;
   without.maxBacktracks = options.maxBacktracks ? std::min(*options.maxBacktracks, backtracks) : backtracks;
-  double seconds = std::max(0.05, outcome.stats.seconds);
-  if (options.timeoutSeconds) seconds = std::min(seconds, *options.timeoutSeconds - outcome.stats.seconds);
-  if (seconds <= 0) return;
-  without.timeoutSeconds = seconds;
+  if (options.timeoutSeconds) {
+    double left = *options.timeoutSeconds - outcome.stats.seconds;
+    if (left <= 0) return;
+    without.timeoutSeconds = left;
+  }
   OutlineProgram dropped = withoutAssertsAt(program, restriction->source);
   PlanOutcome other = planIncremental(dropped, view, initial, bindings, without, sources);
   std::string effect;

@@ -7,9 +7,9 @@
 //
 // Expects: a no-plan answer of `program` with a restriction, and the search's inputs. Guarantees:
 // the answer names the restriction (with the iteration no run gets past kept) only when the
-// search without it, no larger than the first (its backtracks and time, 50 backtracks or 50 ms at
-// least) and never longer than the time left, found a plan or
-// failed at another place; otherwise the answer is unchanged. The restriction is cleared in any
+// search without it, no larger than the first (its backtracks and 50 more; a count, so the answer
+// does not depend on the machine's speed) and never longer than the time `--timeout` leaves,
+// found a plan or failed at another place; otherwise the answer is unchanged. The restriction is cleared in any
 // case, so it never reaches a caller.
 #include <map>
 #include <string>
