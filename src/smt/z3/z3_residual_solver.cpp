@@ -421,8 +421,11 @@ class StructuralEncoder {
     if (auto it = worldRows_.find(key); it != worldRows_.end()) return it->second;
     WorldRows rows;
     forEachTuple(sets, [&](std::span<const Value> tuple) {
-      if (std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); })) return true;
-      Value v = query_.lookup(table, tuple);
+      // A world function of ⊥ is ⊥: such a tuple has no row, but the value set must say that the
+      // lookup can be undefined (an empty set made `route(base(loc(holding)), here)` with the
+      // hand empty "too large to ground" for the Lookup above it).
+      bool undefinedArgument = std::any_of(tuple.begin(), tuple.end(), [](const Value& v) { return !v.defined(); });
+      Value v = undefinedArgument ? Value::undefined() : query_.lookup(table, tuple);
       if (!v.defined()) {
         rows.undefined = true;
         return true;

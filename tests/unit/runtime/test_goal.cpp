@@ -426,7 +426,7 @@ Tally checkAgreement(Rng& rng, int worlds, int statesPerWorld, bool divMod,
           for (const auto& h : openHoles) z3Query.addHole(h.name, h.sort);
           z3Query.addConjunct(open, 0);
           smt::SolveResult r = solver.solve(z3Query);
-          REQUIRE(r.status != smt::Status::Unknown);
+          REQUIRE_MESSAGE(r.status != smt::Status::Unknown, r.reason);
           bool some = false;
           for (std::size_t mi = 0; mi < world.domain.regions().size() && !some; ++mi)
             for (std::size_t bi = 0; bi < world.domain.bases().size() && !some; ++bi) {
