@@ -42,7 +42,7 @@ function makeRoot() {
 
 function startServer(root) {
   return new Promise((resolve, reject) => {
-    const child = spawn(tampc, ["serve", "--port", "0", "--root", root, "--timeout", "2"], { stdio: ["ignore", "pipe", "pipe"] });
+    const child = spawn(tampc, ["serve", "--port", "0", "--root", root, "--timeout", "1"], { stdio: ["ignore", "pipe", "pipe"] });
     let out = "";
     child.stdout.on("data", (d) => {
       out += d;
