@@ -104,20 +104,6 @@ class LeastTravelDp : Placement {
       if (!w_.objects[o].waiting) key.push_back(loc_[o] ? *loc_[o] : -1);
     return key;
   }
-  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
-  bool blocksNoFreeSlot(int slot, int region) const {
-    for (int s = 0; s < slots(); ++s)
-      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
-    return true;
-  }
-  // thesis.tp's packing rule: no waiting object outside the machine is larger than o.
-  bool largestOutside(int o) const {
-    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
-      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
-      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
-    }
-    return true;
-  }
 
   bool thesis_ = false;
   std::map<std::vector<int>, std::int64_t> memo_;

@@ -156,6 +156,21 @@ class Placement {
   bool clear(int slot) const {
     return std::none_of(loc_.begin(), loc_.end(), [&](const auto& l) { return l && w_.blocks[*l][slot]; });
   }
+  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
+  bool blocksNoFreeSlot(int slot, int region) const {
+    for (int s = 0; s < slots(); ++s)
+      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
+    return true;
+  }
+  // thesis.tp's packing rule: no waiting object outside the machine is larger than o (one held
+  // is outside: `in(none, machine)` is false).
+  bool largestOutside(int o) const {
+    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
+      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
+      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
+    }
+    return true;
+  }
   // The object in the hand at the start, if any (the scenes the outlines' put-down `if` is for).
   std::optional<int> heldAtStart() const {
     for (std::size_t o = 0; o < w_.objects.size(); ++o)
@@ -242,21 +257,6 @@ class BruteForce : Placement {
     return drive(from, to, traveled) && withinBound(traveled) && (!best_ || !*best_ || traveled < **best_);
   }
   bool withinBound(std::int64_t traveled) const { return thesis_ ? traveled < w_.maxLength : traveled <= w_.maxLength; }
-  // thesis.tp's findPlace rule: the slot blocks no other free slot of its region.
-  bool blocksNoFreeSlot(int slot, int region) const {
-    for (int s = 0; s < static_cast<int>(w_.slotBase.size()); ++s)
-      if (s != slot && w_.inRegion(s, region) && !occupied(s) && w_.blocks[slot][s]) return false;
-    return true;
-  }
-  // thesis.tp's packing rule: no waiting object outside the machine is larger than o (one held
-  // is outside: `in(none, machine)` is false).
-  bool largestOutside(int o) const {
-    for (std::size_t o2 = 0; o2 < w_.objects.size(); ++o2) {
-      bool inMachine = loc_[o2] && w_.inRegion(*loc_[o2], kMachine);
-      if (w_.objects[o2].waiting && !inMachine && w_.objects[o2].size > w_.objects[o].size) return false;
-    }
-    return true;
-  }
 
   bool phase(int region, std::vector<bool>& done, std::size_t count, int robot, std::int64_t traveled) {
     if (count == waiting_.size()) {
