@@ -84,12 +84,14 @@ bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellD
   }
   QueryBuilder::declareHoles(q, reqs);
   QueryBuilder::assertAll(q, reqs);
-  // The resource units are calibrated at about 5 per microsecond; a query that runs at less than
-  // half that (one of thesis.tp on 20 objects below its optimum ran 26 s on 18.8M units) is cut
-  // at twice its nominal time too: an unknown only weakens a nogood. Z3 is not built with the
-  // sanitizers, so the cut does not move in a sanitizer build; far from every shipped case's
-  // queries, it keeps their answers deterministic.
-  unsigned ms = std::max(1u, z3Resources / 2500);
+  // The resource units decide, so that the answer does not depend on the machine's load. A
+  // wall-clock cut is only a net for the queries where Z3 stops counting units (one of thesis.tp
+  // on 20 objects below its optimum ran 26 s on 18.8M units): twice the nominal time at about 5
+  // units per microsecond, and never under a second. Small budgets need the floor: the depot's
+  // travel-bound queries (200k units) take 85-100 ms here, and a net at 80 ms cut some of them
+  // and not others, which changed the nogoods and the run's length from 2 s to over 300 s. Z3
+  // is not built with the sanitizers, so the net does not move in a sanitizer build.
+  unsigned ms = std::max(1000u, z3Resources / 2500);
   return solver_.check(q, kEffort, z3Resources, ms) == smt::Status::Unsat;
 }
 

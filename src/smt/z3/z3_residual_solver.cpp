@@ -13,6 +13,7 @@
 
 #include "smt/tuples.h"
 #include "smt/z3/module.h"
+#include "smt/z3/watchdog.h"
 
 namespace tampc::smt {
 
@@ -644,7 +645,12 @@ class Z3Session final : public Z3ResidualSolver {
       }
     } timeLimit(ctx, solver, timeout,
                 options_.timeoutMs > 0 ? options_.timeoutMs : std::numeric_limits<unsigned>::max());
-    switch (solver.check(assumptions)) {
+    z3::check_result verdict;
+    {
+      Watchdog watchdog(ctx, timeout);
+      verdict = solver.check(assumptions);
+    }
+    switch (verdict) {
       case z3::sat: {
         result.status = Status::Sat;
         z3::model model = solver.get_model();
@@ -680,6 +686,8 @@ class Z3Session final : public Z3ResidualSolver {
       case z3::unknown:
         result.status = Status::Unknown;
         result.reason = solver.reason_unknown();
+        // The watchdog's interrupt says `interrupted`, Z3's own timer `canceled` or `timeout`.
+        if (result.reason == "canceled" || result.reason == "interrupted") result.reason = "timeout";
         if (query.budget() && query.budget()->expired()) result.reason = "the time limit ran out";
         break;
     }

@@ -2,15 +2,12 @@
 // model's values when Z3 finds one.
 #include <z3++.h>
 
-#include <chrono>
-#include <condition_variable>
 #include <limits>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "smt/z3/formula_to_z3.h"
 #include "smt/z3/module.h"
+#include "smt/z3/watchdog.h"
 
 namespace tampc::smt {
 
@@ -23,37 +20,6 @@ std::string valueText(const z3::expr& v) {
   if (v.is_false()) return "false";
   return v.to_string();
 }
-
-// Interrupts the context when the query outlives its time: Z3's own `timeout` parameter is not
-// looked at in every phase (1000 passive assignments `x := x + Y` ran 36 s under a 10 s
-// timeout, in its preprocessing), while an interrupt is (z3's command line does the same for -T).
-class Watchdog {
- public:
-  Watchdog(z3::context& ctx, unsigned timeoutMs) {
-    if (timeoutMs == 0 || timeoutMs == std::numeric_limits<unsigned>::max()) return;  // no limit
-    thread_ = std::thread([this, &ctx, timeoutMs] {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (!stopped_.wait_for(lock, std::chrono::milliseconds(timeoutMs), [this] { return done_; })) ctx.interrupt();
-    });
-  }
-  ~Watchdog() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    stopped_.notify_all();
-    thread_.join();
-  }
-  Watchdog(const Watchdog&) = delete;
-  Watchdog& operator=(const Watchdog&) = delete;
-
- private:
-  std::mutex mutex_;
-  std::condition_variable stopped_;
-  bool done_ = false;
-  std::thread thread_;
-};
 
 class Z3Validity final : public Z3ValidityChecker {
  public:
