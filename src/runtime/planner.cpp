@@ -305,6 +305,8 @@ std::optional<Search::Ending> Search::backjump(std::optional<Nogood>& nogood, co
     ++stats_.backtracks;
     if (options_.maxBacktracks && stats_.backtracks > *options_.maxBacktracks)
       return unknown(fmt::format("gave up after {} backtracks", *options_.maxBacktracks), reason);
+    if (options_.maxWork && stats_.queries + solver_.stats().checks > *options_.maxWork)
+      return unknown(fmt::format("gave up after {} queries and checks", *options_.maxWork), reason);
     if (timedOut()) return unknown("the time limit ran out");
     if (nogood) {
       std::set<std::string> written;

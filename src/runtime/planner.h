@@ -90,6 +90,9 @@ struct LearnedNogoods {
 struct PlanOptions {
   std::function<void(const Progress&)> progress;  // called before each query; may be empty
   std::optional<std::uint64_t> maxBacktracks;  // none = unlimited
+  // Queries and conflict analysis's checks, looked at when the search backtracks: a bound on
+  // its work that, unlike a clock, does not move with the machine's load. None = unlimited.
+  std::optional<std::uint64_t> maxWork;
   std::optional<double> timeoutSeconds;        // the whole search
   smt::SolverOptions solver;
   bool learn = true;                 // learn nogoods; false = blocking clauses only (for tests)

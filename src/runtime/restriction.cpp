@@ -31,16 +31,18 @@ void tryRestriction(PlanOutcome& outcome, const OutlineProgram& program, const s
   auto restriction = std::move(outcome.noPlan.restriction);
   outcome.noPlan.restriction.reset();
   if (outcome.kind != PlanOutcome::Kind::NoPlan || !restriction || !restriction->source.valid()) return;
-  // A second search no larger than the first (and 50 backtracks more): enough to get past the
-  // conflict that ended the first when the restriction was its cause, and a no-plan answer costs
-  // at most about twice its search. Bounded by backtracks, not by the first search's time: a
-  // clock-based bound made the answer depend on the machine's load (the same no-plan named the
-  // restriction on a quiet machine and not on a busy one). Only the user's --timeout is a clock.
+  // A second search that may do as much work as the first, and 100 queries or checks more:
+  // enough to get past the conflict that ended the first when the restriction was its cause (the
+  // shipped cases need 5 to 160), and a no-plan answer costs at most about twice its search.
+  // Work is counted, not time: a clock-based bound made the answer depend on the machine's load
+  // (the same no-plan named the restriction on a quiet machine and not on a busy one). Counting
+  // backtracks instead let a search with few backtracks but long analyses run four times as long
+  // as the first (the thesis's mutual-blocking case). Only the user's --timeout is a clock.
   PlanOptions without = options;
   without.keepLearned = nullptr;  // the program without the clause has more plans: nothing carries over
   without.triesRestrictions = false;
-  std::uint64_t backtracks = outcome.stats.backtracks + 50;
-  without.maxBacktracks = options.maxBacktracks ? std::min(*options.maxBacktracks, backtracks) : backtracks;
+  std::uint64_t work = outcome.stats.queries + outcome.stats.checks + 100;
+  without.maxWork = options.maxWork ? std::min(*options.maxWork, work) : work;
   if (options.timeoutSeconds) {
     double left = *options.timeoutSeconds - outcome.stats.seconds;
     if (left <= 0) return;

@@ -72,6 +72,40 @@ TEST_CASE("mutually blocking machine slots that are all needed: no plan, with th
   CHECK_FALSE(run.outcome.noPlan.requirement.empty());
 }
 
+TEST_CASE("a bound on work stops the search at a backtrack, by count and not by clock") {
+  // The mutual-blocking case needs 7 backtracks, 15 queries and about 500 analysis checks.
+  runtime::PlanOptions little;
+  little.maxWork = 100;
+  little.triesRestrictions = false;
+  Run stopped("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt",
+              kConfigs + "Scena_UNSAT.txt", 300, little);
+  REQUIRE(stopped.outcome.kind == runtime::PlanOutcome::Kind::Unknown);
+  CHECK(stopped.outcome.noPlan.reason.find("gave up after 100 queries and checks") != std::string::npos);
+  // The count is looked at after each backtrack, so the work done passes the bound by at most
+  // one segment and its conflict analysis.
+  CHECK(stopped.outcome.stats.backtracks >= 1);
+  CHECK(stopped.outcome.stats.backtracks < 7);
+  // The same bound twice stops at the same place: nothing depends on the machine's speed.
+  Run again("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt",
+            kConfigs + "Scena_UNSAT.txt", 300, little);
+  CHECK(again.outcome.stats.backtracks == stopped.outcome.stats.backtracks);
+  CHECK(again.outcome.stats.checks == stopped.outcome.stats.checks);
+}
+
+TEST_CASE("the restriction re-plan of a no-plan does at most the first search's work and 100 more") {
+  runtime::PlanOptions alone;
+  alone.triesRestrictions = false;
+  Run first("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt", kConfigs + "Scena_UNSAT.txt",
+            300, alone);
+  REQUIRE(first.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  Run both("outlines/thesis.tp", kConfigs + "Domen_UNSAT_zbog_blokiranja_u_masini.txt", kConfigs + "Scena_UNSAT.txt",
+           300);
+  REQUIRE(both.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
+  // The re-plan finds the search failing at the same place, so the first answer stands.
+  CHECK(both.outcome.noPlan.reason == first.outcome.noPlan.reason);
+  CHECK(both.outcome.stats.queries == first.outcome.stats.queries);
+}
+
 TEST_CASE("pack_process_store: mutually blocking slots are fine when only one is needed") {
   // Physical rules only: the outline needs no heuristic to avoid the blocked pair as long as
   // enough other slots remain (the thesis example has 5 machine slots for 5 objects, two pairs
