@@ -173,7 +173,10 @@ bool ProgramWalker::isLast(const Cursor& cursor) const {
 }
 
 void ProgramWalker::appendFinal(Segment& segment) const {
-  segment.block.push_back({program_.finalSpan, gcl::Assert{gcl::AssertKind::Final, program_.final, "`require final`"}});
+  // One assert per `require final`: under one label for all of them, a conflict that needs only
+  // the second was named by the first one's text.
+  for (const auto& part : program_.finalParts)
+    segment.block.push_back({part.span, gcl::Assert{gcl::AssertKind::Final, part.condition, "`require final`"}});
   segment.final = true;
 }
 

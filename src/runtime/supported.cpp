@@ -148,7 +148,7 @@ bool checkSupported(const OutlineProgram& program, const State& state, frontend:
   for (const auto& piece : program.lowered.pieces) check.block(piece.body);
   check.program(program.body);
   for (const auto& handler : program.handlers) check.program(handler.body);
-  for (const auto& [condition, span] : program.finalParts) check.term(condition, span);
+  for (const auto& part : program.finalParts) check.term(part.condition, part.conditionSpan);
   return check.ok();
 }
 

@@ -94,7 +94,7 @@ struct OutlineProgram {
   std::vector<HandlerProgram> handlers;
   wp::Term final;                 // conjunction of `require final`
   frontend::Span finalSpan;
-  std::vector<std::pair<wp::Term, frontend::Span>> finalParts;  // each `require final`, with its span
+  std::vector<wp::FinalPart> finalParts;
   std::vector<StateSymbol> synthetic;  // the `#remaining` sets and the carriers; start false/none
   // By piece index: the holes the piece chooses that later segments read, with their carriers
   // (every hole of a piece that handlers cut; holes of earlier pieces that later ones use).

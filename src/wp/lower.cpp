@@ -110,7 +110,7 @@ class Lowerer {
         paths_.push_back({c, r.span});
       } else {
         finals.push_back(c);
-        out.finalParts.emplace_back(c, r.condition->span);
+        out.finalParts.push_back({c, r.span, r.condition->span});
         if (!out.finalSpan.valid()) out.finalSpan = r.span;
       }
     }

@@ -90,6 +90,13 @@ struct OutlineHandler {
   OutlineBlock body;
 };
 
+// One `require final`: each is asserted on its own, so that a no-plan names the one it needs.
+struct FinalPart {
+  Term condition;
+  Span span;           // the statement, as the other requirements' spans
+  Span conditionSpan;  // the condition alone, for diagnostics about its terms
+};
+
 struct LoweredOutline {
   std::string name;
   std::string signature;  // `thesis(r: Region, s: Region)`
@@ -100,7 +107,7 @@ struct LoweredOutline {
   std::vector<OutlineHandler> handlers;
   Term final;      // conjunction of `require final` (true when there is none)
   Span finalSpan;  // the first `require final`, invalid when there is none
-  std::vector<std::pair<Term, Span>> finalParts;  // each `require final`'s condition, with its span
+  std::vector<FinalPart> finalParts;
 };
 
 }  // namespace tampc::wp
