@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "frontend/frontend.h"
+#include "test_rng.h"
 #include "runtime/checker.h"
 #include "runtime/planner_setup.h"
 #include "world/loader.h"
@@ -147,15 +148,21 @@ TEST_CASE("a bound that the paths exceed: no plan, naming the bound") {
   CHECK(run.outcome.noPlan.requirement == "traveled < max_length");
 }
 
-TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not one each") {
+// Not in the sanitizer build, where this one search took 100 s (the analysis's three-valued
+// evaluation at -O1 with UBSan); the same code runs there in the mutual-blocking cases above.
+TEST_CASE("a bound every order exceeds: the storing orders are one conflict, not one each" *
+          doctest::skip(testing::kScaledDown)) {
   // thesis.tp fixes the packing order and every slot of a region sits at one base, so every plan
   // of the worked example travels 49 and none is below 49. The storing loop's conflicts are
   // nogoods over the remaining objects as a set (`forall x. #remaining(x) ==> ...`), so the
   // search fails once per iteration instead of once per order of storing the five objects
   // (2824 backtracks with per-object nogoods).
   // The bound on the least travel would end this search before it starts, so it is off here.
+  // The restriction re-plan is not what this case is about: without it the search alone runs
+  // (under the sanitizers a re-plan of the same size took minutes).
   runtime::PlanOptions searchAlone;
   searchAlone.boundTravel = false;
+  searchAlone.triesRestrictions = false;
   Run run("outlines/thesis.tp", kConfigs + "Domen_SAT_primer_iz_rada.txt", kConfigs + "Scena_SAT_primer_iz_rada.txt", 49,
           searchAlone);
   REQUIRE(run.outcome.kind == runtime::PlanOutcome::Kind::NoPlan);
