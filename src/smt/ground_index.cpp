@@ -21,6 +21,8 @@
 // (ground.h's rules); a shape that does not match, a state function with an open cell, an
 // undefined value of f, or an empty range falls back to the expansion.
 #include <algorithm>
+#include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include "frontend/builtins.h"
@@ -371,6 +373,18 @@ GId GroundQuery::combineExclusions(std::span<const GId> scratch) {
   std::size_t count = 0;
   for (std::size_t i = 0; i < args.size(); ++i) count += (is[i] = parse(args[i], parsed[i])) ? 1 : 0;
   if (count < 2) return kNoNode;
+  // Each instance of a quantifier grounds its own copy of the bounded node (`size(?o)` once per
+  // object of the size rule), so the nodes are grouped by what they are, not by their ids: the
+  // same kind and table over the same argument nodes evaluate alike. Without this the 1000
+  // bounds of the size rule on 1000 objects stayed 1000 conjuncts, each evaluated for every
+  // candidate object.
+  std::map<std::tuple<GKind, std::uint32_t, std::vector<GId>>, GId> same;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (!is[i]) continue;
+    const GNode& of = nodes_[parsed[i].of];
+    auto key = std::make_tuple(of.kind, of.a, std::vector<GId>(of.args.begin(), of.args.end()));
+    parsed[i].of = same.emplace(std::move(key), parsed[i].of).first->second;
+  }
   // Groups by (node, kind, undefined behaviour); the first member's place takes the group.
   std::vector<Exclusion> groups;
   std::vector<std::size_t> members;
