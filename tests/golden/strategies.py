@@ -106,7 +106,9 @@ SLOW = {
 }
 
 CASE_SECONDS = int(os.environ.get("TAMPC_STRATEGIES_SECONDS", "300"))
-SLOW_SECONDS = 3
+# One second: each of the ~30 listed cases spends it on a query that only has to stop at the
+# time limit or agree (at 3 s they were 90 CPU-seconds of CI's GCC pass).
+SLOW_SECONDS = 1
 
 
 def read(path):
