@@ -338,8 +338,17 @@ GroundAnswer modelOf(Search& search) {
   GroundAnswer answer;
   const Work& w = search.w;
   const std::size_t holeCount = search.assignment.size();
+  const auto& holes = w.q.holes();
   for (std::size_t h = 0; h < holeCount; ++h) {
     if (search.assignment[h] || w.defs[h]) continue;
+    // An Int hole has no domain to take a value from, and no conjunct here reads it (those that
+    // do go to Z3): any number is a model. Taken for an empty sort, it made every subset without
+    // its conjuncts "unsat", so minimised cores came out empty (the global strategy's frame holes
+    // of Int state: "no choice satisfies the outline" instead of the requirement).
+    if (!holes[h].finite) {
+      search.assignment[h] = Value::integer(0);
+      continue;
+    }
     if (w.domains[h].empty()) {  // ∃ over an empty sort
       answer.status = GroundAnswer::Status::Unsat;
       return answer;

@@ -1,7 +1,9 @@
 // Blame in a no-plan: among several requirements of one kind, the answer names the one the
 // conflict needs. Class of bug caught: requirements asserted under one label (all `require
 // final` clauses were one assert whose text was the first clause's), so a conflict that only
-// the second clause causes was blamed on the first, which alone has a plan.
+// the second clause causes was blamed on the first, which alone has a plan; and, in the global
+// strategy, an Int hole that no conjunct of a subset reads taken for an empty sort, so every
+// minimised core came out empty and the answer named nothing.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -84,10 +86,8 @@ TEST_CASE("a no-plan names the failing `require final` wherever it stands among 
       CHECK(incremental.noPlan.requirement == failing);
       auto global = runtime::planGlobal(prepared.program, *prepared.view, prepared.initial, prepared.bindings,
                                         options, p.sources);
-      // The global strategy's one query may end in a core of frame equations alone; then it
-      // names no requirement ("no choice satisfies the outline"), but never a holding one.
       REQUIRE(global.kind == runtime::PlanOutcome::Kind::NoPlan);
-      if (!global.noPlan.requirement.empty()) CHECK(global.noPlan.requirement == failing);
+      CHECK(global.noPlan.requirement == failing);
     }
 }
 

@@ -244,3 +244,29 @@ TEST_CASE("an open state cell is an unknown: a conflict over it holds whatever i
   // A conflict that does not depend on the open cell stays a conflict.
   CHECK(decide(true, {wp::eq(loc(o), s1), wp::eq(o, pan)}) == S::Unsat);
 }
+
+TEST_CASE("an Int hole that no conjunct of the subset reads is no empty sort") {
+  // The finite search leaves Int holes to Z3, so a subset without their conjuncts has any number
+  // as their value. Taken for an empty sort, every such subset was "unsat", and a minimised
+  // core dropped the conjuncts that conflict (the global strategy's frames of Int state).
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  smt::GroundQuery q(view, state);
+  q.addHole("s", sort(BaseSort::Slot));
+  q.addHole("n", wp::intSort());
+  q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
+  q.bindVar("table", Value::entity(BaseSort::Region, 0));
+  wp::Term n = wp::hole("n", wp::intSort());
+  q.addConjunct(wp::compare(wp::Kind::Ge, n, wp::intConst(3)), 4);
+  q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 5);
+  q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("table", sort(BaseSort::Region))}, wp::boolSort()), 6);
+  CHECK(smt::decideGround(q, {}, 1000).status == smt::GroundAnswer::Status::Sat);
+  CHECK(smt::decideGround(q, {1}, 1000).status == smt::GroundAnswer::Status::Sat);
+  CHECK(smt::decideGround(q, {1, 2}, 1000).status == smt::GroundAnswer::Status::Unsat);
+  smt::Solver solver;
+  auto r = solver.solve(q);
+  REQUIRE(r.status == smt::Status::Unsat);
+  std::sort(r.core.begin(), r.core.end());
+  CHECK(r.core == std::vector<std::size_t>{5, 6});
+}
