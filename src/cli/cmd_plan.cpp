@@ -5,6 +5,7 @@
 // checker rejected the plan (a bug in tampc, never printed as a plan).
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <type_traits>
 #include <iostream>
 
@@ -63,6 +64,9 @@ runtime::PlanOutcome optimizeLength(const Args& args, const runtime::PreparedOut
 }  // namespace
 
 int runPlan(const Args& args) {
+  // `--timeout` counts from here: loading and preparing a large world (2 s at 2000 objects) are
+  // part of what the user waits for, so the search gets what they left.
+  const auto started = std::chrono::steady_clock::now();
   if (args.positional.size() != 1) return usage("give exactly one outline file"), kExitBadInput;
   auto domainPath = args.value("domain");
   auto scenePath = args.value("scene");
@@ -122,6 +126,12 @@ int runPlan(const Args& args) {
     prepared = runtime::prepareOutline(*unit, *outline, *world, request, diags);
     diags.flush();
     if (!prepared) return kExitBadInput;
+    if (timeout) {
+      // At least a millisecond: a search given none stops at once with the time-limit answer.
+      double left = *timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      options.timeoutSeconds = std::max(left, 1e-3);
+      options.solver.timeoutMs = std::max(1u, static_cast<unsigned>(*options.timeoutSeconds * 1000));
+    }
     if (strategy == "global")
       if (auto unsupported = runtime::globalUnsupported(prepared->program)) {
         diags.report(frontend::DiagKind::PlanGlobalUnsupported, unsupported->span,
