@@ -270,3 +270,29 @@ TEST_CASE("an Int hole that no conjunct of the subset reads is no empty sort") {
   std::sort(r.core.begin(), r.core.end());
   CHECK(r.core == std::vector<std::size_t>{5, 6});
 }
+
+TEST_CASE("a Z3 check cut by its time limit leaves the solver usable for the next query") {
+  // The watchdog interrupts the context (z3/watchdog.h); the next check on the same solver must
+  // start uninterrupted and decide.
+  Fixture f;
+  smt::WorldView view(f.w, f.routes);
+  LocState state(f.w);
+  smt::Solver solver;
+  wp::Term x = wp::hole("x", wp::intSort());
+  wp::Term y = wp::hole("y", wp::intSort());
+  {
+    // Factoring a product of two primes near 10^6 in nonlinear integer arithmetic.
+    smt::GroundQuery q(view, state);
+    q.addHole("x", wp::intSort());
+    q.addHole("y", wp::intSort());
+    q.addConjunct(wp::compare(wp::Kind::Gt, x, wp::intConst(1)), 0);
+    q.addConjunct(wp::compare(wp::Kind::Gt, y, wp::intConst(1)), 1);
+    q.addConjunct(wp::compare(wp::Kind::Eq, wp::mul(x, y), wp::intConst(std::int64_t{1000003} * 999983)), 2);
+    auto status = solver.check(q, 0, 0, 20);
+    CHECK(status == smt::Status::Unknown);  // cut: Z3 takes seconds to factor it
+  }
+  smt::GroundQuery easy(view, state);
+  easy.addHole("x", wp::intSort());
+  easy.addConjunct(wp::compare(wp::Kind::Ge, x, wp::intConst(3)), 0);
+  CHECK(solver.check(easy, 0, 0, 5000) == smt::Status::Sat);
+}
