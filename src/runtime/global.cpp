@@ -20,30 +20,18 @@ namespace {
 namespace gcl = wp::gcl;
 using smt::Value;
 
-// The first `if` of a block, inlined calls included.
-const gcl::Command* firstIf(const gcl::Block& block) {
-  for (const auto& command : block) {
-    if (std::holds_alternative<gcl::If>(command.node)) return &command;
-    if (const auto* call = std::get_if<gcl::Call>(&command.node))
-      if (const auto* inner = firstIf(call->body)) return inner;
-  }
-  return nullptr;
-}
-
-// `inLoop`: inside a `foreach`, where an `if` is regressed once per iteration: wp copies what
-// follows into each branch, so the formula would grow as branches^iterations.
-std::optional<GlobalUnsupported> firstUnsupported(const ProgramBlock& block, bool inLoop) {
+// What the unrolling cannot fix before the query: loops whose iterations depend on the state
+// reached. An `if` inside a loop or handler is planned: its branches are regressed within the
+// segment that holds it (the frames join the segments, global_frames.h), so each iteration
+// copies only the rest of its own segment into the branches, not the rest of the outline.
+std::optional<GlobalUnsupported> firstUnsupported(const ProgramBlock& block) {
   for (const auto& node : block) {
-    if (const auto* steps = std::get_if<StepsNode>(&node.node); steps && inLoop)
-      if (const auto* branching = firstIf(steps->piece->body))
-        return GlobalUnsupported{"an `if` inside a `foreach` or handler", "wp copies the steps after it into each branch, once per iteration",
-                                 branching->span};
     if (const auto* loop = std::get_if<WhileNode>(&node.node))
       return GlobalUnsupported{"a `while exists` loop", "its iterations depend on the state reached", loop->span};
     if (const auto* loop = std::get_if<ForeachNode>(&node.node)) {
       if (!loop->staticSet) return GlobalUnsupported{"a `foreach` whose set reads the state", "its iterations depend on the state reached",
                                                      loop->span};
-      if (auto inner = firstUnsupported(loop->body, true)) return inner;
+      if (auto inner = firstUnsupported(loop->body)) return inner;
     }
   }
   return std::nullopt;
@@ -189,10 +177,10 @@ PlanOutcome GlobalSearch::finish(PlanOutcome::Kind kind, const std::vector<std::
 }  // namespace
 
 std::optional<GlobalUnsupported> globalUnsupported(const OutlineProgram& program) {
-  if (auto found = firstUnsupported(program.body, false)) return found;
+  if (auto found = firstUnsupported(program.body)) return found;
   // A handler runs at every call it handles, in a loop or not.
   for (const auto& handler : program.handlers)
-    if (auto found = firstUnsupported(handler.body, true)) return found;
+    if (auto found = firstUnsupported(handler.body)) return found;
   return std::nullopt;
 }
 

@@ -40,9 +40,7 @@ struct GlobalUnsupported {
 
 // The first construct of `program` whose unrolling depends on the state reached: a `while
 // exists` (its iterations end when its condition has no solution on that state), or a
-// `foreach` whose set reads the state; or an `if` inside a `foreach` (or a handler), whose
-// regression through every iteration copies the rest of the formula into each branch. Handlers
-// without these, and `if`s outside loops, are planned.
+// `foreach` whose set reads the state. Handlers without these, and `if`s anywhere, are planned.
 std::optional<GlobalUnsupported> globalUnsupported(const OutlineProgram& program);
 
 // Plans `program` (which globalUnsupported accepts) by one query; the arguments are those of

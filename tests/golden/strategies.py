@@ -35,9 +35,6 @@ SUITES = ["plan", "optimize", "blame", "examples"]
 SUBCOMMANDS = {"wp", "check", "world", "serve", "parse"}
 
 UNSUPPORTED = {
-    "plan/either_region": "an `if` inside the `foreach`",
-    "plan/if_abort": "an `if` inside the `foreach`",
-    "plan/if_second_branch": "an `if` inside the `foreach`",
     "plan/undefined_negation": "a `foreach` whose set reads the state",
     "blame/plan_stuck_obstacle": "`while exists` in the `before pickup` handler",
     "examples/clear_shelf": "examples/clear_shelf/clear_shelf.tp: `while exists` in a handler",

@@ -77,16 +77,17 @@ class EitherBruteForce : testing::Placement {
   }
 };
 
-testing::PlannerAnswer plan(const RandomWorld& w) {
+testing::PlannerAnswer plan(const RandomWorld& w, bool global = false) {
   testing::RandomPlanRequest r;
   r.outlinePath = "tests/golden/plan/either_region.tp";
   r.binds = {"machine=machine", "storage=storage"};
+  r.global = global;
   return testing::planRandomWorld(w, r);
 }
 
 }  // namespace
 
-TEST_CASE("an outline `if` with overlapping guards agrees with a brute force over its branch choices") {
+TEST_CASE("an outline `if` with overlapping guards agrees with a brute force over its branch choices, in both strategies") {
   const int kWorlds = testing::scaledCount(200);
   Rng rng(20261219);
   int found = 0, held = 0;
@@ -106,6 +107,15 @@ TEST_CASE("an outline `if` with overlapping guards agrees with a brute force ove
       CHECK(answer.checkerAccepts);
     }
     for (const auto& o : w.objects) held += !o.slot;
+    // The global strategy plans the `if` inside the loop too (one query, its branches regressed
+    // per segment): the same verdict on every fourth world, a checked plan when there is one.
+    if (i % 4 == 0) {
+      testing::PlannerAnswer global = plan(w, true);
+      CAPTURE(global.problems);
+      REQUIRE(global.kind != runtime::PlanOutcome::Kind::Unknown);
+      CHECK((global.kind == runtime::PlanOutcome::Kind::Found) == exists);
+      if (global.kind == runtime::PlanOutcome::Kind::Found) CHECK(global.checkerAccepts);
+    }
   }
   // Both verdicts (the outline is easy, so plans are the rule: 186 of 200 with this seed), and
   // some worlds where the robot starts with an object in its hand.
