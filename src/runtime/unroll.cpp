@@ -143,7 +143,6 @@ OutlineProgram buildProgram(wp::LoweredOutline outline) {
   program.name = outline.name;
   program.params = outline.params;
   program.final = outline.final;
-  program.finalSpan = outline.finalSpan;
   program.finalParts = outline.finalParts;
   program.lowered = std::move(outline);
   const wp::LoweredOutline& ir = program.lowered;

@@ -93,7 +93,6 @@ struct OutlineProgram {
   ProgramBlock body;
   std::vector<HandlerProgram> handlers;
   wp::Term final;                 // conjunction of `require final`
-  frontend::Span finalSpan;
   std::vector<wp::FinalPart> finalParts;
   std::vector<StateSymbol> synthetic;  // the `#remaining` sets and the carriers; start false/none
   // By piece index: the holes the piece chooses that later segments read, with their carriers

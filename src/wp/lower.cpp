@@ -111,7 +111,6 @@ class Lowerer {
       } else {
         finals.push_back(c);
         out.finalParts.push_back({c, r.span, r.condition->span});
-        if (!out.finalSpan.valid()) out.finalSpan = r.span;
       }
     }
     out.final = mkAnd(std::move(finals));

@@ -106,7 +106,6 @@ struct LoweredOutline {
   OutlineBlock body;
   std::vector<OutlineHandler> handlers;
   Term final;      // conjunction of `require final` (true when there is none)
-  Span finalSpan;  // the first `require final`, invalid when there is none
   std::vector<FinalPart> finalParts;
 };
 

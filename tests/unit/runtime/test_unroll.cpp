@@ -71,7 +71,8 @@ TEST_CASE("buildProgram: a foreach cut by a handler, steps after it, a handler's
   REQUIRE(p.params.size() == 1);
   CHECK(p.params.front().name == "m");
   CHECK(wp::print(p.final) == "forall o: Object. waiting0(o) ==> processed(o)");
-  CHECK(b.line(p.finalSpan) == 2);
+  REQUIRE(p.finalParts.size() == 1);
+  CHECK(b.line(p.finalParts.front().span) == 2);
 
   REQUIRE(p.body.size() == 2);
   const auto* loop = std::get_if<runtime::ForeachNode>(&p.body[0].node);
@@ -137,5 +138,5 @@ TEST_CASE("buildProgram: an uncut loop body is one segment and carries nothing")
   CHECK(loop.carrier.empty());
   CHECK(b.program.carriers.empty());
   CHECK(b.program.final.isTrue());
-  CHECK(!b.program.finalSpan.valid());
+  CHECK(b.program.finalParts.empty());
 }

@@ -67,7 +67,8 @@ TEST_CASE("an outline's tree: a foreach, steps after it, a handler with a while 
   CHECK((o.params[1].name == "s" && !o.params[1].isOut && !o.params[1].isHole));
 
   CHECK(wp::print(o.final) == "forall o: Object. waiting0(o) ==> processed(o)");
-  CHECK(l.line(o.finalSpan) == 2);
+  REQUIRE(o.finalParts.size() == 1);
+  CHECK(l.line(o.finalParts.front().span) == 2);
 
   // The body: the loop, then the steps after it, which carry `require final`.
   REQUIRE(o.body.size() == 2);
