@@ -8,6 +8,9 @@
 #include <chrono>
 #include <type_traits>
 #include <iostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cli/commands.h"
 #include "cli/html.h"
@@ -23,6 +26,16 @@
 
 namespace tampc::cli {
 namespace {
+
+// The search has ended and freed its memory, but glibc keeps freed chunks in the arena of the
+// thread that ran it, scattered among the few still in use, and the replay checker then adds
+// its own on top (the 1000-object bench world: a peak of 106 MB instead of the search's 90).
+// Handing the free pages back makes the search's peak the process's.
+void returnFreedMemory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
 
 bool usage(const std::string& message) {
   std::cerr << "tampc: error: " << message << " [E0601]\n";
@@ -152,6 +165,7 @@ int runPlan(const Args& args) {
                                          options, sources);
     }
     progress.erase();
+    returnFreedMemory();
   } catch (const wp::TermTooDeep& e) {
     progress.erase();
     wp::reportTooDeep(e, diags);

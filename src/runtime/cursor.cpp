@@ -70,7 +70,7 @@ void ProgramWalker::enterBlock(Cursor& cursor, const ProgramBlock& block, Renami
   Frame f;
   f.kind = Frame::Kind::Block;
   f.block = &block;
-  f.env = std::move(env);
+  f.env = std::make_shared<const Renaming>(std::move(env));
   f.where = std::move(where);
   f.iterationNumber = iteration;
   cursor.frames_.push_back(std::move(f));
@@ -80,7 +80,7 @@ void ProgramWalker::enterBlock(Cursor& cursor, const ProgramBlock& block, Renami
 // In a cut piece each segment assigns the holes it introduces to their carriers, and the
 // segments and handlers after it read the carriers instead of the holes (unroll.h).
 void ProgramWalker::enterSteps(Cursor& cursor, const StepsNode& steps, const Cursor::Frame& parent) {
-  Renaming r = parent.env;
+  Renaming r = *parent.env;
   std::string suffix = holeSuffix(positionOf(cursor));
   for (const auto& h : steps.holes) {
     if (auto it = steps.reads.find(h.name); it != steps.reads.end())
@@ -118,7 +118,7 @@ void ProgramWalker::enterSteps(Cursor& cursor, const StepsNode& steps, const Cur
     return nullptr;
   };
   auto handlerItem = [&](const HandlerProgram& h, const std::vector<Term>& args) {
-    Renaming env = parent.env;
+    Renaming env = *parent.env;
     for (std::size_t i = 0; i < h.patterns.size() && i < args.size(); ++i) {
       const auto& p = h.patterns[i];
       if (p.wildcard) continue;
@@ -209,7 +209,7 @@ void ProgramWalker::startIteration(Cursor& cursor, Frame& top) {
   prologue.push_back({loop.span, gcl::HoleIntro{{{element.name(), loop.sort}}}});
   prologue.push_back({loop.span, gcl::Assert{gcl::AssertKind::Element, remaining, "the element of the loop"}});
   prologue.push_back({loop.span, gcl::Assign{{remaining}, {wp::falseTerm()}}});
-  Renaming env = top.env;
+  Renaming env = *top.env;
   env.vars[loop.var] = element;
   if (!loop.carrier.empty()) {  // the body is cut: its later segments read the element from state
     Term state = wp::stateVar(loop.carrier, wp::Sort{loop.sort.base, true});
@@ -258,7 +258,7 @@ std::optional<std::string> ProgramWalker::continueWhile(Cursor& cursor, const St
   Frame& top = cursor.frames_.back();
   const WhileNode& loop = *top.loop;
   GroundQuery q = queries_.make(state);
-  Renaming probe = top.env;
+  Renaming probe = *top.env;
   for (const auto& h : loop.holes) {
     q.addHole(h.name, h.sort);
     probe.holes.erase(h.name);
@@ -273,7 +273,7 @@ std::optional<std::string> ProgramWalker::continueWhile(Cursor& cursor, const St
   if (top.iteration >= whileLimit_)
     return fmt::format("`{}` did not end after {} iterations", loop.title, whileLimit_);
   ++top.iteration;
-  Renaming env = top.env;
+  Renaming env = *top.env;
   std::string suffix = holeSuffix(positionOf(cursor));
   for (const auto& h : loop.holes) env.holes[h.name] = wp::hole(h.name + suffix, h.sort);
   std::string where = fmt::format("iteration {} of `{}` ({})", top.iteration, loop.title, lineOf(loop.span, sources_));

@@ -86,7 +86,9 @@ class Cursor {
     std::size_t index = 0;      // next node / item
     std::size_t total = 0;      // Foreach: elements
     std::size_t iteration = 0;  // Foreach/While: iterations started
-    Renaming env;
+    // Shared: a search keeps a cursor per segment on its stack, and frames are never changed
+    // once entered.
+    std::shared_ptr<const Renaming> env;
     std::string where;          // description of the innermost loop iteration
     std::optional<std::uint64_t> iterationNumber;
   };

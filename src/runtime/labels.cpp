@@ -53,24 +53,49 @@ bool Labels::agreeOn(const std::vector<std::size_t>& core, std::size_t id) const
   return true;
 }
 
+namespace {
+
+// Each top-level conjunct of each site, in order: the requirements of a segment, however labelled.
+template <class Each>
+void eachConjunct(const std::vector<AssertSite>& sites, Each&& each) {
+  for (const auto& site : sites) {
+    std::vector<wp::Term> parts;
+    splitConjuncts(site.term, parts);
+    for (auto& part : parts) each(site, std::move(part));
+  }
+}
+
+}  // namespace
+
 std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& sites, const std::string& where,
                                                 std::optional<std::uint64_t> iteration) {
   std::vector<Requirement> out;
-  for (const auto& site : sites) {
-    Label label;
-    label.kind = site.kind == wp::gcl::AssertKind::Element ? Label::Kind::Element
-                 : site.kind == wp::gcl::AssertKind::Final ? Label::Kind::Final
-                                                           : Label::Kind::Requirement;
-    label.span = site.span;
-    label.origin = site.origin;
-    label.where = where;
-    label.iteration = iteration;
-    label.outlineRule = site.kind == wp::gcl::AssertKind::Where || site.kind == wp::gcl::AssertKind::Always ||
-                        site.kind == wp::gcl::AssertKind::Path;
-    std::vector<wp::Term> parts;
-    splitConjuncts(site.term, parts);
-    for (auto& part : parts) out.push_back(Requirement{std::move(part), add(label)});
-  }
+  const AssertSite* labelled = nullptr;
+  Label label;
+  eachConjunct(sites, [&](const AssertSite& site, wp::Term part) {
+    if (labelled != &site) {
+      labelled = &site;
+      label = Label{};
+      label.kind = site.kind == wp::gcl::AssertKind::Element ? Label::Kind::Element
+                   : site.kind == wp::gcl::AssertKind::Final ? Label::Kind::Final
+                                                             : Label::Kind::Requirement;
+      label.span = site.span;
+      label.origin = site.origin;
+      label.where = where;
+      label.iteration = iteration;
+      label.outlineRule = site.kind == wp::gcl::AssertKind::Where || site.kind == wp::gcl::AssertKind::Always ||
+                          site.kind == wp::gcl::AssertKind::Path;
+    }
+    out.push_back(Requirement{std::move(part), add(label)});
+  });
+  return out;
+}
+
+std::vector<Requirement> Labels::requirementsAgain(const std::vector<AssertSite>& sites, std::size_t first) const {
+  std::vector<Requirement> out;
+  eachConjunct(sites, [&](const AssertSite&, wp::Term part) {
+    out.push_back(Requirement{std::move(part), first + out.size()});
+  });
   return out;
 }
 

@@ -10,6 +10,7 @@
 // a label comes from the assert's kind (gcl::AssertKind), never from its wording.
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,11 +89,16 @@ class Labels {
   // the segment's `where` and `iteration`.
   std::vector<Requirement> requirementsOf(const std::vector<AssertSite>& sites, const std::string& where,
                                           std::optional<std::uint64_t> iteration);
+  // The same requirements again (the same sites, as AssertCache::of gives them for the same
+  // block), with the labels `requirementsOf` gave them, from `first` on: a search keeps a
+  // segment's requirements only while it may query the segment, and rebuilds them when it
+  // backtracks to it.
+  std::vector<Requirement> requirementsAgain(const std::vector<AssertSite>& sites, std::size_t first) const;
 
  private:
   std::size_t resolve(std::size_t id) const;
 
-  std::vector<Label> labels_;
+  std::deque<Label> labels_;  // not a vector: tens of thousands, never moved when more come
   std::size_t sequence_ = 0;
   std::size_t depth_ = 0;
 };

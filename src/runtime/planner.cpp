@@ -30,14 +30,17 @@ constexpr std::size_t kMaxLearnedPerPosition = 64;
 // One segment on the search stack: where the walk was before and after it, the state it started
 // on (as a mark of the state's undo journal: the search's state is the node's start state while
 // the node is prepared, solved and analysed, and backtracking to it undoes the writes since),
-// and what it chose.
+// and what it chose. A node below the top keeps only what backtracking to it needs: its
+// requirements are rebuilt then (a 1000-object run would otherwise keep every segment's wp, a
+// third of its memory), and the walk after it is the `before` of the node above it.
 struct Node {
   Cursor before;
-  Cursor after;
+  Cursor after;  // while it is the top (until the next segment is prepared)
   std::size_t journal = 0;  // state_'s mark at its start
   std::size_t steps = 0;  // of the plan, before it
   Segment segment;
-  std::vector<Requirement> base;  // the segment's own requirements
+  std::vector<Requirement> base;  // the segment's own requirements, while it may be queried
+  std::size_t firstLabel = 0;     // of `base` (Labels::requirementsAgain)
   std::vector<std::vector<std::pair<std::string, Value>>> blocked;  // earlier choices, excluded
   std::vector<std::optional<std::size_t>> blockedBecause;           // each one's blame (Labels::best of its conflict)
   std::vector<std::pair<std::string, Value>> model;  // own holes
@@ -88,9 +91,10 @@ class Search {
   std::optional<NoPlan> atFirstConflict();
   std::optional<NoPlan> measureTravel();
   std::optional<Nogood> analyze(const Node& node, const std::vector<std::size_t>& core);
-  std::optional<Ending> backjump(std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason, Node& parent);
+  std::optional<Ending> backjump(std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason,
+                                 const Cursor& failedStart, Node& parent);
   void learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason);
-  void restore(const Node& parent);
+  void restore(Node& parent);
   void commit(Node node);
   void requireTravelFits(const Node& node);
   const std::vector<Requirement>& learnedAt(const Position& position) const;
@@ -163,7 +167,7 @@ PlanOutcome Search::run() {
       std::vector<std::size_t> reason = nogood ? std::vector<std::size_t>{nogood->label} : result.core;
       if (auto blamed = labels_.best(reason)) failures_.push_back(*blamed);
       Node parent;
-      if (auto ended = backjump(nogood, reason, parent)) return finish(std::move(*ended));
+      if (auto ended = backjump(nogood, reason, node.before, parent)) return finish(std::move(*ended));
       learnOrBlock(parent, nogood, reason);
       restore(parent);
       node = std::move(parent);
@@ -199,6 +203,7 @@ PlanOutcome Search::finish(Ending ending) {
 // plan) or its walk cannot be decided.
 std::optional<Search::Ending> Search::prepare(Node& node) {
   node.before = cursor_;
+  if (!stack_.empty()) stack_.back().after = Cursor{};  // it is node.before
   node.finalBefore = finalDone_;
   node.journal = state_.mark();
   node.steps = plan_.steps.size();
@@ -217,6 +222,7 @@ std::optional<Search::Ending> Search::prepare(Node& node) {
   node.after = cursor_;
   labels_.nextSegment(stack_.size());
   node.base = context_.requirementsOf(node.segment);
+  node.firstLabel = node.base.empty() ? 0 : node.base.front().label;
   if (leastTravel_) requireTravelFits(node);
   return std::nullopt;
 }
@@ -295,13 +301,16 @@ std::optional<NoPlan> Search::measureTravel() {
 // was not reached by a state-dependent decision), so it is skipped. An ending when the stack runs
 // out (no plan) or a limit is reached.
 std::optional<Search::Ending> Search::backjump(std::optional<Nogood>& nogood, const std::vector<std::size_t>& reason,
-                                               Node& parent) {
+                                               const Cursor& failedStart, Node& parent) {
+  Cursor after = failedStart;  // the walk after the top of the stack
   while (true) {
     if (stack_.empty())
       return Ending{PlanOutcome::Kind::NoPlan,
                     explainNoPlan(labels_, blameable(reason), NoPlan::Kind::Unsat, program_.name, sources_)};
     Node candidate = std::move(stack_.back());
     stack_.pop_back();
+    candidate.after = std::move(after);
+    after = candidate.before;
     ++stats_.backtracks;
     if (options_.maxBacktracks && stats_.backtracks > *options_.maxBacktracks)
       return unknown(fmt::format("gave up after {} backtracks", *options_.maxBacktracks), reason);
@@ -366,8 +375,10 @@ void Search::learnOrBlock(Node& parent, const std::optional<Nogood>& nogood, con
   parent.blockedBecause.push_back(labels_.best(reason));
 }
 
-void Search::restore(const Node& parent) {
+void Search::restore(Node& parent) {
   state_.undoTo(parent.journal);
+  parent.segment.sites = asserts_.of(parent.segment.block);
+  parent.base = labels_.requirementsAgain(parent.segment.sites, parent.firstLabel);
   cursor_ = parent.before;
   plan_.steps.resize(parent.steps);
   finalDone_ = parent.finalBefore;
@@ -386,6 +397,9 @@ void Search::commit(Node node) {
   for (const auto& choice : node.model)
     if (read.count(choice.first)) node.read.push_back(choice);
   ++stats_.segments;
+  // Not queried again unless the search backtracks here (restore rebuilds them).
+  node.base = {};
+  node.segment.sites = {};
   if (!node.segment.where.empty()) completed_.insert(node.segment.where);
   stack_.push_back(std::move(node));
 }
