@@ -75,7 +75,12 @@ bool Refuter::refutes(const State& state, const smt::StateView& reading, const s
 
 bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellDomain>& open,
                             const std::vector<Requirement>& reqs, unsigned z3Resources) {
-  constexpr std::size_t kEffort = 20000;  // assignments before Z3 is asked
+  // Assignments the finite search tries before Z3 is asked. A solver's first Z3 query also
+  // builds its Z3 context, about 40 ms here, as long as some 13,000 assignments take: until then
+  // the finite search gets twice as many. The thesis's mutual-blocking case is then decided
+  // without Z3 (218 -> 133 ms, 35 -> 9 MB), and a search that needs Z3 anyway pays the extra
+  // effort once (the depot's too-short bound: 1.17 -> 1.2 s).
+  const std::size_t effort = solver_.stats().z3Queries == 0 ? 40000 : 20000;
   GroundQuery q = queries_.make(state);
   for (std::size_t i = 0; i < open.size(); ++i) {
     auto hole = q.addHole(fmt::format("#cell{}", i), open[i].sort);
@@ -92,7 +97,7 @@ bool Refuter::unsatisfiable(const smt::StateView& state, const std::vector<CellD
   // and not others, which changed the nogoods and the run's length from 2 s to over 300 s. Z3
   // is not built with the sanitizers, so the net does not move in a sanitizer build.
   unsigned ms = std::max(1000u, z3Resources / 2500);
-  return solver_.check(q, kEffort, z3Resources, ms) == smt::Status::Unsat;
+  return solver_.check(q, effort, z3Resources, ms) == smt::Status::Unsat;
 }
 
 bool Refuter::refutedWithReadsOpen(const State& state, const std::vector<Requirement>& reqs,
