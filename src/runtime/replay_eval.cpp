@@ -47,9 +47,11 @@ bool ReplayState::fits(const Table& table, const std::vector<CheckValue>& args) 
       if (a.tag != CheckValue::Tag::Bool) return false;
       continue;
     }
+    if (a.tag != CheckValue::Tag::Entity || a.sort != sort) return false;
+    // Every sort's domain but Path's (the reachable pairs only) lists its entities by index.
     const auto& domain = world_.domain(sort);
-    if (a.tag != CheckValue::Tag::Entity || a.sort != sort || !std::binary_search(domain.begin(), domain.end(), a))
-      return false;
+    bool listed = a.index() < domain.size() && domain[a.index()] == a;
+    if (!listed && !std::binary_search(domain.begin(), domain.end(), a)) return false;
   }
   return true;
 }

@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -41,10 +42,19 @@ class ReplayState {
   const frontend::ast::Decl* physical(Physical which) const;
 
  private:
+  struct CellHash {
+    std::size_t operator()(const std::vector<CheckValue>& args) const {
+      std::size_t h = args.size();
+      for (const auto& a : args)
+        h = h * 1000003u ^ (static_cast<std::size_t>(a.v) * 31u + static_cast<std::size_t>(a.tag) * 7u +
+                            static_cast<std::size_t>(a.sort));
+      return h;
+    }
+  };
   struct Table {
     std::vector<frontend::ast::Sort> args;
     CheckValue zero;
-    std::map<std::vector<CheckValue>, CheckValue> cells;
+    std::unordered_map<std::vector<CheckValue>, CheckValue, CellHash> cells;
   };
   bool fits(const Table& table, const std::vector<CheckValue>& args) const;
 

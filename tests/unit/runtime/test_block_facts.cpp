@@ -317,3 +317,28 @@ TEST_CASE("AssertCache: two iterations get the same sites up to the names of the
   REQUIRE(again.size() == once.size());
   for (std::size_t i = 0; i < again.size(); ++i) CHECK(again[i].term == once[i].term);
 }
+
+// A search drops a committed segment's requirements and rebuilds them when it backtracks to it
+// (planner.cpp, Node): the rebuilt ones must be the same terms under the same labels, or a
+// nogood's or a core's label would name another requirement after the backtrack.
+TEST_CASE("Labels::requirementsAgain rebuilds a segment's requirements with the labels they had") {
+  Pack pack;
+  runtime::Labels labels;
+  for (std::size_t k = 0; k < pack.segments.size(); ++k) {
+    CAPTURE(k);
+    const auto& segment = pack.segments[k];
+    labels.nextSegment(k);
+    auto sites = pack.parts.asserts.of(segment.block);
+    auto first = labels.requirementsOf(sites, segment.where, segment.iteration);
+    labels.add(runtime::Label{});  // a label made between, by analysis
+    auto again = labels.requirementsAgain(pack.parts.asserts.of(segment.block),
+                                          first.empty() ? 0 : first.front().label);
+    REQUIRE(again.size() == first.size());
+    for (std::size_t i = 0; i < first.size(); ++i) {
+      CHECK(again[i].term == first[i].term);
+      CHECK(again[i].label == first[i].label);
+      CHECK(labels[again[i].label].span == labels[first[i].label].span);
+    }
+    if (k > 0) CHECK(!first.empty());
+  }
+}
