@@ -14,6 +14,7 @@ using smt::Value;
 GroundQuery QueryBuilder::make(const smt::StateView& state) const {
   GroundQuery q(view_, state);
   q.setBudget(budget_);
+  q.setIndexKeeper(&keeper_);
   for (const auto& [name, value] : bindings_) q.bindVar(name, value);
   for (const auto& [name, value] : entities_) q.bindVar(name, value);
   return q;

@@ -48,6 +48,9 @@ class QueryBuilder {
   const std::map<std::string, smt::Value>& bindings_;
   std::map<std::string, smt::Value> entities_;
   smt::Budget* budget_ = nullptr;
+  // The indexed quantifiers' value sets, kept from one query to the next: a search's queries are
+  // on its state a segment apart, a few cells, where rebuilding walked every object (issue 14).
+  mutable smt::IndexKeeper keeper_;
 };
 
 // Evaluates a closed requirement (such as `require final`) on a state.

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 
 namespace tampc::runtime {
 
@@ -22,6 +23,7 @@ std::size_t State::add(StateSymbol symbol, const smt::WorldView& world, Value in
     dims.push_back(s.base == BaseSort::Path ? world.baseCount() * world.baseCount() : world.entities(s.base).size());
     cells *= dims.back();
   }
+  ++epoch_;  // a new table: no history covers it
   offsets_.push_back(cells_.size());
   dims_.push_back(std::move(dims));
   cells_.resize(cells_.size() + cells, initial);
@@ -55,8 +57,37 @@ Value State::read(std::size_t symbol, std::span<const Value> args) const {
 
 void State::set(std::size_t cell, Value value) {
   if (cells_[cell] == value) return;
-  if (journaling_) journal_.push_back(Change{cell, cells_[cell]});
+  if (journaling_) journal_.push_back(Change{cell, cells_[cell], ++sequence_});
+  else ++epoch_;
   cells_[cell] = value;
+}
+
+std::uint64_t State::Identity::next() {
+  static std::atomic<std::uint64_t> count{0};
+  return ++count;
+}
+
+std::optional<smt::StateToken> State::token() const {
+  return smt::StateToken{identity_.value, epoch_, journal_.size(), journal_.empty() ? 0 : journal_.back().sequence};
+}
+
+bool State::changesSince(const smt::StateToken& since, std::size_t symbol, std::vector<smt::ChangedCell>& out) const {
+  if (since.state != identity_.value || since.epoch != epoch_ || since.size > journal_.size()) return false;
+  if (since.size > 0 && journal_[since.size - 1].sequence != since.last) return false;  // undone past it
+  if (symbol >= symbols_.size() || dims_[symbol].size() != 1) return false;
+  const smt::BaseSort sort = symbols_[symbol].args[0].base;
+  if (sort == smt::BaseSort::Bool || sort == smt::BaseSort::Int) return false;
+  const std::size_t first = offsets_[symbol], count = dims_[symbol][0];
+  std::vector<bool> seen;
+  for (std::size_t i = since.size; i < journal_.size(); ++i) {
+    const Change& c = journal_[i];
+    if (c.cell < first || c.cell >= first + count) continue;
+    if (seen.empty()) seen.assign(count, false);
+    if (seen[c.cell - first]) continue;  // its value at the token is the first entry's
+    seen[c.cell - first] = true;
+    out.push_back({Value::entity(sort, static_cast<std::uint32_t>(c.cell - first)), c.old});
+  }
+  return true;
 }
 
 void State::write(std::size_t symbol, std::span<const Value> args, Value value) {

@@ -50,6 +50,10 @@ class State : public smt::StateView {
 
   Value read(std::size_t symbol, std::span<const Value> args) const override;
   std::optional<std::size_t> symbolId(const std::string& name) const override;
+  // Its history for indexes kept between queries (smt::IndexKeeper): the journal's entries since
+  // a token, while no undo went past it and every change since was journaled.
+  std::optional<smt::StateToken> token() const override;
+  bool changesSince(const smt::StateToken& since, std::size_t symbol, std::vector<smt::ChangedCell>& out) const override;
   void write(std::size_t symbol, std::span<const Value> args, Value value);
   void fill(std::size_t symbol, Value value);  // every cell
   void copyCells(std::size_t from, std::size_t to);  // two symbols of one signature
@@ -65,7 +69,10 @@ class State : public smt::StateView {
   // Undoes every write since `mark` (one of this state's marks, not undone past yet).
   void undoTo(std::size_t mark);
   // Forgets the writes since `mark` without undoing them.
-  void dropJournal(std::size_t mark) { journal_.resize(mark); }
+  void dropJournal(std::size_t mark) {
+    journal_.resize(mark);
+    ++epoch_;  // the changes since are no longer recorded
+  }
 
   // The state as it was at `mark`: reads the cells through the journal. Valid while the state
   // lives and is not undone past the mark.
@@ -84,6 +91,18 @@ class State : public smt::StateView {
   struct Change {
     std::size_t cell;
     Value old;
+    std::uint64_t sequence;  // of the write, unique in this state's life
+  };
+  // A state's identity for its tokens; a copy is another state, whose history is its own.
+  struct Identity {
+    std::uint64_t value = next();
+    Identity() = default;
+    Identity(const Identity&) : value(next()) {}
+    Identity& operator=(const Identity&) {
+      value = next();
+      return *this;
+    }
+    static std::uint64_t next();
   };
   std::optional<std::size_t> cellIndex(std::size_t symbol, std::span<const Value> args) const;
   void set(std::size_t cell, Value value);
@@ -95,6 +114,9 @@ class State : public smt::StateView {
   std::unordered_map<std::string, std::size_t> ids_;
   bool journaling_ = false;
   std::vector<Change> journal_;
+  Identity identity_;
+  std::uint64_t epoch_ = 0;     // changes not journaled
+  std::uint64_t sequence_ = 0;  // of the last journaled write
 };
 
 // The scene's initial state for the unit's `state` declarations. Reports every declaration with

@@ -118,6 +118,21 @@ struct BinderDomains {
   const std::vector<Value>& operator()(std::size_t i) const { return world.entities(binders[i].sort.base); }
 };
 
+// A point in a state's history (StateView::token), for indexes kept between queries.
+struct StateToken {
+  std::uint64_t state = 0;  // which state object
+  std::uint64_t epoch = 0;  // bumped by every change its history does not record
+  std::uint64_t size = 0;   // of its journal
+  std::uint64_t last = 0;   // the sequence number of the journal's last entry then
+};
+
+// One cell of a one-argument state symbol written since a token: its argument and the value it
+// held at the token.
+struct ChangedCell {
+  Value arg;
+  Value old;
+};
+
 // The concrete state as the grounder reads it; implemented by runtime::State.
 class StateView {
  public:
@@ -125,6 +140,36 @@ class StateView {
   // The value of state symbol `symbol` (an id from `symbolId`) at `args`.
   virtual Value read(std::size_t symbol, std::span<const Value> args) const = 0;
   virtual std::optional<std::size_t> symbolId(const std::string& name) const = 0;
+  // The state as it is now, when it keeps a history that `changesSince` can read (none: it
+  // keeps none, and an index built on it is built afresh for each query).
+  virtual std::optional<StateToken> token() const { return std::nullopt; }
+  // The cells of `symbol`, a function of one entity argument, written since `since` (each once,
+  // with its value then); false when the history cannot say (another state, an undo or an
+  // unrecorded change since, another kind of symbol).
+  virtual bool changesSince(const StateToken& since, std::size_t symbol, std::vector<ChangedCell>& out) const {
+    (void)since, (void)symbol, (void)out;
+    return false;
+  }
+};
+
+// The value multisets of the indexed quantifiers (ground_index.cpp), kept from one query to
+// the next by whoever makes the queries, so that a query on a state a few writes after the last
+// one updates them instead of evaluating the function at every element again.
+class IndexKeeper {
+ public:
+  struct Entry {
+    std::optional<StateToken> token;  // the state it describes; none: only the query that built it
+    std::vector<Value> values;  // sorted by valueLess, with repeats: one per contribution
+    std::size_t undefined = 0;  // elements whose value is undefined
+  };
+  Entry* find(std::uint64_t key) {
+    auto it = entries_.find(key);
+    return it == entries_.end() ? nullptr : &it->second;
+  }
+  Entry& put(std::uint64_t key, Entry entry) { return entries_[key] = std::move(entry); }
+
+ private:
+  std::unordered_map<std::uint64_t, Entry> entries_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -249,6 +294,8 @@ class GroundQuery {
   // default) or expanded element by element; the two give the same values (the unit test
   // compares them).
   void setIndexing(bool on) { indexing_ = on; }
+  // Where the indexed quantifiers' sets are kept between queries (none: built per query).
+  void setIndexKeeper(IndexKeeper* keeper) { keeper_ = keeper; }
   // Declares a hole (by its name in the terms to ground); its domain is its sort's entities.
   std::uint32_t addHole(const std::string& name, Sort sort);
   std::optional<std::uint32_t> findHole(const std::string& name) const;
@@ -387,6 +434,10 @@ class GroundQuery {
   std::unordered_map<std::size_t, std::vector<std::uint32_t>> openHoles_;
   static std::uint64_t cellKey(std::size_t symbol, std::span<const Value> args);
   bool indexing_ = true;
+  IndexKeeper* keeper_ = nullptr;
+  IndexKeeper ownKeeper_;  // without a keeper: the query's own
+  const IndexKeeper::Entry& indexValues(const IndexedShape& shape);
+  void contribute(const IndexedShape& shape, const Value& v, std::vector<Value>& out) const;
   std::vector<MemberSet> sets_;
   // indexedSet's cache, by (symbol, relation): the state is fixed for the query's life.
   std::unordered_map<std::uint64_t, std::uint32_t> indexCache_;

@@ -147,43 +147,89 @@ std::optional<GroundQuery::IndexedShape> GroundQuery::indexedShape(const Term& t
 // undefined where the expansion would be false for it (the Values shapes).
 // With `once`, the values that exactly one element gives (for the updated shapes), tested
 // positively.
+// What element x contributes to the shape's multiset when f(x) is `v` (defined): the value
+// itself, or the slots it blocks (is blocked by).
+void GroundQuery::contribute(const IndexedShape& shape, const Value& v, std::vector<Value>& out) const {
+  if (shape.kind == IndexedShape::Kind::Values) {
+    out.push_back(v);
+  } else if (v.tag == Value::Tag::Entity && v.sort == BaseSort::Slot) {
+    world::SlotId s{v.index()};
+    const auto& near =
+        shape.kind == IndexedShape::Kind::BlockedBy ? world_.blockedBy(s) : world_.world().domain.blockersOf(s);
+    for (world::SlotId n : near) out.push_back(Value::entity(BaseSort::Slot, n.index));
+  }
+}
+
+// The multiset of the shape's function over every element, from the keeper when the state can
+// say what changed since the keeper's entry was made (a search's state a segment later: a few
+// cells), else evaluated at every element. Both give the same multiset (test_ground_index).
+const IndexKeeper::Entry& GroundQuery::indexValues(const IndexedShape& shape) {
+  const std::uint64_t key = (static_cast<std::uint64_t>(shape.symbol) << 4) | (static_cast<std::uint64_t>(shape.kind) << 1);
+  IndexKeeper& keeper = keeper_ ? *keeper_ : ownKeeper_;
+  const LookupFn fn{true, shape.symbol, shape.function->isBool()};
+  const std::optional<StateToken> now = state_->token();
+  IndexKeeper::Entry* entry = keeper.find(key);
+  std::vector<ChangedCell> changed;
+  if (entry && entry->token && now && state_->changesSince(*entry->token, shape.symbol, changed)) {
+    std::vector<Value> gone, come;
+    bool consistent = true;
+    for (const auto& c : changed) {
+      if (budget_) budget_->tick();
+      // The old value as apply() would have read it (a Bool function is false where undefined).
+      Value old = fn.boolean && !c.old.defined() ? Value::boolean(false) : c.old;
+      Value v = apply(fn, std::span<const Value>(&c.arg, 1));
+      if (old.defined()) contribute(shape, old, gone);
+      else if (entry->undefined > 0) --entry->undefined;
+      else consistent = false;
+      if (v.defined()) contribute(shape, v, come);
+      else ++entry->undefined;
+    }
+    auto& values = entry->values;
+    for (const Value& g : gone) {
+      auto it = std::lower_bound(values.begin(), values.end(), g, valueLess);
+      if (it == values.end() || !(*it == g)) {
+        consistent = false;
+        break;
+      }
+      values.erase(it);
+    }
+    for (const Value& c : come) values.insert(std::upper_bound(values.begin(), values.end(), c, valueLess), c);
+    entry->token = now;
+    if (consistent) return *entry;
+  }
+  IndexKeeper::Entry fresh;
+  fresh.token = now;
+  for (const Value& x : world_.entities(shape.function->arg(0).sort().base)) {
+    if (budget_) budget_->tick();
+    Value v = apply(fn, std::span<const Value>(&x, 1));
+    if (v.defined()) contribute(shape, v, fresh.values);
+    else ++fresh.undefined;
+  }
+  std::sort(fresh.values.begin(), fresh.values.end(), valueLess);
+  return keeper.put(key, std::move(fresh));
+}
+
+// The set of `shape`, from the state; nothing when some f(x) is undefined where the expansion
+// would be false for it (the Values shapes). With `once`, the values that exactly one element
+// gives (for the updated shapes), tested positively.
 const MemberSet* GroundQuery::indexedSet(const IndexedShape& shape, bool once) {
   const std::uint64_t key = (static_cast<std::uint64_t>(shape.symbol) << 4) | (once ? 8 : 0) |
                             (static_cast<std::uint64_t>(shape.kind) << 1) | (shape.negate ? 1 : 0);
   if (auto it = indexCache_.find(key); it != indexCache_.end())
     return it->second == ~std::uint32_t{0} ? nullptr : &sets_[it->second];
+  const IndexKeeper::Entry& all = indexValues(shape);
   MemberSet set;
   set.negate = shape.negate && !once;
   // Values: an undefined T makes every instance false; blocks of a non-entity is false.
   set.whenUndefined = shape.kind != IndexedShape::Kind::Values && set.negate;
-  const BaseSort argSort = shape.function->arg(0).sort().base;
-  const LookupFn fn{true, shape.symbol, shape.function->isBool()};
-  bool ok = true;
-  const auto& d = world_.world().domain;
-  for (const Value& x : world_.entities(argSort)) {
-    if (budget_) budget_->tick();
-    Value v = apply(fn, std::span<const Value>(&x, 1));
-    if (shape.kind == IndexedShape::Kind::Values) {
-      if (!v.defined()) ok = false;
-      set.values.push_back(v);
-    } else if (v.tag == Value::Tag::Entity && v.sort == BaseSort::Slot) {
-      world::SlotId s{v.index()};
-      const auto& near = shape.kind == IndexedShape::Kind::BlockedBy ? world_.blockedBy(s) : d.blockersOf(s);
-      for (world::SlotId n : near) set.values.push_back(Value::entity(BaseSort::Slot, n.index));
-    }
+  const bool ok = shape.kind != IndexedShape::Kind::Values || all.undefined == 0;
+  const auto& values = all.values;
+  for (std::size_t i = 0; ok && i < values.size();) {
+    std::size_t j = i;
+    while (j < values.size() && values[j] == values[i]) ++j;
+    if (!once || j - i == 1) set.values.push_back(values[i]);  // once: the values that occur exactly once
+    i = j;
   }
-  std::sort(set.values.begin(), set.values.end(), valueLess);
-  if (once) {  // the values that occur exactly once
-    std::vector<Value> single;
-    for (std::size_t i = 0; i < set.values.size();) {
-      std::size_t j = i;
-      while (j < set.values.size() && set.values[j] == set.values[i]) ++j;
-      if (j - i == 1) single.push_back(set.values[i]);
-      i = j;
-    }
-    set.values = std::move(single);
-  }
-  set.values.erase(std::unique(set.values.begin(), set.values.end()), set.values.end());
   std::uint32_t id = ok ? addMemberSet(std::move(set)) : ~std::uint32_t{0};
   indexCache_.emplace(key, id);
   return ok ? &sets_[id] : nullptr;
