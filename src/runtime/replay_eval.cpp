@@ -23,9 +23,11 @@ ReplayState::ReplayState(const ast::Unit& unit, const WorldFunctions& world, con
       for (const auto& a : s->argSorts) table.args.push_back(a.sort);
       ast::Sort result = s->result.sort;
       table.zero = initialZero<CheckValue>(result).value_or(CheckValue::undefined());
+      makeDense(table);
       bool valued = initialCells<CheckValue>(decl->name, table.args, result, scene,
                                              [&](const std::vector<CheckValue>& args, CheckValue v) {
-                                               table.cells[args] = v;
+                                               if (table.dims.empty()) table.cells[args] = v;
+                                               else if (fits(table, args)) denseCell(table, args) = v;
                                              });
       if (!valued) noValue.push_back(decl.get());
       if (auto p = physicalSymbol(decl->name, table.args, result)) physical_[*p] = decl.get();
@@ -56,9 +58,31 @@ bool ReplayState::fits(const Table& table, const std::vector<CheckValue>& args) 
   return true;
 }
 
+void ReplayState::makeDense(Table& table) const {
+  std::size_t cells = 1;
+  std::vector<std::size_t> dims;
+  for (const auto& sort : table.args) {
+    if (sort.base == BaseSort::Int || sort.base == BaseSort::Bool) return;
+    const auto& domain = world_.domain(sort.base);
+    dims.push_back(domain.empty() ? 0 : domain.back().index() + std::size_t{1});  // sorted by index
+    cells *= std::max<std::size_t>(dims.back(), 1);
+    if (cells > kDenseCells) return;
+  }
+  if (dims.empty()) dims.push_back(1);  // a constant: one cell
+  table.dims = std::move(dims);
+  table.dense.assign(cells, table.zero);
+}
+
+CheckValue& ReplayState::denseCell(Table& table, const std::vector<CheckValue>& args) {
+  std::size_t index = 0;
+  for (std::size_t i = 0; i < args.size(); ++i) index = index * table.dims[i] + args[i].index();
+  return table.dense[index];
+}
+
 CheckValue ReplayState::read(const ast::Decl* decl, const std::vector<CheckValue>& args) const {
   auto table = tables_.find(decl);
   if (table == tables_.end() || !fits(table->second, args)) return CheckValue::undefined();
+  if (!table->second.dims.empty()) return denseCell(table->second, args);
   auto cell = table->second.cells.find(args);
   return cell == table->second.cells.end() ? table->second.zero : cell->second;
 }
@@ -66,7 +90,8 @@ CheckValue ReplayState::read(const ast::Decl* decl, const std::vector<CheckValue
 void ReplayState::write(const ast::Decl* decl, const std::vector<CheckValue>& args, const CheckValue& value) {
   auto table = tables_.find(decl);
   if (table == tables_.end() || !fits(table->second, args)) return;
-  table->second.cells[args] = value;
+  if (!table->second.dims.empty()) denseCell(table->second, args) = value;
+  else table->second.cells[args] = value;
 }
 
 const ast::Decl* ReplayState::physical(Physical which) const {

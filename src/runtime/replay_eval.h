@@ -51,12 +51,23 @@ class ReplayState {
       return h;
     }
   };
+  // A table over entity sorts whose indexes span at most kDenseCells cells is an array (`loc`
+  // is read at every object by each `free` the replay evaluates); the others hash their cells.
+  static constexpr std::size_t kDenseCells = std::size_t{1} << 20;
   struct Table {
     std::vector<frontend::ast::Sort> args;
     CheckValue zero;
+    std::vector<std::size_t> dims;   // dense: each argument's index range
+    std::vector<CheckValue> dense;   // by mixed-radix index, when `dims` is set
     std::unordered_map<std::vector<CheckValue>, CheckValue, CellHash> cells;
   };
   bool fits(const Table& table, const std::vector<CheckValue>& args) const;
+  // The cell of `args` (which fit) in a dense table.
+  static CheckValue& denseCell(Table& table, const std::vector<CheckValue>& args);
+  static const CheckValue& denseCell(const Table& table, const std::vector<CheckValue>& args) {
+    return denseCell(const_cast<Table&>(table), args);
+  }
+  void makeDense(Table& table) const;
 
   const WorldFunctions& world_;
   std::map<const frontend::ast::Decl*, Table> tables_;
