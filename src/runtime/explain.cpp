@@ -51,8 +51,8 @@ NoPlan explainNoPlan(const Labels& labels, const std::vector<std::size_t>& core,
     out.requirement = sourceText(best->span, sources);
     out.source = best->span;
     if (reason.empty()) {
-      reason = fmt::format("{} cannot hold", best->origin);
-      if (!out.requirement.empty()) reason = fmt::format("{} `{}` cannot hold", best->origin, out.requirement);
+      reason = fmt::format("{} cannot hold", best->origin.str());
+      if (!out.requirement.empty()) reason = fmt::format("{} `{}` cannot hold", best->origin.str(), out.requirement);
       if (!where.empty()) reason += " in " + where;
       else if (best->kind == Label::Kind::Final) reason += " at the end";
     }

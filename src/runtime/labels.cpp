@@ -71,6 +71,7 @@ std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& s
                                                 std::optional<std::uint64_t> iteration) {
   std::vector<Requirement> out;
   const AssertSite* labelled = nullptr;
+  const Text place(where);
   Label label;
   eachConjunct(sites, [&](const AssertSite& site, wp::Term part) {
     if (labelled != &site) {
@@ -81,7 +82,7 @@ std::vector<Requirement> Labels::requirementsOf(const std::vector<AssertSite>& s
                                                              : Label::Kind::Requirement;
       label.span = site.span;
       label.origin = site.origin;
-      label.where = where;
+      label.where = place;
       label.iteration = iteration;
       label.outlineRule = site.kind == wp::gcl::AssertKind::Where || site.kind == wp::gcl::AssertKind::Always ||
                           site.kind == wp::gcl::AssertKind::Path;

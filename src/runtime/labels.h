@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,27 @@ namespace tampc::runtime {
 
 struct AssertSite;
 
+// An immutable string that copies share: the twenty-odd labels of a segment name the same place,
+// and a 1000-object run keeps some 30,000 labels, whose own copies were 6 MB.
+class Text {
+ public:
+  Text() = default;
+  Text(std::string s) : text_(s.empty() ? nullptr : std::make_shared<const std::string>(std::move(s))) {}  // NOLINT
+  Text(const char* s) : Text(std::string(s)) {}                                                          // NOLINT
+  const std::string& str() const {
+    static const std::string none;
+    return text_ ? *text_ : none;
+  }
+  operator const std::string&() const { return str(); }  // NOLINT: a Text reads as its string
+  bool empty() const { return !text_; }
+  friend bool operator==(const Text& a, const Text& b) { return a.text_ == b.text_ || a.str() == b.str(); }
+
+ private:
+  std::shared_ptr<const std::string> text_;
+};
+inline std::string operator+(const std::string& a, const Text& b) { return a + b.str(); }
+inline std::string operator+(const char* a, const Text& b) { return a + b.str(); }
+
 // The depth of a failure that comes at the end of every run it stands for (labels.h, `depth`).
 inline constexpr std::size_t kAtTheEnd = std::size_t{1} << 40;
 
@@ -29,13 +51,13 @@ struct Label {
   enum class Kind { Requirement, Element, Final, Blocking };
   Kind kind = Kind::Requirement;
   frontend::Span span;    // where the requirement is written
-  std::string origin;     // "`requires` of `place`"
-  std::string where;      // "iteration 3 of `foreach ...` (line 13)"
+  Text origin;     // "`requires` of `place`"
+  Text where;      // "iteration 3 of `foreach ...` (line 13)"
   std::optional<std::uint64_t> iteration;
   // Set when `where` names an element still to come ("the iteration of `foreach ...` that takes
   // o3") rather than an iteration: the loop alone, "`foreach ...` (line 13)". Such a claim holds
   // on the state of the branch that found it, so it is named only when every branch agrees.
-  std::string loop;
+  Text loop;
   // A requirement of an earlier segment that every conflict of that segment's state needed, and
   // that left only choices leading here: maybe the one to drop, which the planner decides by
   // planning without it (planner.cpp), since the choices it excluded were never tried.
