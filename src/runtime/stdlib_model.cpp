@@ -84,9 +84,18 @@ void StdlibModel::preferLeastBlockingSlots(smt::GroundQuery& q, const std::vecto
       for (const auto& b : domain.blockings())
         if (!occupied[b.blocked.index]) ++blockedFree[b.blocker.index];
     }
-    auto key = [&](const Value& v) { return v.tag == Value::Tag::Entity ? blockedFree[v.index()] : 0; };
-    auto& values = q.holes()[*q.findHole(h.name)].domain.edit();
-    std::stable_sort(values.begin(), values.end(), [&](const Value& a, const Value& b) { return key(a) < key(b); });
+    auto key = [&](const Value& v) -> std::size_t { return v.tag == Value::Tag::Entity ? blockedFree[v.index()] : 0; };
+    // A stable counting sort: the keys are small (how many free slots one slot blocks), and a
+    // comparison sort of every slot for every query was 3 % of a 1000-object run.
+    const auto& current = q.holes()[*q.findHole(h.name)].domain.values();
+    std::size_t maxKey = 0;
+    for (const Value& v : current) maxKey = std::max(maxKey, key(v));
+    std::vector<std::size_t> start(maxKey + 2, 0);
+    for (const Value& v : current) ++start[key(v) + 1];
+    for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    std::vector<Value> sorted(current.size());
+    for (const Value& v : current) sorted[start[key(v)]++] = v;
+    q.holes()[*q.findHole(h.name)].domain = std::move(sorted);
   }
 }
 
