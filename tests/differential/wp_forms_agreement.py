@@ -25,8 +25,8 @@ VERDICT = re.compile(r"^    (valid|fails|unknown)\b")
 VARS = ["x", "y", "z"]
 
 
-def verdicts(tampc, path, form):
-    out = subprocess.run([tampc, "wp", path, "--check", "--form", form, "--timeout", "5"],
+def verdicts(tampc, path, form, seconds):
+    out = subprocess.run([tampc, "wp", path, "--check", "--form", form, "--timeout", str(seconds)],
                          capture_output=True, text=True, timeout=300)
     found, current = {}, None
     for line in out.stdout.splitlines():
@@ -78,9 +78,9 @@ def program(rng, index):
             "{\n  " + ";\n  ".join(parts) + "\n}\n")
 
 
-def compare(tampc, path, text, problems):
-    code_e, expanded, out_e = verdicts(tampc, path, "expanded")
-    code_p, passive, out_p = verdicts(tampc, path, "passive")
+def compare(tampc, path, text, problems, seconds=5):
+    code_e, expanded, out_e = verdicts(tampc, path, "expanded", seconds)
+    code_p, passive, out_p = verdicts(tampc, path, "passive", seconds)
     if code_e not in (0, 1, 3) or code_p not in (0, 1, 3):
         if code_e == code_p == 2:
             return 0, 0  # both refuse the input (not a program, or bad random text)
@@ -99,6 +99,16 @@ def compare(tampc, path, text, problems):
     return len(expanded), decided
 
 
+def compare_each(tampc, cases, seconds):
+    """Per case (path, text): its obligations compared, those decided by both, its disagreements."""
+    results = {}
+    for path, text in cases:
+        problems = []
+        c, d = compare(tampc, path, text, problems, seconds)
+        results[path] = (c, d, problems)
+    return results
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--tampc", required=True)
@@ -106,20 +116,28 @@ def main():
     parser.add_argument("--seed", type=int, default=17)
     parser.add_argument("files", nargs="*")
     args = parser.parse_args()
-    problems = []
-    compared = decided = 0
-    for path in args.files:
-        c, d = compare(args.tampc, path, "", problems)
-        compared, decided = compared + c, decided + d
     rng = random.Random(args.seed)
     with tempfile.TemporaryDirectory() as work:
+        cases = [(path, "") for path in args.files]
         for i in range(args.random):
             text = program(rng, i)
             path = os.path.join(work, f"random{i}.tp")
             with open(path, "w") as f:
                 f.write(text)
-            c, d = compare(args.tampc, path, text, problems)
-            compared, decided = compared + c, decided + d
+            cases.append((path, text))
+        results = compare_each(args.tampc, cases, 5)
+        compared = sum(c for c, _, _ in results.values())
+        decided = sum(d for _, d, _ in results.values())
+        # Z3's limit is wall time, so a loaded machine leaves more obligations unknown, and too
+        # few decided fails the test (it did once, beside a build). Then the cases with an
+        # unknown are asked again with four times the time, and their second answers replace
+        # the first. A quiet machine decides enough at once, so only a loaded run pays for this.
+        if decided < compared * 3 // 4:
+            undecided = [(path, text) for path, text in cases if results[path][1] < results[path][0]]
+            results.update(compare_each(args.tampc, undecided, 20))
+            compared = sum(c for c, _, _ in results.values())
+            decided = sum(d for _, d, _ in results.values())
+        problems = [p for _, _, ps in results.values() for p in ps]
     return report(problems, compared, decided)
 
 
