@@ -27,7 +27,7 @@ ReplayState::ReplayState(const ast::Unit& unit, const WorldFunctions& world, con
       bool valued = initialCells<CheckValue>(decl->name, table.args, result, scene,
                                              [&](const std::vector<CheckValue>& args, CheckValue v) {
                                                if (table.dims.empty()) table.cells[args] = v;
-                                               else if (fits(table, args)) denseCell(table, args) = v;
+                                               else if (fits(table, args)) table.dense[denseIndex(table, args)] = v;
                                              });
       if (!valued) noValue.push_back(decl.get());
       if (auto p = physicalSymbol(decl->name, table.args, result)) physical_[*p] = decl.get();
@@ -73,16 +73,16 @@ void ReplayState::makeDense(Table& table) const {
   table.dense.assign(cells, table.zero);
 }
 
-CheckValue& ReplayState::denseCell(Table& table, const std::vector<CheckValue>& args) {
+std::size_t ReplayState::denseIndex(const Table& table, const std::vector<CheckValue>& args) {
   std::size_t index = 0;
   for (std::size_t i = 0; i < args.size(); ++i) index = index * table.dims[i] + args[i].index();
-  return table.dense[index];
+  return index;
 }
 
 CheckValue ReplayState::read(const ast::Decl* decl, const std::vector<CheckValue>& args) const {
   auto table = tables_.find(decl);
   if (table == tables_.end() || !fits(table->second, args)) return CheckValue::undefined();
-  if (!table->second.dims.empty()) return denseCell(table->second, args);
+  if (!table->second.dims.empty()) return table->second.dense[denseIndex(table->second, args)];
   auto cell = table->second.cells.find(args);
   return cell == table->second.cells.end() ? table->second.zero : cell->second;
 }
@@ -90,7 +90,7 @@ CheckValue ReplayState::read(const ast::Decl* decl, const std::vector<CheckValue
 void ReplayState::write(const ast::Decl* decl, const std::vector<CheckValue>& args, const CheckValue& value) {
   auto table = tables_.find(decl);
   if (table == tables_.end() || !fits(table->second, args)) return;
-  if (!table->second.dims.empty()) denseCell(table->second, args) = value;
+  if (!table->second.dims.empty()) table->second.dense[denseIndex(table->second, args)] = value;
   else table->second.cells[args] = value;
 }
 

@@ -62,11 +62,8 @@ class ReplayState {
     std::unordered_map<std::vector<CheckValue>, CheckValue, CellHash> cells;
   };
   bool fits(const Table& table, const std::vector<CheckValue>& args) const;
-  // The cell of `args` (which fit) in a dense table.
-  static CheckValue& denseCell(Table& table, const std::vector<CheckValue>& args);
-  static const CheckValue& denseCell(const Table& table, const std::vector<CheckValue>& args) {
-    return denseCell(const_cast<Table&>(table), args);
-  }
+  // The position of `args` (which fit) in a dense table's cells.
+  static std::size_t denseIndex(const Table& table, const std::vector<CheckValue>& args);
   void makeDense(Table& table) const;
 
   const WorldFunctions& world_;

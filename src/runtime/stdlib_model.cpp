@@ -87,7 +87,8 @@ void StdlibModel::preferLeastBlockingSlots(smt::GroundQuery& q, const std::vecto
     auto key = [&](const Value& v) -> std::size_t { return v.tag == Value::Tag::Entity ? blockedFree[v.index()] : 0; };
     // A stable counting sort: the keys are small (how many free slots one slot blocks), and a
     // comparison sort of every slot for every query was 3 % of a 1000-object run.
-    const auto& current = q.holes()[*q.findHole(h.name)].domain.values();
+    smt::HoleDomain& holeDomain = q.holes()[*q.findHole(h.name)].domain;
+    const auto& current = holeDomain.values();
     std::size_t maxKey = 0;
     for (const Value& v : current) maxKey = std::max(maxKey, key(v));
     std::vector<std::size_t> start(maxKey + 2, 0);
@@ -95,7 +96,7 @@ void StdlibModel::preferLeastBlockingSlots(smt::GroundQuery& q, const std::vecto
     for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
     std::vector<Value> sorted(current.size());
     for (const Value& v : current) sorted[start[key(v)]++] = v;
-    q.holes()[*q.findHole(h.name)].domain = std::move(sorted);
+    holeDomain = std::move(sorted);
   }
 }
 

@@ -436,6 +436,7 @@ class GroundQuery {
   bool indexing_ = true;
   IndexKeeper* keeper_ = nullptr;
   IndexKeeper ownKeeper_;  // without a keeper: the query's own
+  static std::uint64_t multisetKey(const IndexedShape& shape);
   const IndexKeeper::Entry& indexValues(const IndexedShape& shape);
   void contribute(const IndexedShape& shape, const Value& v, std::vector<Value>& out) const;
   std::vector<MemberSet> sets_;

@@ -4,7 +4,9 @@
 // `forall o: Object. !blocks(loc(o), s)`. Expanded, each costs one instance per object at every
 // use, and the finite search then evaluates every instance for every candidate slot: the cube of
 // the world's size over a run. Both depend on the objects only through the values of `loc`, so
-// each is one test of the other side against a set computed once per query from the state:
+// each is one test of the other side against a set of the function's values on the query's
+// state (its multiset kept between queries by an IndexKeeper and updated from the cells written
+// since, StateView::changesSince):
 //
 //   forall x. f(x) != T        T not in {f(x)}                    (undefined T: false)
 //   exists x. f(x) == T        T in {f(x)}                        (undefined T: false)
@@ -143,10 +145,11 @@ std::optional<GroundQuery::IndexedShape> GroundQuery::indexedShape(const Term& t
   return shape;
 }
 
-// The set of `shape`, computed once per query from the state; nothing when some f(x) is
-// undefined where the expansion would be false for it (the Values shapes).
-// With `once`, the values that exactly one element gives (for the updated shapes), tested
-// positively.
+// A shape's multiset by its function and what the set holds; its sets add `once` and `negate`.
+std::uint64_t GroundQuery::multisetKey(const IndexedShape& shape) {
+  return (static_cast<std::uint64_t>(shape.symbol) << 4) | (static_cast<std::uint64_t>(shape.kind) << 1);
+}
+
 // What element x contributes to the shape's multiset when f(x) is `v` (defined): the value
 // itself, or the slots it blocks (is blocked by).
 void GroundQuery::contribute(const IndexedShape& shape, const Value& v, std::vector<Value>& out) const {
@@ -164,7 +167,7 @@ void GroundQuery::contribute(const IndexedShape& shape, const Value& v, std::vec
 // say what changed since the keeper's entry was made (a search's state a segment later: a few
 // cells), else evaluated at every element. Both give the same multiset (test_ground_index).
 const IndexKeeper::Entry& GroundQuery::indexValues(const IndexedShape& shape) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(shape.symbol) << 4) | (static_cast<std::uint64_t>(shape.kind) << 1);
+  const std::uint64_t key = multisetKey(shape);
   IndexKeeper& keeper = keeper_ ? *keeper_ : ownKeeper_;
   const LookupFn fn{true, shape.symbol, shape.function->isBool()};
   const std::optional<StateToken> now = state_->token();
@@ -213,8 +216,7 @@ const IndexKeeper::Entry& GroundQuery::indexValues(const IndexedShape& shape) {
 // would be false for it (the Values shapes). With `once`, the values that exactly one element
 // gives (for the updated shapes), tested positively.
 const MemberSet* GroundQuery::indexedSet(const IndexedShape& shape, bool once) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(shape.symbol) << 4) | (once ? 8 : 0) |
-                            (static_cast<std::uint64_t>(shape.kind) << 1) | (shape.negate ? 1 : 0);
+  const std::uint64_t key = multisetKey(shape) | (once ? 8 : 0) | (shape.negate ? 1 : 0);
   if (auto it = indexCache_.find(key); it != indexCache_.end())
     return it->second == ~std::uint32_t{0} ? nullptr : &sets_[it->second];
   const IndexKeeper::Entry& all = indexValues(shape);

@@ -59,6 +59,14 @@ wp::Term builtin(frontend::Builtin b, std::vector<wp::Term> args, wp::Sort resul
                  static_cast<int>(b));
 }
 wp::Term slotHole() { return wp::hole("s", sort(BaseSort::Slot)); }
+// `in(?s, region)`, the region a variable that bindRegions binds.
+wp::Term slotIn(const char* region) {
+  return builtin(frontend::Builtin::In, {slotHole(), wp::var(region, sort(BaseSort::Region))}, wp::boolSort());
+}
+void bindRegions(smt::GroundQuery& q) {
+  q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
+  q.bindVar("table", Value::entity(BaseSort::Region, 0));
+}
 wp::Term free(wp::Term s) {
   return wp::forall({{"o", sort(BaseSort::Object)}},
                     wp::compare(wp::Kind::Ne, loc(wp::var("o", sort(BaseSort::Object))), s));
@@ -141,7 +149,7 @@ TEST_CASE("unary facts decide a slot without Z3; cores name the conflict") {
       q.addHole("s", sort(BaseSort::Slot));
       q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
       q.addConjunct(free(slotHole()), 0);
-      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 1);
+      q.addConjunct(slotIn("shelf"), 1);
       auto r = solver.solve(q);
       REQUIRE(r.status == smt::Status::Sat);
       CHECK(r.model[0] == Value::entity(BaseSort::Slot, 1));  // s1: free and on the shelf
@@ -151,11 +159,10 @@ TEST_CASE("unary facts decide a slot without Z3; cores name the conflict") {
       // Also on the table: conflicts with the shelf; the third conjunct is irrelevant.
       smt::GroundQuery q(view, state);
       q.addHole("s", sort(BaseSort::Slot));
-      q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
-      q.bindVar("table", Value::entity(BaseSort::Region, 0));
-      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 7);
+      bindRegions(q);
+      q.addConjunct(slotIn("shelf"), 7);
       q.addConjunct(wp::trueTerm(), 8);
-      q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("table", sort(BaseSort::Region))}, wp::boolSort()), 9);
+      q.addConjunct(slotIn("table"), 9);
       auto r = solver.solve(q);
       REQUIRE(r.status == smt::Status::Unsat);
       std::sort(r.core.begin(), r.core.end());
@@ -255,12 +262,11 @@ TEST_CASE("an Int hole that no conjunct of the subset reads is no empty sort") {
   smt::GroundQuery q(view, state);
   q.addHole("s", sort(BaseSort::Slot));
   q.addHole("n", wp::intSort());
-  q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
-  q.bindVar("table", Value::entity(BaseSort::Region, 0));
+  bindRegions(q);
   wp::Term n = wp::hole("n", wp::intSort());
   q.addConjunct(wp::compare(wp::Kind::Ge, n, wp::intConst(3)), 4);
-  q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("shelf", sort(BaseSort::Region))}, wp::boolSort()), 5);
-  q.addConjunct(builtin(frontend::Builtin::In, {slotHole(), wp::var("table", sort(BaseSort::Region))}, wp::boolSort()), 6);
+  q.addConjunct(slotIn("shelf"), 5);
+  q.addConjunct(slotIn("table"), 6);
   CHECK(smt::decideGround(q, {}, 1000).status == smt::GroundAnswer::Status::Sat);
   CHECK(smt::decideGround(q, {1}, 1000).status == smt::GroundAnswer::Status::Sat);
   CHECK(smt::decideGround(q, {1, 2}, 1000).status == smt::GroundAnswer::Status::Unsat);
