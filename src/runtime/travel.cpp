@@ -77,6 +77,8 @@ class Measurer {
 
   std::optional<Piece> pieceOf(const Segment& segment);
   bool straight(const Segment& segment, Piece& piece);
+  template <typename Add>
+  bool pickedCells(const Piece& piece, const std::vector<CellDomain>& open, const Term& target, Add add);
   void dropImpossibleBranches(Piece& piece, const std::vector<CellDomain>& open);
   bool loop(const std::vector<Segment>& segments, std::size_t& i, Piece& piece, LeastTravel& travel);
   bool loopEnds(const ForeachNode& loop, const std::vector<Value>& elements, const Term& element, Piece& piece,
@@ -258,16 +260,63 @@ bool Measurer::straight(const Segment& segment, Piece& piece) {
   if (!growth || !addLeast(*growth)) return false;
   stages_.push_back({segment.position, nullptr, least_});
   parts_.push_back({nullptr, *growth});
-  std::vector<std::pair<Cell, std::vector<Value>>> ends;
+  CellValues ends;
+  auto add = [&](const Cell& cell, const std::vector<Value>& values) {
+    std::vector<Value>& into = ends[cell];
+    for (const auto& v : values)
+      if (std::find(into.begin(), into.end(), v) == into.end()) into.push_back(v);
+  };
   for (const auto& target : piece.targets) {
-    if (auto cell = cellAt(target)) ends.emplace_back(*cell, endValues(piece.effects, piece.reqs, open, target));
-    else piece.updated.insert(target.name());
+    if (auto cell = cellAt(target)) {
+      auto values = endValues(piece.effects, piece.reqs, open, target);
+      if (values.empty()) return false;  // no choice runs the steps: not the bound's to say
+      add(*cell, values);
+    } else if (!pickedCells(piece, open, target, add)) {
+      piece.updated.insert(target.name());
+    }
   }
-  for (auto& [cell, values] : ends) {
-    if (values.empty()) return false;  // no choice runs the steps: not the bound's to say
-    setCell(cell, std::move(values));
-  }
+  for (auto& [cell, values] : ends) setCell(cell, std::move(values));
   for (const auto& name : piece.updated) unknownSymbol(*initial_.symbolId(name));
+  return true;
+}
+
+// A cell a hole picks (`loc(?held) := ?spot` where `?held == holding`): each value the holes in
+// its arguments can take under the piece's requirements names a cell that may be written, with
+// the values it may then hold; where several can, each may also keep its own. False, for the
+// caller to take every cell of the symbol as unknown, when an argument is neither a hole nor
+// ground, or the holes have too many values to ask about one by one.
+template <typename Add>
+bool Measurer::pickedCells(const Piece& piece, const std::vector<CellDomain>& open, const Term& target, Add add) {
+  constexpr std::size_t kMostCells = 64;  // each costs a few refutations
+  std::vector<Term> holes;
+  for (const auto& a : target.args()) {
+    if (wp::holes(a).empty()) continue;
+    wp::BaseSort base = a.sort().base;
+    bool entity = base != wp::BaseSort::Int && base != wp::BaseSort::Bool && base != wp::BaseSort::None &&
+                  base != wp::BaseSort::Error;
+    if (a.kind() != wp::Kind::Hole || a.sort().optional || !entity) return false;
+    if (std::find(holes.begin(), holes.end(), a) == holes.end()) holes.push_back(a);
+  }
+  std::size_t tuples = 1;
+  for (const auto& h : holes)
+    if ((tuples *= context_.view().entities(h.sort().base).size()) > kMostCells) return false;
+  std::vector<std::pair<Cell, std::vector<Value>>> written;
+  auto domainOf = [&](std::size_t i) -> const std::vector<Value>& { return context_.view().entities(holes[i].sort().base); };
+  smt::forEachTuple(holes.size(), domainOf, [&](std::span<const Value> tuple) {
+    Renaming fixed;
+    for (std::size_t i = 0; i < holes.size(); ++i)
+      fixed.holes[holes[i].name()] = context_.queries.constant(tuple[i], holes[i].sort());
+    std::vector<Requirement> reqs;
+    for (const auto& r : piece.reqs) reqs.push_back(Requirement{rename(r.term, fixed), r.label});
+    Term cell = rename(target, fixed);
+    auto values = endValues(rename(piece.effects, fixed), reqs, open, cell);
+    if (!values.empty()) written.emplace_back(*cellAt(cell), std::move(values));
+  });
+  if (written.empty()) return false;  // no choice runs the steps: the search says so, not the bound
+  for (const auto& [cell, values] : written) {
+    add(cell, values);
+    if (written.size() > 1) add(cell, valuesNow(cell));
+  }
   return true;
 }
 

@@ -64,9 +64,9 @@ namespace {
 // checks against BruteForce where the enumeration is still quick. Not every world is proved
 // within the rounds' backtrack limit (a deterministic limit, so the counts below are too): where
 // the optimizer stops, its plan and its lower bound must still bracket the least travel.
-void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count, int worlds, int minProved) {
+void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count, int worlds, int minAnswered) {
   testing::Rng rng(seed);
-  int proved = 0;
+  int answered = 0;
   for (int i = 0; i < worlds; ++i) {
     testing::RandomWorld w = testing::generate(rng, count);
     std::optional<std::int64_t> least = testing::LeastTravelDp(w, outline).leastTravel();
@@ -81,6 +81,7 @@ void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count
     CAPTURE(answer.problems);
     if (answer.kind == runtime::PlanOutcome::Kind::Unknown) continue;  // the first round's limit
     CHECK((answer.kind == runtime::PlanOutcome::Kind::Found) == least.has_value());
+    if (answer.kind == runtime::PlanOutcome::Kind::NoPlan && !least) ++answered;  // proved: no plan at all
     if (answer.kind != runtime::PlanOutcome::Kind::Found || !least) continue;
     CHECK(answer.checkerAccepts);
     REQUIRE(answer.optimality);
@@ -88,10 +89,10 @@ void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count
     CHECK(answer.total >= *least);
     if (!answer.optimality->optimal) continue;
     CHECK(answer.total == *least);
-    ++proved;
+    ++answered;
   }
-  MESSAGE("proved " << proved << " of " << worlds);
-  CHECK(proved >= minProved);
+  MESSAGE("answered " << answered << " of " << worlds);
+  CHECK(answered >= minAnswered);
 }
 }  // namespace
 

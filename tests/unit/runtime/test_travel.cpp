@@ -142,6 +142,76 @@ TEST_CASE("least travel: exact on a line of bases, per loop and per element") {
   CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
 }
 
+// kLine with a slot at b0, a third slot in the machine and the storage, and o2 held at the start:
+// the shipped outline's put-down `place(?held, ?spot, ?p0) where ?held == holding` writes
+// `loc(?held)`, a cell a hole picks. Only o2 can be it, so o0 and o1 stay where they are and o2
+// may lie on any free, clear slot (s0 for nothing, the machine for 6, the storage for 10; the
+// bound takes the least of each part apart). Packing: o0 later 3->1->3 = 10, o1 6, o2 0 (it may
+// already lie in the machine); the first from b0 is o0 at 1 + 5, 4 less: 12. Storing, 3 objects:
+// 8 each, the first 4 less: 20. Bound 32; the best plan drives 42 (o2 to s0, then o2 first:
+// 6 + 10 + 6; or o2 straight into the machine: 6 + 10 + 6). Taking every `loc` cell as unknown
+// instead, as before, gave every packing iteration 0.
+const char* kLineHeld = R"(domain line {
+  region surface;
+  region machine;
+  region storage;
+  base b0 in surface;
+  base b1 in surface;
+  base b2 in surface;
+  base b3 in machine;
+  base b4 in storage;
+  slot s0 at b0;
+  slot s1 at b1;
+  slot s2 at b2;
+  slot m0 at b3;
+  slot m1 at b3;
+  slot m2 at b3;
+  slot t0 at b4;
+  slot t1 at b4;
+  slot t2 at b4;
+  path b0 -- b1 length 1;
+  path b1 -- b2 length 2;
+  path b2 -- b3 length 3;
+  path b3 -- b4 length 4;
+}
+scene line of line {
+  robot at b0;
+  object o0 at s1 size 1 waiting;
+  object o1 at s2 size 2 waiting;
+  object o2 held size 3 waiting;
+}
+)";
+
+TEST_CASE("least travel: a held object's put-down writes only its own cell") {
+  const char* shipped = "outlines/pack_process_store.tp";
+  Prepared p(shipped, kLineHeld, 100, true);
+  Parts parts(p);
+  auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+  REQUIRE(travel);
+  CHECK(travel->total == 32);
+  const auto* packing = std::get_if<runtime::ForeachNode>(&p.program().body[1].node);
+  REQUIRE(packing);
+  REQUIRE(travel->loops.count(packing));
+  smt::Value o0 = entity(p, wp::BaseSort::Object, "o0"), o1 = entity(p, wp::BaseSort::Object, "o1"),
+             o2 = entity(p, wp::BaseSort::Object, "o2");
+  using Costs = std::vector<std::pair<smt::Value, std::int64_t>>;
+  CHECK(travel->loops.at(packing).later == Costs{{o0, 10}, {o1, 6}, {o2, 0}});
+  CHECK(travel->loops.at(packing).firstExtra == -4);
+
+  // Sound: the search on its own (no bound) finds 42 and nothing under it.
+  runtime::PlanOptions options;
+  options.boundTravel = false;
+  Prepared best(shipped, kLineHeld, 42, true);
+  auto outcome = runtime::planIncremental(best.program(), *best.prepared->view, best.initial(),
+                                          best.prepared->bindings, options, best.sources);
+  REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(outcome.plan.totalLength() == 42);
+  Prepared below(shipped, kLineHeld, 41, true);
+  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
+                                       below.prepared->bindings, options, below.sources);
+  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+}
+
 TEST_CASE("travelExceeds: no plan below the least travel, nothing at it") {
   for (std::int64_t max : {23, 24, 25, 5}) {
     CAPTURE(max);
@@ -253,11 +323,18 @@ void boundNeverAboveOptimum(Outline outline, const std::string& path, std::uint6
 }  // namespace
 
 TEST_CASE("least travel on random worlds: never more than the shortest plan the brute force finds") {
-  // With this seed 21 of the 80 worlds have a plan and are measured, with either outline; the
-  // bound equals the shortest plan on 18 (pack_process_store) and 17 (thesis.tp; 16 before the
-  // first iteration was measured under the size rule) of them.
+  // With this seed 21 of the 80 worlds have a plan and are measured, with every outline; the
+  // bound equals the shortest plan on 18 (pack_process_store without its put-down), 19 (the
+  // shipped one) and 17 (thesis.tp; 16 before the first iteration was measured under the size
+  // rule) of them.
   int compared = 0, tight = 0;
   boundNeverAboveOptimum(Outline::PackProcessStore, kPack, 20261219, compared, tight);
+  CAPTURE(tight);
+  CHECK(compared >= 20);
+  CHECK(tight >= compared / 2);
+  // The shipped outline begins with the put-down of a held object (a cell a hole picks).
+  compared = tight = 0;
+  boundNeverAboveOptimum(Outline::PackProcessStore, "outlines/pack_process_store.tp", 20261219, compared, tight);
   CAPTURE(tight);
   CHECK(compared >= 20);
   CHECK(tight >= compared / 2);
