@@ -16,6 +16,9 @@ struct Work {
   std::vector<GId> roots;                 // one per conjunct of the subset
   std::vector<std::optional<GId>> defs;   // per hole: the term that defines it
   std::vector<HoleDomain> domains;
+  // Per conjunct: whether the answer so far used it (a definition, a domain it narrowed). What
+  // was never used can be dropped without changing the answer (GroundAnswer::involved).
+  std::vector<bool> used;
 };
 
 bool mentions(const GNode& n, std::uint32_t hole) {
@@ -35,6 +38,7 @@ void eliminateDefinitions(Work& w) {
         if (h.kind != GKind::Hole || w.defs[h.a] || w.q.holes()[h.a].keep || mentions(w.q.node(other), h.a)) continue;
         std::uint32_t hole = h.a;
         w.defs[hole] = other;
+        w.used[i] = true;
         for (std::size_t j = 0; j < w.roots.size(); ++j)
           if (j != i) w.roots[j] = w.q.substitute(w.roots[j], hole, other);
         for (auto& def : w.defs)
@@ -234,10 +238,25 @@ struct Search {
   }
 };
 
-// The answer that conjunct `i` of the subset (alone) is refuted.
-GroundAnswer refutedAt(std::size_t i) {
+// The subset is refuted, and these conjuncts refute it: those the answer used, and `also`.
+GroundAnswer refutedBy(const Work& w, const std::vector<std::size_t>& also) {
   GroundAnswer answer;
   answer.status = GroundAnswer::Status::Unsat;
+  if (w.q.hasOpenCells()) {  // not followed through the search over open cells: all of them
+    answer.involved.resize(w.roots.size());
+    std::iota(answer.involved.begin(), answer.involved.end(), 0);
+    return answer;
+  }
+  std::vector<bool> in = w.used;
+  for (std::size_t i : also) in[i] = true;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in[i]) answer.involved.push_back(i);
+  return answer;
+}
+
+// The answer that conjunct `i` of the subset is refuted (with the domains narrowed so far).
+GroundAnswer refutedAt(const Work& w, std::size_t i) {
+  GroundAnswer answer = refutedBy(w, {i});
   answer.failed = {i};
   return answer;
 }
@@ -246,7 +265,7 @@ GroundAnswer refutedAt(std::size_t i) {
 std::optional<GroundAnswer> refuteConstants(const Work& w) {
   for (std::size_t i = 0; i < w.roots.size(); ++i) {
     const GNode& n = w.q.node(w.roots[i]);
-    if (n.kind == GKind::Const && !n.value.isTrue()) return refutedAt(i);
+    if (n.kind == GKind::Const && !n.value.isTrue()) return refutedAt(w, i);
   }
   return std::nullopt;
 }
@@ -282,7 +301,7 @@ std::optional<GroundAnswer> propagate(Work& w, std::vector<std::size_t>& multi, 
       if (applied[i]) continue;
       const GNode& n = w.q.node(w.roots[i]);
       if (n.kind == GKind::Const) {
-        if (!n.value.isTrue()) return refutedAt(i);
+        if (!n.value.isTrue()) return refutedAt(w, i);
         applied[i] = true;
         continue;
       }
@@ -290,10 +309,10 @@ std::optional<GroundAnswer> propagate(Work& w, std::vector<std::size_t>& multi, 
       bool overInt = std::any_of(n.holes.begin(), n.holes.end(), [&](std::uint32_t h) { return !holes[h].finite; });
       if (n.holes.size() == 1 && !overInt) {
         std::uint32_t h = n.holes[0];
-        progress = filterUnary(w, i, h) || progress;
+        if (filterUnary(w, i, h)) progress = w.used[i] = true;  // one that narrows nothing is implied
         applied[i] = true;
         needed[h] = true;
-        if (w.domains[h].empty()) return refutedAt(i);
+        if (w.domains[h].empty()) return refutedAt(w, i);
         continue;
       }
       multi.push_back(i);
@@ -375,7 +394,7 @@ GroundAnswer leftForZ3(const Work& w) {
 
 GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& subset, std::size_t effortLimit) {
   const auto& holes = query.holes();
-  Work w{query, {}, std::vector<std::optional<GId>>(holes.size()), {}};
+  Work w{query, {}, std::vector<std::optional<GId>>(holes.size()), {}, std::vector<bool>(subset.size(), false)};
   for (std::size_t i : subset) w.roots.push_back(query.conjuncts()[i].root);
   if (auto decided = refuteConstants(w)) return std::move(*decided);  // step 1
   eliminateDefinitions(w);                                           // step 2
@@ -391,16 +410,33 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
   planSearch(search, multi, needed);
   bool found = query.hasOpenCells() ? !search.runDynamic(multi) : search.run(0);
   if (found) return modelOf(search);
-  GroundAnswer answer;
   if (search.exhausted) return leftForZ3(w);  // too large for this search
-  answer.status = GroundAnswer::Status::Unsat;
+  GroundAnswer answer = refutedBy(w, multi);
   answer.failed = multi;
   return answer;
 }
 
-std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit) {
+std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit,
+                                      std::vector<std::size_t> refutedAlready) {
+  // Unsat is monotone: a trial that holds a set already refuted is refuted without a decision.
+  // Each decision of an unsat trial is an exhaustive search, and most trials of a long subset
+  // (a segment's requirements and the nogoods learned there) hold what refuted the first one.
+  std::vector<std::vector<std::size_t>> refuted;
+  if (!refutedAlready.empty()) refuted.push_back(std::move(refutedAlready));
+  std::vector<bool> inTrial(query.conjuncts().size(), false);
   minimizeByDeletion(subset, [&](const std::vector<std::size_t>& trial) {
-    return decideGround(query, trial, effortLimit).status == GroundAnswer::Status::Unsat;
+    for (std::size_t i : trial) inTrial[i] = true;
+    bool known = std::any_of(refuted.begin(), refuted.end(), [&](const std::vector<std::size_t>& set) {
+      return std::all_of(set.begin(), set.end(), [&](std::size_t i) { return inTrial[i]; });
+    });
+    for (std::size_t i : trial) inTrial[i] = false;
+    if (known) return true;
+    GroundAnswer answer = decideGround(query, trial, effortLimit);
+    if (answer.status != GroundAnswer::Status::Unsat) return false;
+    std::vector<std::size_t> set;
+    for (std::size_t i : answer.involved) set.push_back(trial[i]);
+    refuted.push_back(std::move(set));
+    return true;
   });
   return subset;
 }

@@ -22,6 +22,9 @@ struct GroundAnswer {
   Status status = Status::TooLarge;
   std::vector<Value> model;         // Sat: a value per hole of the query
   std::vector<std::size_t> failed;  // Unsat: indices (into the subset) that propagation refuted
+  // Unsat: indices (into the subset) of conjuncts that are unsatisfiable on their own: what the
+  // decision used (definitions, domains narrowed, the conjunct refuted or those searched).
+  std::vector<std::size_t> involved;
   // TooLarge: what propagation left, for Z3: one root per conjunct of the subset (after the
   // defined holes were replaced), the narrowed domains, and each defined hole's definition.
   std::vector<GId> roots;
@@ -34,6 +37,9 @@ GroundAnswer decideGround(GroundQuery& query, const std::vector<std::size_t>& su
 
 // Shrinks an unsatisfiable subset to a minimal one (no conjunct can be dropped), by deletion
 // from the last conjunct to the first, so that the earliest requirements are kept.
-std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit);
+// `refutedAlready` (conjunct indices) is a set known to be unsatisfiable, if any: a trial that
+// holds it, or holds what refuted an earlier trial, is not decided again.
+std::vector<std::size_t> minimizeCore(GroundQuery& query, std::vector<std::size_t> subset, std::size_t effortLimit,
+                                      std::vector<std::size_t> refutedAlready = {});
 
 }  // namespace tampc::smt

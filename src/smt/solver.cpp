@@ -32,11 +32,18 @@ SolveResult Solver::solve(GroundQuery& query) {
   if (answer.status == GroundAnswer::Status::Unsat) {
     // Start the minimisation from what propagation refuted, when that alone is refuted.
     std::vector<std::size_t> start = all;
-    if (!answer.failed.empty() && decideGround(query, answer.failed, effort).status == GroundAnswer::Status::Unsat)
-      start = answer.failed;
+    std::vector<std::size_t> refuted = answer.involved;  // `all` is the identity
+    if (!answer.failed.empty()) {
+      GroundAnswer failed = decideGround(query, answer.failed, effort);
+      if (failed.status == GroundAnswer::Status::Unsat) {
+        start = answer.failed;
+        refuted.clear();
+        for (std::size_t i : failed.involved) refuted.push_back(start[i]);
+      }
+    }
     SolveResult result;
     result.status = Status::Unsat;
-    for (std::size_t i : minimizeCore(query, start, effort)) result.core.push_back(query.conjuncts()[i].label);
+    for (std::size_t i : minimizeCore(query, start, effort, refuted)) result.core.push_back(query.conjuncts()[i].label);
     return result;
   }
   return solveWithZ3(query, answer);
