@@ -6,6 +6,8 @@
 #include <limits>
 #include <set>
 
+#include "frontend/builtins.h"
+#include "runtime/assignment.h"
 #include "runtime/explain.h"
 #include "smt/tuples.h"
 #include "wp/arith.h"
@@ -88,9 +90,10 @@ class Measurer {
   void unknownSymbol(std::size_t symbol);
   std::vector<CellDomain> openCells(const CellValues& overrides) const;
   std::optional<Cell> cellAt(const Term& target) const;
+  Cell elementCell(const Term& target, const Term& element, const Value& x) const;
   std::vector<Value> valuesNow(const Cell& cell) const;
   std::optional<std::int64_t> leastGrowth(const gcl::Block& effects, const std::vector<Requirement>& reqs,
-                                          const std::vector<CellDomain>& open);
+                                          const std::vector<CellDomain>& open, std::int64_t atLeast = 0);
   std::optional<std::int64_t> firstGrowth(const gcl::Block& own, const std::vector<Requirement>& reqs,
                                           const Renaming& fixed, const std::vector<CellDomain>& open);
   static constexpr std::int64_t kCannotStart = -1;
@@ -106,6 +109,24 @@ class Measurer {
                                                              const std::vector<CellDomain>& atStart);
   std::vector<Value> endValues(const gcl::Block& effects, const std::vector<Requirement>& reqs,
                                const std::vector<CellDomain>& open, const Term& target);
+  // What the loop's least-travel measure knows when it asks whether its iterations each take a
+  // slot of their own (matchedLeast).
+  struct LoopFacts {
+    const ForeachNode& loop;
+    const std::vector<Value>& elements;
+    const Term& element;
+    const Piece& piece;
+    const std::vector<std::pair<Term, std::vector<Value>>>& elementEnds;
+    const CellValues& atStart;
+    const CellValues& atEnd;
+    const std::vector<FirstCandidate>& candidates;  // in the order of `elements`
+  };
+  struct Matched {
+    std::int64_t least = 0;
+    Term target;  // whose values must end apart (endsApart) for `least` to hold
+  };
+  std::optional<Matched> matchedLeast(const LoopFacts& facts, LeastTravel::Loop& costs);
+  bool endsApart(const LoopFacts& facts, const Term& target);
   bool addLeast(std::int64_t growth) { return wp::addTo(least_, growth); }
 
   SearchContext& context_;
@@ -157,6 +178,14 @@ std::optional<Cell> Measurer::cellAt(const Term& target) const {
   return cell;
 }
 
+// The cell a loop's element target (`loc(o)`) names for element `x`.
+Cell Measurer::elementCell(const Term& target, const Term& element, const Value& x) const {
+  Cell cell{*initial_.symbolId(target.name()), {}};
+  GroundQuery q = context_.queries.make(state_);
+  for (const auto& a : target.args()) cell.args.push_back(a == element ? x : q.evaluate(a));
+  return cell;
+}
+
 std::vector<Value> Measurer::valuesNow(const Cell& cell) const {
   auto it = unsure_.find(cell);
   return it != unsure_.end() ? it->second : std::vector<Value>{state_.read(cell.symbol, cell.args)};
@@ -164,9 +193,10 @@ std::vector<Value> Measurer::valuesNow(const Cell& cell) const {
 
 // The least growth of the measured variable over `effects`, under `reqs`, from any state the
 // open cells allow: the smallest k for which some choice keeps it below k + 1, by doubling and
-// bisection. Nothing when it may shrink or no bound is found.
+// bisection from `atLeast`, a growth known not to be beaten (0: it is asked whether it may
+// shrink). Nothing when it may shrink or no bound is found.
 std::optional<std::int64_t> Measurer::leastGrowth(const gcl::Block& effects, const std::vector<Requirement>& reqs,
-                                                  const std::vector<CellDomain>& open) {
+                                                  const std::vector<CellDomain>& open, std::int64_t atLeast) {
   const Term measured = wp::stateVar(bound_.symbol, wp::Sort{wp::BaseSort::Int, false});
   auto grows = [&](std::int64_t below) {  // whether some choice ends it below `below`
     wp::WpContext ctx;
@@ -174,12 +204,12 @@ std::optional<std::int64_t> Measurer::leastGrowth(const gcl::Block& effects, con
     all.push_back({wp::wp(effects, wp::compare(wp::Kind::Lt, measured, wp::intConst(below)), ctx), label_});
     return !context_.refuter.unsatisfiable(state_, open, all, kPreflightBudget);
   };
-  if (grows(0)) return std::nullopt;
-  std::int64_t low = 0, high = 1;  // not below `low`; below `high` once found
+  if (atLeast == 0 && grows(0)) return std::nullopt;
+  std::int64_t low = atLeast, high = atLeast + 1;  // not below `low`; below `high` once found
   while (!grows(high)) {
-    if (high > std::numeric_limits<std::int64_t>::max() / 4) return std::nullopt;
+    if (high - atLeast > std::numeric_limits<std::int64_t>::max() / 4 - atLeast) return std::nullopt;
     low = high;
-    high *= 2;
+    high = atLeast + 2 * (high - atLeast);
   }
   while (high - low > 1) {
     std::int64_t mid = low + (high - low) / 2;
@@ -430,10 +460,20 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     c.ownExtra = *extra;
     candidates.push_back(std::move(c));
   }
+  // Before leastFirstExtra reorders the candidates.
+  LoopFacts facts{*loop, elements, *element, piece, elementEnds, atStart, atEnd, candidates};
+  std::optional<Matched> matched = matchedLeast(facts, costs);
   auto firstExtra = leastFirstExtra(candidates, piece.reqs, openCells(atStart));
   if (!firstExtra) return false;
   costs.firstExtra = firstExtra->value_or(0);
-  if (!wp::addTo(later, costs.firstExtra) || !addLeast(later)) return false;
+  if (!wp::addTo(later, costs.firstExtra)) return false;
+  // The one costly question last, and only when its answer would raise the bound.
+  if (matched && matched->least > later && endsApart(facts, matched->target)) {
+    later = matched->least;
+  } else {
+    costs.ends.clear();  // the sum of each element's least is as strong
+  }
+  if (!addLeast(later)) return false;
   stages_.push_back({std::nullopt, loop, least_});
   parts_.push_back({loop, later});
   for (auto& [cell, values] : atEnd) {
@@ -442,16 +482,142 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
   }
   for (const auto& [target, values] : elementEnds) {
     if (values.empty()) return false;
-    for (const auto& x : elements) {
-      Cell cell{*initial_.symbolId(target.name()), {}};
-      for (const auto& a : target.args())
-        cell.args.push_back(a == *element ? x : context_.queries.make(state_).evaluate(a));
-      setCell(cell, values);
-    }
+    for (const auto& x : elements) setCell(elementCell(target, *element, x), values);
   }
   if (auto remaining = initial_.symbolId(loop->remaining)) state_.fill(*remaining, Value::boolean(false));
   i = end;
   return true;
+}
+
+// The loop's least when each iteration leaves its element on a slot no other object holds (so no
+// two end on one slot), and the bases (the finest class of slots a world function gives) have
+// fewer slots than elements: each element costs at least its least for ending at a base, and
+// the least-cost assignment of elements to bases within their slot counts (assignment.h) bounds
+// the later iterations; the first, from the loop's start, costs at least its own least, and
+// without it the others cost at least the assignment less its part and the cheapest refill of
+// its base. Nothing when it does not apply or cannot be measured: the sum of each element's
+// least still holds.
+std::optional<Measurer::Matched> Measurer::matchedLeast(const LoopFacts& facts, LeastTravel::Loop& costs) {
+  constexpr std::size_t kMostPairs = 4096;  // elements x bases, each a bisection of refutations
+  const auto& view = context_.view();
+  for (const auto& [target, values] : facts.elementEnds) {
+    wp::BaseSort sort = target.sort().base;
+    if (sort == wp::BaseSort::Int || sort == wp::BaseSort::Bool || values.empty()) continue;
+    if (std::any_of(values.begin(), values.end(), [](const Value& v) { return v.tag != Value::Tag::Entity; })) continue;
+    auto chains = entityChains(sort);
+    if (chains.empty()) continue;
+    const std::vector<frontend::Builtin>& chain = chains.back();  // the finest classes
+    std::vector<Value> classes;
+    std::vector<std::size_t> capacity;
+    for (const auto& v : values) {
+      Value c = applyChain(view, v, chain);
+      auto it = std::find(classes.begin(), classes.end(), c);
+      if (it == classes.end()) {
+        classes.push_back(c);
+        capacity.push_back(0);
+        it = classes.end() - 1;
+      }
+      ++capacity[static_cast<std::size_t>(it - classes.begin())];
+    }
+    const std::size_t n = facts.elements.size();
+    if (std::all_of(capacity.begin(), capacity.end(), [&](std::size_t c) { return c >= n; })) continue;
+    if (n * classes.size() > kMostPairs) continue;
+    // The class term of the target's value at the end: `base(loc(o))`.
+    Term classOf = target;
+    wp::BaseSort classSort = sort;
+    for (auto fn : chain) {
+      const auto& info = frontend::builtinInfo(fn);
+      classSort = info.result;
+      classOf = wp::app(wp::SymbolKind::Builtin, std::string(info.name), {classOf}, wp::Sort{classSort, false},
+                        static_cast<int>(fn));
+    }
+    // Per element and base: its least as a later iteration (from an iteration's end) and as the
+    // first (from the loop's start), each ending at that base; kNoClass where it cannot.
+    auto later = openCells(facts.atEnd), first = openCells(facts.atStart);
+    std::vector<std::vector<std::int64_t>> matrix(n, std::vector<std::int64_t>(classes.size(), kNoClass));
+    std::vector<std::vector<std::int64_t>> firsts = matrix;
+    for (std::size_t i = 0; i < n; ++i) {
+      const FirstCandidate& c = facts.candidates[i];
+      std::vector<Requirement> own =
+          ownRequirements(facts.piece.reqs, c.fixed, facts.loop.sort.base, c.fixed.holes.begin()->second);
+      for (std::size_t j = 0; j < classes.size(); ++j) {
+        wp::WpContext ctx;
+        std::vector<Requirement> reqs = own;
+        Term at = wp::eq(rename(classOf, c.fixed), context_.queries.constant(classes[j], wp::Sort{classSort, false}));
+        reqs.push_back({wp::wp(c.own, at, ctx), label_});
+        for (auto [open, atLeast, into] : {std::tuple{&later, c.rest, &matrix}, std::tuple{&first, c.rest + c.ownExtra, &firsts}}) {
+          if (context_.refuter.unsatisfiable(state_, *open, reqs, kPreflightBudget)) continue;  // cannot end there
+          auto growth = leastGrowth(c.own, reqs, *open, atLeast);
+          if (!growth) return std::nullopt;
+          (*into)[i][j] = *growth;
+        }
+      }
+    }
+    auto assigned = leastAssignment(matrix, capacity);
+    if (!assigned) return std::nullopt;
+    // With f first, ending at base j: the others cost at least the assignment with f held to j
+    // (no less than the assignment's least) less f's part there; where f cannot end at j as a
+    // later iteration, the assignment without f (its least less f's part plus the refill).
+    std::optional<std::int64_t> least;
+    for (std::size_t f = 0; f < n; ++f) {
+      const std::size_t at = assigned->of[f];
+      const std::int64_t without = assigned->total - matrix[f][at] + assigned->refill[at];
+      for (std::size_t j = 0; j < classes.size(); ++j) {
+        if (firsts[f][j] == kNoClass) continue;
+        auto bound = wp::checkedAdd(firsts[f][j], matrix[f][j] == kNoClass ? without : assigned->total - matrix[f][j]);
+        if (!bound) return std::nullopt;
+        least = std::min(least.value_or(*bound), *bound);
+      }
+    }
+    if (!least) return std::nullopt;  // no element can go first: not this bound's to say
+    costs.ends.clear();
+    for (std::size_t j = 0; j < classes.size(); ++j) costs.ends.emplace_back(classes[j], capacity[j]);
+    costs.endsChain = std::string(frontend::builtinInfo(chain.back()).name);
+    costs.endsLeast = assigned->total;
+    for (const auto& row : matrix)
+      for (auto v : row)
+        if (v != kNoClass) {
+          costs.endsLow = std::min(costs.endsLow.value_or(v), v);
+          costs.endsHigh = std::max(costs.endsHigh.value_or(v), v);
+        }
+    return Matched{*least, target};
+  }
+  return std::nullopt;
+}
+
+// Whether no iteration can end with its element's `target` cell (`loc(o)`) equal to another
+// object's, from any state in which an iteration can start: the other elements' cells open with
+// what they held before the loop and what an iteration may leave in them.
+bool Measurer::endsApart(const LoopFacts& facts, const Term& target) {
+  CellValues starts = facts.atStart;
+  auto addTo = [](std::vector<Value>& into, const std::vector<Value>& values) {
+    for (const auto& v : values)
+      if (std::find(into.begin(), into.end(), v) == into.end()) into.push_back(v);
+  };
+  for (const auto& [cell, values] : facts.atEnd) addTo(starts[cell], values);
+  // Every element's cells as before the loop or as its iteration may leave them, and whether it
+  // is still to come.
+  for (const auto& [t, ends] : facts.elementEnds)
+    for (const auto& y : facts.elements) {
+      Cell cell = elementCell(t, facts.element, y);
+      std::vector<Value> values = valuesNow(cell);
+      addTo(values, ends);
+      starts[cell] = std::move(values);
+    }
+  if (auto remaining = initial_.symbolId(facts.loop.remaining))
+    for (const auto& y : facts.elements) starts[Cell{*remaining, {y}}] = {Value::boolean(true), Value::boolean(false)};
+  auto open = openCells(starts);
+  // One question for every element at once: the element hole is left to the solver.
+  const wp::Sort sort = facts.loop.sort;
+  const Term other = wp::var("other#", sort);  // no outline variable can be named so
+  Renaming toOther;
+  toOther.holes[facts.element.name()] = other;
+  Term shared = wp::exists({{other.name(), sort}}, wp::mkAnd(wp::compare(wp::Kind::Ne, other, facts.element),
+                                                             wp::eq(rename(target, toOther), target)));
+  wp::WpContext ctx;
+  std::vector<Requirement> reqs = facts.piece.reqs;
+  reqs.push_back({wp::wp(facts.piece.effects, shared, ctx), label_});
+  return context_.refuter.unsatisfiable(state_, open, reqs, kAnalysisBudget);
 }
 
 std::optional<LeastTravel> Measurer::measure(const std::vector<Segment>& segments, LeastTravel travel) {
@@ -515,8 +681,21 @@ std::string travelTerms(const SearchContext& context, const LeastTravel& travel,
     std::string each = low->second == high->second ? fmt::format("each at least {}", low->second)
                                                    : fmt::format("each at least {} to {} by its element", low->second,
                                                                  high->second);
-    if (costs.firstExtra > 0) each += fmt::format(", the first {} more", costs.firstExtra);
-    if (costs.firstExtra < 0) each += fmt::format(", the first {} less", -costs.firstExtra);
+    std::int64_t firstExtra = costs.firstExtra;
+    if (!costs.ends.empty()) {  // the assignment to bases (matchedLeast) is the stronger
+      std::string slots;
+      for (const auto& [base, count] : costs.ends)
+        slots += slots.empty() ? fmt::format("{} slots at {}", count, context.view().name(base))
+                               : fmt::format(", {} at {}", count, context.view().name(base));
+      each = costs.endsLow == costs.endsHigh
+                 ? fmt::format("each at least {}", *costs.endsLow)
+                 : fmt::format("each at least {} to {} by its element and the {} it ends at", *costs.endsLow,
+                               *costs.endsHigh, costs.endsChain);
+      each += fmt::format(", with no two on one slot ({})", slots);
+      firstExtra = part.least - costs.endsLeast;
+    }
+    if (firstExtra > 0) each += fmt::format(", the first {} more", firstExtra);
+    if (firstExtra < 0) each += fmt::format(", the first {} less", -firstExtra);
     std::size_t n = costs.later.size();
     terms.push_back(fmt::format("{} in the {} iteration{} of {}, {}", part.least, n, n == 1 ? "" : "s",
                                 loopPlace(part.loop->title, part.loop->span, context.sources), each));

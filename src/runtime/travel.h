@@ -44,6 +44,14 @@ struct LeastTravel {
     std::vector<std::pair<smt::Value, std::int64_t>> later;
     std::int64_t after = 0;
     std::int64_t firstExtra = 0;  // the first iteration's least cost minus its element's later one
+    // When each iteration takes a slot of its own and the bases have too few for every element
+    // to take its cheapest (travel.cpp, matchedLeast): the bases with their slots, which world
+    // function gives the classes (`base`), the assignment's least and its costs' range. Empty
+    // when the sum of each element's least is as strong.
+    std::vector<std::pair<smt::Value, std::size_t>> ends;
+    std::string endsChain;
+    std::int64_t endsLeast = 0;
+    std::optional<std::int64_t> endsLow, endsHigh;
   };
   std::map<const ForeachNode*, Loop> loops;
   std::unordered_map<Position, std::int64_t, PositionHash> afterSegment;

@@ -57,19 +57,30 @@ struct RandomWorld {
 };
 
 // `objects` bounds the number of objects (at least one free slot stays for each above four).
+// `split`: the machine and the storage have two bases each with one or two slots, and the
+// objects start on a fifth base (a surface), so a region's nearest base often cannot take every
+// object (the least travel's assignment to bases, travel.cpp).
 struct ObjectCount {
   int least = 1, most = 3;
+  bool split = false;
 };
 
 inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
   static const char* const kRegionNames[] = {"machine", "storage", "surface"};
   RandomWorld w;
-  int bases = rng.range(2, 4);
-  for (int b = 0; b < bases; ++b) w.baseRegion.push_back(b < 2 ? b : rng.range(0, 2));
-  int slots = count.most <= 3 ? rng.range(4, 8) : rng.range(2 * count.most + 1, 2 * count.most + 2);
+  int bases = count.split ? 5 : rng.range(2, 4);
+  for (int b = 0; b < bases; ++b) w.baseRegion.push_back(count.split ? (b < 4 ? b % 2 : 2) : b < 2 ? b : rng.range(0, 2));
+  if (count.split) {
+    for (int b = 0; b < 4; ++b)
+      for (int k = rng.range(1, 2); k > 0; --k) w.slotBase.push_back(b);
+    for (int k = 0; k < count.most; ++k) w.slotBase.push_back(4);
+  }
+  int slots = count.split ? static_cast<int>(w.slotBase.size())
+              : count.most <= 3 ? rng.range(4, 8)
+                                : rng.range(2 * count.most + 1, 2 * count.most + 2);
   // With more than three objects the machine (b0) and the storage (b1) get a slot per object
   // first, or few worlds have room for them all.
-  for (int s = 0; s < slots; ++s)
+  for (int s = static_cast<int>(w.slotBase.size()); s < slots; ++s)
     w.slotBase.push_back(count.most > 3 && s < 2 * count.most ? s % 2 : rng.range(0, bases - 1));
 
   std::ostringstream text;
@@ -83,7 +94,8 @@ inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
   for (int a = 0; a < bases; ++a)
     for (int b = a + 1; b < bases; ++b)
       // With more than three objects the bases form a chain at least, or few worlds have a plan.
-      for (int copies = 0; copies < 2 && ((copies == 0 && count.most > 3 && b == a + 1) || rng.chance(copies == 0 ? 65 : 15));
+      for (int copies = 0;
+           copies < 2 && ((copies == 0 && (count.most > 3 || count.split) && b == a + 1) || rng.chance(copies == 0 ? 65 : 15));
            ++copies) {  // parallel paths too
         int length = rng.range(1, 5);
         text << "  path b" << a << " -- b" << b << " length " << length << ";\n";
@@ -98,7 +110,7 @@ inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
   w.blocks.assign(slots, std::vector<bool>(slots, false));
   for (int a = 0; a < slots; ++a)
     for (int b = 0; b < slots; ++b)
-      if (a != b && rng.chance(count.most <= 3 ? 12 : 5)) {
+      if (a != b && rng.chance(count.most <= 3 && !count.split ? 12 : 5)) {
         w.blocks[a][b] = true;
         text << "  blocks s" << a << " -> s" << b << ";\n";
       }
@@ -119,7 +131,10 @@ inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
       someoneHeld = true;
       text << " held";
     } else {
-      auto pick = freeSlots.begin() + rng.range(0, static_cast<int>(freeSlots.size()) - 1);
+      // Split worlds start the objects on the surface base, whose slots are the last.
+      int from = count.split ? slots - count.most : 0;
+      auto pick = freeSlots.begin() + rng.range(std::min(from, static_cast<int>(freeSlots.size()) - 1),
+                                                static_cast<int>(freeSlots.size()) - 1);
       object.slot = *pick;
       freeSlots.erase(pick);
       text << " at s" << *object.slot;
@@ -129,7 +144,7 @@ inline RandomWorld generate(Rng& rng, ObjectCount count = {}) {
   }
   text << "}\n";
   // Up to three objects the bound is often too tight (both verdicts); more need room to move.
-  w.maxLength = count.most <= 3 ? rng.range(0, 36) : rng.range(10 * count.most, 30 * count.most);
+  w.maxLength = count.most <= 3 && !count.split ? rng.range(0, 36) : rng.range(10 * count.most, 30 * count.most);
   w.text = text.str();
   return w;
 }

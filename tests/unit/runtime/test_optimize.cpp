@@ -61,7 +61,8 @@ namespace {
 
 // Issue 13's target: worlds of five to eight objects, where the orders alone are 120 to 40,320
 // per loop, against LeastTravelDp (BruteForce's rules, memoised by state), which the test below
-// checks against BruteForce where the enumeration is still quick. Not every world is proved
+// checks against BruteForce where the enumeration is still quick. A world is answered when the
+// optimizer proves its plan optimal or proves that there is no plan. Not every world is answered
 // within the rounds' backtrack limit (a deterministic limit, so the counts below are too): where
 // the optimizer stops, its plan and its lower bound must still bracket the least travel.
 void checkLarger(Outline outline, std::uint64_t seed, testing::ObjectCount count, int worlds, int minAnswered) {
@@ -109,8 +110,11 @@ TEST_CASE("LeastTravelDp: the brute force's least travel on worlds of one to fou
 }
 
 TEST_CASE("--optimize length on random worlds of 5-8 objects: the least travel, proved") {
-  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(10), testing::scaledCount(6));
-  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(10), testing::scaledCount(1));
+  // pack_process_store: 9 of 10 (8 proved optimal, 1 proved to have no plan); the one left, the
+  // 8-object world with optimum 82, stops at the limit with a bound of 72. thesis.tp: all 10 (2
+  // optimal, 8 without a plan).
+  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(10), testing::scaledCount(9));
+  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(10), testing::scaledCount(10));
 }
 
 }  // namespace tampc

@@ -295,12 +295,12 @@ namespace {
 // planner), and at a max_length that admits that plan it must not say "no plan". With
 // thesis.tp, whose size rule picks the first element of the packing, the first iteration is
 // measured under it (travel.cpp, firstGrowth).
-void boundNeverAboveOptimum(Outline outline, const std::string& path, std::uint64_t seed, int& compared, int& tight) {
-  constexpr int kWorlds = 80;
+void boundNeverAboveOptimum(Outline outline, const std::string& path, std::uint64_t seed, int& compared, int& tight,
+                            int& matched, testing::ObjectCount count = {}, int worlds = 80) {
   constexpr std::int64_t kFar = 1000000;
   Rng rng(seed);
-  for (int i = 0; i < kWorlds; ++i) {
-    RandomWorld w = generate(rng);
+  for (int i = 0; i < worlds; ++i) {
+    RandomWorld w = generate(rng, count);
     w.maxLength = kFar;
     auto least = BruteForce(w, outline).leastTravel();
     if (!least) continue;
@@ -313,6 +313,7 @@ void boundNeverAboveOptimum(Outline outline, const std::string& path, std::uint6
     auto travel = runtime::measureLeastTravel(parts.context, p.initial());
     if (!travel) continue;
     ++compared;
+    for (const auto& [loop, costs] : travel->loops) matched += !costs.ends.empty();
     CHECK(travel->total >= 0);
     CHECK(travel->total <= *least);
     CHECK_FALSE(runtime::travelExceeds(parts.context, *travel, p.initial()));
@@ -327,20 +328,35 @@ TEST_CASE("least travel on random worlds: never more than the shortest plan the 
   // bound equals the shortest plan on 18 (pack_process_store without its put-down), 19 (the
   // shipped one) and 17 (thesis.tp; 16 before the first iteration was measured under the size
   // rule) of them.
-  int compared = 0, tight = 0;
-  boundNeverAboveOptimum(Outline::PackProcessStore, kPack, 20261219, compared, tight);
+  int compared = 0, tight = 0, matched = 0;
+  boundNeverAboveOptimum(Outline::PackProcessStore, kPack, 20261219, compared, tight, matched);
   CAPTURE(tight);
   CHECK(compared >= 20);
   CHECK(tight >= compared / 2);
   // The shipped outline begins with the put-down of a held object (a cell a hole picks).
   compared = tight = 0;
-  boundNeverAboveOptimum(Outline::PackProcessStore, "outlines/pack_process_store.tp", 20261219, compared, tight);
+  boundNeverAboveOptimum(Outline::PackProcessStore, "outlines/pack_process_store.tp", 20261219, compared, tight,
+                         matched);
   CAPTURE(tight);
   CHECK(compared >= 20);
   CHECK(tight >= compared / 2);
   compared = tight = 0;
-  boundNeverAboveOptimum(Outline::Thesis, "outlines/thesis.tp", 20261219, compared, tight);
+  boundNeverAboveOptimum(Outline::Thesis, "outlines/thesis.tp", 20261219, compared, tight, matched);
   CAPTURE(tight);
   CHECK(compared >= 20);
   CHECK(tight >= 17);
+}
+
+TEST_CASE("least travel on random split worlds: the assignment to bases, never more than the shortest plan") {
+  // Two machine and two storage bases of one or two slots each: a loop's nearest base often
+  // cannot take every object, and the assignment of elements to bases (matchedLeast) raises the
+  // bound. It must stay at or below the brute force's shortest plan.
+  for (auto [outline, path] : {std::pair{Outline::PackProcessStore, "outlines/pack_process_store.tp"},
+                               std::pair{Outline::Thesis, "outlines/thesis.tp"}}) {
+    int compared = 0, tight = 0, matched = 0;
+    boundNeverAboveOptimum(outline, path, 20261230, compared, tight, matched, {2, 3, true}, testing::scaledCount(60));
+    MESSAGE(std::string(path) << ": " << compared << " measured, " << tight << " tight, " << matched << " loops by assignment");
+    CHECK(compared >= testing::scaledCount(60) / 3);
+    CHECK(matched >= compared / 4);
+  }
 }
