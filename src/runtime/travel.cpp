@@ -685,7 +685,7 @@ std::string travelTerms(const SearchContext& context, const LeastTravel& travel,
     if (!costs.ends.empty()) {  // the assignment to bases (matchedLeast) is the stronger
       std::string slots;
       for (const auto& [base, count] : costs.ends)
-        slots += slots.empty() ? fmt::format("{} slots at {}", count, context.view().name(base))
+        slots += slots.empty() ? fmt::format("{} slot{} at {}", count, count == 1 ? "" : "s", context.view().name(base))
                                : fmt::format(", {} at {}", count, context.view().name(base));
       each = costs.endsLow == costs.endsHigh
                  ? fmt::format("each at least {}", *costs.endsLow)

@@ -212,6 +212,107 @@ TEST_CASE("least travel: a held object's put-down writes only its own cell") {
   CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
 }
 
+// Storing with an action of the outline's own that puts an object down without `free`: both
+// objects may end on the one slot of the near storage base b1, so the assignment to bases must
+// not apply (its question whether iterations end apart says no). o0 and o1 on b0: heap o0 on
+// t0 (0 + 1), fetch o1 (1) and heap it on t0 too (1): 3. Were no two on one slot, the second
+// would have to go on to b2 (5 more), and a bound of 3 would be "no plan".
+const char* kHeaping = R"(action heap(o: Object, s: Slot, out ?p: Path)
+  requires holding == o && clear(s)
+  requires ?p == route(robot, base(s))
+{
+  traveled := traveled + length(?p);
+  robot := base(s);
+  holding := none;
+  loc(o) := s;
+}
+outline heaping(storage: Region, max_length: Int) {
+  require always traveled <= max_length;
+  foreach o in Object where waiting0(o) {
+    pickup(o, ?p1);
+    heap(o, ?slot, ?p2) where in(?slot, storage);
+  }
+}
+)";
+const char* kNearFull = R"(domain near_full {
+  region surface;
+  region storage;
+  base b0 in surface;
+  base b1 in storage;
+  base b2 in storage;
+  slot s0 at b0;
+  slot s1 at b0;
+  slot t0 at b1;
+  slot u0 at b2;
+  slot u1 at b2;
+  path b0 -- b1 length 1;
+  path b1 -- b2 length 5;
+}
+scene near_full of near_full {
+  robot at b0;
+  object o0 at s0 size 1 waiting;
+  object o1 at s1 size 1 waiting;
+}
+)";
+
+TEST_CASE("least travel: no assignment to bases where two objects may end on one slot") {
+  Prepared p(kHeaping, kNearFull, 3);
+  REQUIRE(p.prepared);
+  Parts parts(p);
+  auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+  REQUIRE(travel);
+  CHECK(travel->total == 3);
+  for (const auto& [loop, costs] : travel->loops) CHECK(costs.ends.empty());
+  CHECK_FALSE(runtime::travelExceeds(parts.context, *travel, p.initial()));
+  runtime::PlanOptions options;
+  auto outcome = runtime::planIncremental(p.program(), *p.prepared->view, p.initial(), p.prepared->bindings, options,
+                                          p.sources);
+  REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(outcome.plan.totalLength() == 3);
+}
+
+// The same storing with the stdlib's `findPlace` and `place`: no two objects on one slot, so one
+// object goes to b2. As later iterations, an object costs 2 ending on t0 (b1 -> b0 -> b1) and 7
+// on b2 (b1 -> b0 -> b2): the assignment is 9. The first goes from b0 to t0 for 1, so the
+// others cost at least 9 - 2: bound 8 (each element's own least gave 1 + 2 = 3), and the best
+// plan drives 8 (o0 on t0, then o1 to b2).
+const char* kPlacing = R"(outline placing(storage: Region, max_length: Int) {
+  require always traveled <= max_length;
+  foreach o in Object where waiting0(o) {
+    findPlace(?slot, storage);
+    pickup(o, ?p1);
+    place(o, ?slot, ?p2);
+  }
+}
+)";
+
+TEST_CASE("least travel: the assignment to bases when the near base has one slot for two objects") {
+  Prepared p(kPlacing, kNearFull, 100);
+  REQUIRE(p.prepared);
+  Parts parts(p);
+  auto travel = runtime::measureLeastTravel(parts.context, p.initial());
+  REQUIRE(travel);
+  CHECK(travel->total == 8);
+  REQUIRE(travel->loops.size() == 1);
+  const auto& costs = travel->loops.begin()->second;
+  REQUIRE(costs.ends.size() == 2);
+  CHECK(costs.endsLeast == 2 + 7);
+  std::string terms = runtime::travelTerms(parts.context, *travel, 0);
+  CHECK(terms.find("by its element and the base it ends at, with no two on one slot (1 slot at b1, 2 at b2)") !=
+        std::string::npos);
+  runtime::PlanOptions options;
+  options.boundTravel = false;
+  Prepared best(kPlacing, kNearFull, 8);
+  auto found = runtime::planIncremental(best.program(), *best.prepared->view, best.initial(), best.prepared->bindings,
+                                        options, best.sources);
+  REQUIRE(found.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(found.plan.totalLength() == 8);
+  Prepared below(kPlacing, kNearFull, 7);
+  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
+                                       below.prepared->bindings, options, below.sources);
+  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+}
+
 TEST_CASE("travelExceeds: no plan below the least travel, nothing at it") {
   for (std::int64_t max : {23, 24, 25, 5}) {
     CAPTURE(max);
