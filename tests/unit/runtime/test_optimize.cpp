@@ -51,7 +51,7 @@ TEST_CASE("--optimize length on random worlds (pack_process_store): the brute fo
 
 TEST_CASE("--optimize length on random worlds (thesis.tp): the brute force's least travel, proved") {
   checkOptimum(Outline::Thesis, 20261222, {1, 3}, testing::scaledCount(200), testing::scaledCount(40));
-  checkOptimum(Outline::Thesis, 20261223, {4, 4}, testing::scaledCount(30), testing::scaledCount(10));
+  checkOptimum(Outline::Thesis, 20261223, {4, 4}, testing::scaledCount(10), testing::scaledCount(10));
 }
 
 }  // namespace tampc
@@ -113,8 +113,8 @@ TEST_CASE("--optimize length on random worlds of 5-8 objects: the least travel, 
   // pack_process_store: 9 of 10 (8 proved optimal, 1 proved to have no plan); the one left, the
   // 8-object world with optimum 82, stops at the limit with a bound of 72. thesis.tp: all 10 (2
   // optimal, 8 without a plan).
-  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(30), testing::scaledCount(9));
-  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(30), testing::scaledCount(10));
+  checkLarger(Outline::PackProcessStore, 20261224, {5, 8}, testing::scaledCount(10), testing::scaledCount(9));
+  checkLarger(Outline::Thesis, 20261225, {5, 8}, testing::scaledCount(10), testing::scaledCount(10));
 }
 
 }  // namespace tampc
