@@ -51,7 +51,7 @@ TEST_CASE("--optimize length on random worlds (pack_process_store): the brute fo
 
 TEST_CASE("--optimize length on random worlds (thesis.tp): the brute force's least travel, proved") {
   checkOptimum(Outline::Thesis, 20261222, {1, 3}, testing::scaledCount(200), testing::scaledCount(40));
-  checkOptimum(Outline::Thesis, 20261223, {4, 4}, testing::scaledCount(10), testing::scaledCount(10));
+  checkOptimum(Outline::Thesis, 20261223, {4, 4}, testing::scaledCount(30), testing::scaledCount(10));
 }
 
 }  // namespace tampc
