@@ -24,6 +24,12 @@ namespace {
 
 using CellValues = std::map<Cell, std::vector<Value>, CellLess>;
 
+// `into` with every value of `values` it lacks, in their order.
+void addValues(std::vector<Value>& into, const std::vector<Value>& values) {
+  for (const auto& v : values)
+    if (std::find(into.begin(), into.end(), v) == into.end()) into.push_back(v);
+}
+
 // The measured variable: an Int state variable that a `require always` reads alone and bounds
 // from above, with every such bound on it.
 std::optional<TravelBound> findBound(const std::vector<Segment>& segments, const State& initial) {
@@ -291,11 +297,7 @@ bool Measurer::straight(const Segment& segment, Piece& piece) {
   stages_.push_back({segment.position, nullptr, least_});
   parts_.push_back({nullptr, *growth});
   CellValues ends;
-  auto add = [&](const Cell& cell, const std::vector<Value>& values) {
-    std::vector<Value>& into = ends[cell];
-    for (const auto& v : values)
-      if (std::find(into.begin(), into.end(), v) == into.end()) into.push_back(v);
-  };
+  auto add = [&](const Cell& cell, const std::vector<Value>& values) { addValues(ends[cell], values); };
   for (const auto& target : piece.targets) {
     if (auto cell = cellAt(target)) {
       auto values = endValues(piece.effects, piece.reqs, open, target);
@@ -420,9 +422,7 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
   // Every start the loop can give an iteration: its own start or the end of an earlier one.
   auto anyStart = [&] {
     CellValues starts = atStart;
-    for (const auto& [cell, values] : atEnd)
-      for (const auto& v : values)
-        if (std::find(starts[cell].begin(), starts[cell].end(), v) == starts[cell].end()) starts[cell].push_back(v);
+    for (const auto& [cell, values] : atEnd) addValues(starts[cell], values);
     return openCells(starts);
   };
   // The end values, from any start (to a fixpoint; each round only adds values).
@@ -590,18 +590,14 @@ std::optional<Measurer::Matched> Measurer::matchedLeast(const LoopFacts& facts, 
 // what they held before the loop and what an iteration may leave in them.
 bool Measurer::endsApart(const LoopFacts& facts, const Term& target) {
   CellValues starts = facts.atStart;
-  auto addTo = [](std::vector<Value>& into, const std::vector<Value>& values) {
-    for (const auto& v : values)
-      if (std::find(into.begin(), into.end(), v) == into.end()) into.push_back(v);
-  };
-  for (const auto& [cell, values] : facts.atEnd) addTo(starts[cell], values);
+  for (const auto& [cell, values] : facts.atEnd) addValues(starts[cell], values);
   // Every element's cells as before the loop or as its iteration may leave them, and whether it
   // is still to come.
   for (const auto& [t, ends] : facts.elementEnds)
     for (const auto& y : facts.elements) {
       Cell cell = elementCell(t, facts.element, y);
       std::vector<Value> values = valuesNow(cell);
-      addTo(values, ends);
+      addValues(values, ends);
       starts[cell] = std::move(values);
     }
   if (auto remaining = initial_.symbolId(facts.loop.remaining))

@@ -9,7 +9,10 @@
 // Expects: the initial state; requirements as the search has them. Guarantees: the bound is
 // sound (no plan travels less): each loop iteration costs at least its cheapest choice on any
 // state in which it can start (states over-approximated cell by cell), measured under a subset
-// of its requirements (dropping requirements only lowers the bound). It gives up (nothing) on
+// of its requirements (dropping requirements only lowers the bound); where iterations each leave
+// their element on a slot no other object holds and a loop's bases have too few slots for every
+// element's cheapest, by the least-cost assignment of elements to bases (assignment.h), which
+// is only asked for once it is proved that no two end on one slot. It gives up (nothing) on
 // outlines it cannot measure: a `while`, a nested or cut loop, a loop whose body writes other
 // elements' cells, another written Int, a growth that may be negative.
 #include <cstdint>
