@@ -493,10 +493,11 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
 // two end on one slot), and the bases (the finest class of slots a world function gives) have
 // fewer slots than elements: each element costs at least its least for ending at a base, and
 // the least-cost assignment of elements to bases within their slot counts (assignment.h) bounds
-// the later iterations; the first, from the loop's start, costs at least its own least, and
-// without it the others cost at least the assignment less its part and the cheapest refill of
-// its base. Nothing when it does not apply or cannot be measured: the sum of each element's
-// least still holds.
+// the later iterations. The first, from the loop's start, costs at least its least for the base
+// it ends at, and the others at least the assignment less its part there (holding it to that
+// base cannot make the assignment cheaper). Only sound once endsApart holds, which the caller
+// asks. Nothing when it does not apply or cannot be measured: the sum of each element's least
+// still holds.
 std::optional<Measurer::Matched> Measurer::matchedLeast(const LoopFacts& facts, LeastTravel::Loop& costs) {
   constexpr std::size_t kMostPairs = 4096;  // elements x bases, each a bisection of refutations
   const auto& view = context_.view();
