@@ -107,6 +107,7 @@ class Measurer {
   struct FirstCandidate {
     Renaming fixed;           // the element hole fixed to it
     gcl::Block own;           // the iteration's effects for it
+    std::vector<Requirement> ownReqs;  // its own requirements (ownRequirements)
     std::int64_t rest = 0;    // its least cost as a later iteration
     std::int64_t ownExtra = 0;  // first minus later, under its own requirements
   };
@@ -125,7 +126,9 @@ class Measurer {
     const std::vector<std::pair<Term, std::vector<Value>>>& elementEnds;
     const CellValues& atStart;
     const CellValues& atEnd;
-    const std::vector<FirstCandidate>& candidates;  // in the order of `elements`
+    // In the order of `elements` while matchedLeast reads them; leastFirstExtra reorders them
+    // after, and endsApart does not read them.
+    const std::vector<FirstCandidate>& candidates;
   };
   struct Matched {
     std::int64_t least = 0;
@@ -323,10 +326,7 @@ bool Measurer::pickedCells(const Piece& piece, const std::vector<CellDomain>& op
   std::vector<Term> holes;
   for (const auto& a : target.args()) {
     if (wp::holes(a).empty()) continue;
-    wp::BaseSort base = a.sort().base;
-    bool entity = base != wp::BaseSort::Int && base != wp::BaseSort::Bool && base != wp::BaseSort::None &&
-                  base != wp::BaseSort::Error;
-    if (a.kind() != wp::Kind::Hole || a.sort().optional || !entity) return false;
+    if (a.kind() != wp::Kind::Hole || a.sort().optional || !a.sort().isEntity()) return false;
     if (std::find(holes.begin(), holes.end(), a) == holes.end()) holes.push_back(a);
   }
   std::size_t tuples = 1;
@@ -449,9 +449,9 @@ bool Measurer::loop(const std::vector<Segment>& segments, std::size_t& i, Piece&
     FirstCandidate c;
     c.fixed.holes[element->name()] = constant;
     c.own = rename(piece.effects, c.fixed);
-    std::vector<Requirement> ownReqs = ownRequirements(piece.reqs, c.fixed, loop->sort.base, constant);
-    auto rest = leastGrowth(c.own, ownReqs, openCells(atEnd));
-    auto first = leastGrowth(c.own, ownReqs, openCells(atStart));
+    c.ownReqs = ownRequirements(piece.reqs, c.fixed, loop->sort.base, constant);
+    auto rest = leastGrowth(c.own, c.ownReqs, openCells(atEnd));
+    auto first = leastGrowth(c.own, c.ownReqs, openCells(atStart));
     if (!rest || !first || !wp::addTo(later, *rest)) return false;
     costs.later.emplace_back(x, *rest);
     auto extra = wp::checkedSub(*first, *rest);
@@ -502,8 +502,8 @@ std::optional<Measurer::Matched> Measurer::matchedLeast(const LoopFacts& facts, 
   constexpr std::size_t kMostPairs = 4096;  // elements x bases, each a bisection of refutations
   const auto& view = context_.view();
   for (const auto& [target, values] : facts.elementEnds) {
-    wp::BaseSort sort = target.sort().base;
-    if (sort == wp::BaseSort::Int || sort == wp::BaseSort::Bool || values.empty()) continue;
+    if (!target.sort().isEntity() || values.empty()) continue;
+    const wp::BaseSort sort = target.sort().base;
     if (std::any_of(values.begin(), values.end(), [](const Value& v) { return v.tag != Value::Tag::Entity; })) continue;
     auto chains = entityChains(sort);
     if (chains.empty()) continue;
@@ -539,11 +539,9 @@ std::optional<Measurer::Matched> Measurer::matchedLeast(const LoopFacts& facts, 
     std::vector<std::vector<std::int64_t>> firsts = matrix;
     for (std::size_t i = 0; i < n; ++i) {
       const FirstCandidate& c = facts.candidates[i];
-      std::vector<Requirement> own =
-          ownRequirements(facts.piece.reqs, c.fixed, facts.loop.sort.base, c.fixed.holes.begin()->second);
       for (std::size_t j = 0; j < classes.size(); ++j) {
         wp::WpContext ctx;
-        std::vector<Requirement> reqs = own;
+        std::vector<Requirement> reqs = c.ownReqs;
         Term at = wp::eq(rename(classOf, c.fixed), context_.queries.constant(classes[j], wp::Sort{classSort, false}));
         reqs.push_back({wp::wp(c.own, at, ctx), label_});
         for (auto [open, atLeast, into] : {std::tuple{&later, c.rest, &matrix}, std::tuple{&first, c.rest + c.ownExtra, &firsts}}) {

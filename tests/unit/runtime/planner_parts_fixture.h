@@ -60,6 +60,9 @@ struct Prepared {
   }
   const runtime::OutlineProgram& program() const { return prepared->program; }
   const runtime::State& initial() const { return prepared->initial; }
+  runtime::PlanOutcome plan(const runtime::PlanOptions& options = {}) const {
+    return runtime::planIncremental(program(), *prepared->view, initial(), prepared->bindings, options, sources);
+  }
 };
 
 // The parts of one search, in the order and with the arguments of planner.cpp's Search.

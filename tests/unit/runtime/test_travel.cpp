@@ -55,6 +55,18 @@ scene line of line {
 
 const char* kPack = "tests/unit/runtime/pack_process_store_plain.tp";
 
+// The search on its own (no least-travel bound, so it tests the bound rather than uses it) finds
+// a plan of exactly `best` under `max_length` = best, and none under best - 1.
+void searchFindsExactly(const std::string& outline, const char* world, std::int64_t best, bool fromFile = false) {
+  runtime::PlanOptions options;
+  options.boundTravel = false;
+  Prepared at(outline, world, best, fromFile), below(outline, world, best - 1, fromFile);
+  auto found = at.plan(options);
+  REQUIRE(found.kind == runtime::PlanOutcome::Kind::Found);
+  CHECK(found.plan.totalLength() == best);
+  CHECK(below.plan(options).kind == runtime::PlanOutcome::Kind::NoPlan);
+}
+
 smt::Value entity(const Prepared& p, wp::BaseSort sort, const std::string& name) {
   for (const auto& v : p.prepared->view->entities(sort))
     if (p.prepared->view->name(v) == name) return v;
@@ -129,17 +141,7 @@ TEST_CASE("least travel: exact on a line of bases, per loop and per element") {
   CHECK(travel->afterSegment.at(walk.segments[2].position) == 12);
 
   // The best plan drives exactly the bound.
-  runtime::PlanOptions options;
-  options.boundTravel = false;
-  Prepared tight(kPack, kLine, 24, true);
-  auto outcome = runtime::planIncremental(tight.program(), *tight.prepared->view, tight.initial(),
-                                          tight.prepared->bindings, options, tight.sources);
-  REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
-  CHECK(outcome.plan.totalLength() == 24);
-  Prepared below(kPack, kLine, 23, true);
-  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
-                                       below.prepared->bindings, options, below.sources);
-  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+  searchFindsExactly(kPack, kLine, 24, true);
 }
 
 // kLine with a slot at b0, a third slot in the machine and the storage, and o2 held at the start:
@@ -199,17 +201,7 @@ TEST_CASE("least travel: a held object's put-down writes only its own cell") {
   CHECK(travel->loops.at(packing).firstExtra == -4);
 
   // Sound: the search on its own (no bound) finds 42 and nothing under it.
-  runtime::PlanOptions options;
-  options.boundTravel = false;
-  Prepared best(shipped, kLineHeld, 42, true);
-  auto outcome = runtime::planIncremental(best.program(), *best.prepared->view, best.initial(),
-                                          best.prepared->bindings, options, best.sources);
-  REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
-  CHECK(outcome.plan.totalLength() == 42);
-  Prepared below(shipped, kLineHeld, 41, true);
-  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
-                                       below.prepared->bindings, options, below.sources);
-  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+  searchFindsExactly(shipped, kLineHeld, 42, true);
 }
 
 // Storing with an action of the outline's own that puts an object down without `free`: both
@@ -264,9 +256,7 @@ TEST_CASE("least travel: no assignment to bases where two objects may end on one
   CHECK(travel->total == 3);
   for (const auto& [loop, costs] : travel->loops) CHECK(costs.ends.empty());
   CHECK_FALSE(runtime::travelExceeds(parts.context, *travel, p.initial()));
-  runtime::PlanOptions options;
-  auto outcome = runtime::planIncremental(p.program(), *p.prepared->view, p.initial(), p.prepared->bindings, options,
-                                          p.sources);
+  auto outcome = p.plan();
   REQUIRE(outcome.kind == runtime::PlanOutcome::Kind::Found);
   CHECK(outcome.plan.totalLength() == 3);
 }
@@ -300,17 +290,7 @@ TEST_CASE("least travel: the assignment to bases when the near base has one slot
   std::string terms = runtime::travelTerms(parts.context, *travel, 0);
   CHECK(terms.find("by its element and the base it ends at, with no two on one slot (1 slot at b1, 2 at b2)") !=
         std::string::npos);
-  runtime::PlanOptions options;
-  options.boundTravel = false;
-  Prepared best(kPlacing, kNearFull, 8);
-  auto found = runtime::planIncremental(best.program(), *best.prepared->view, best.initial(), best.prepared->bindings,
-                                        options, best.sources);
-  REQUIRE(found.kind == runtime::PlanOutcome::Kind::Found);
-  CHECK(found.plan.totalLength() == 8);
-  Prepared below(kPlacing, kNearFull, 7);
-  auto none = runtime::planIncremental(below.program(), *below.prepared->view, below.initial(),
-                                       below.prepared->bindings, options, below.sources);
-  CHECK(none.kind == runtime::PlanOutcome::Kind::NoPlan);
+  searchFindsExactly(kPlacing, kNearFull, 8);
 }
 
 TEST_CASE("travelExceeds: no plan below the least travel, nothing at it") {

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "../runtime/test_rng.h"
+#include "ground_terms.h"
 
 #include "frontend/builtins.h"
 #include "smt/ground.h"
@@ -14,6 +15,7 @@
 
 using namespace tampc;
 using smt::Value;
+using testing::builtin;
 using wp::BaseSort;
 using wp::Term;
 
@@ -42,23 +44,7 @@ struct World {
   }
 };
 
-struct Loc : smt::StateView {
-  const world::World& w;
-  explicit Loc(const world::World& world) : w(world) {}
-  Value read(std::size_t, std::span<const Value> args) const override {
-    const auto& slot = w.scene->object(world::ObjectId{args[0].index()}).slot;
-    return slot ? Value::entity(BaseSort::Slot, slot->index) : Value::none();
-  }
-  std::optional<std::size_t> symbolId(const std::string& name) const override {
-    return name == "loc" ? std::optional<std::size_t>(0) : std::nullopt;
-  }
-};
-
 wp::Sort slotSort() { return wp::Sort{BaseSort::Slot, false}; }
-Term builtin(frontend::Builtin b, std::vector<Term> args, wp::Sort result) {
-  return wp::app(wp::SymbolKind::Builtin, std::string(frontend::builtinInfo(b).name), std::move(args), result,
-                 static_cast<int>(b));
-}
 
 // A random conjunct over the holes a, b, c: the shapes the planner's queries have (a slot rule,
 // `free`, blocking, a base shared or not, a definition `?a == ?b`, a fixed slot), some negated or
@@ -69,11 +55,7 @@ Term randomConjunct(testing::Rng& rng, const std::vector<Term>& holes) {
     Term x = pick(), y = pick();
     switch (rng.range(0, 6)) {
       case 0: return builtin(frontend::Builtin::Blocks, {x, y}, wp::boolSort());
-      case 1: {
-        Term loc = wp::app(wp::SymbolKind::State, "loc", {wp::var("o", wp::Sort{BaseSort::Object, false})},
-                           wp::Sort{BaseSort::Slot, true});
-        return wp::forall({{"o", wp::Sort{BaseSort::Object, false}}}, wp::compare(wp::Kind::Ne, loc, x));
-      }
+      case 1: return testing::free(x);
       case 2: {
         auto base = [&](Term t) { return builtin(frontend::Builtin::BaseOf, {t}, wp::Sort{BaseSort::Base, false}); };
         return wp::eq(base(x), base(y));
@@ -97,7 +79,7 @@ Term randomConjunct(testing::Rng& rng, const std::vector<Term>& holes) {
 TEST_CASE("minimizeCore: the core of plain deletion, and every refutation's involved set refuted on its own") {
   World f;
   smt::WorldView view(f.w, f.routes);
-  Loc state(f.w);
+  testing::LocState state(f.w);
   testing::Rng rng(20261218);
   const std::vector<Term> holes = {wp::hole("a", slotSort()), wp::hole("b", slotSort()), wp::hole("c", slotSort())};
   constexpr std::size_t kEffort = 100000;

@@ -7,11 +7,15 @@
 
 #include <random>
 
+#include "ground_terms.h"
+
 #include "frontend/builtins.h"
 #include "smt/ground.h"
 
 using namespace tampc;
 using smt::Value;
+using testing::builtin;
+using testing::loc;
 using wp::BaseSort;
 
 namespace {
@@ -66,11 +70,6 @@ void generate(std::mt19937& rng, RandomCase& c) {
 
 wp::Term objVar(const std::string& n) { return wp::var(n, sort(BaseSort::Object)); }
 wp::Term slotVar(const std::string& n) { return wp::var(n, sort(BaseSort::Slot)); }
-wp::Term loc(wp::Term o) { return wp::app(wp::SymbolKind::State, "loc", {o}, sort(BaseSort::Slot, true)); }
-wp::Term builtin(frontend::Builtin b, std::vector<wp::Term> args, wp::Sort result) {
-  return wp::app(wp::SymbolKind::Builtin, std::string(frontend::builtinInfo(b).name), std::move(args), result,
-                 static_cast<int>(b));
-}
 wp::Term blocks(wp::Term a, wp::Term b) { return builtin(frontend::Builtin::Blocks, {a, b}, sort(BaseSort::Bool)); }
 wp::Term in(wp::Term s, wp::Term r) { return builtin(frontend::Builtin::In, {s, r}, sort(BaseSort::Bool)); }
 wp::Term size(wp::Term o) { return builtin(frontend::Builtin::Size, {o}, sort(BaseSort::Int)); }

@@ -2,6 +2,8 @@
 // and the finite search agree with Z3, and unsat cores name the conflicting conjuncts.
 #include <doctest/doctest.h>
 
+#include "ground_terms.h"
+
 #include "frontend/builtins.h"
 #include "smt/ground.h"
 #include "smt/ground_solve.h"
@@ -10,6 +12,10 @@
 
 using namespace tampc;
 using smt::Value;
+using testing::builtin;
+using testing::free;
+using testing::loc;
+using testing::LocState;
 using wp::BaseSort;
 
 namespace {
@@ -38,26 +44,7 @@ struct Fixture {
   }
 };
 
-// loc(o) as the scene has it; nothing else.
-struct LocState : smt::StateView {
-  const world::World& w;
-  explicit LocState(const world::World& world) : w(world) {}
-  Value read(std::size_t, std::span<const Value> args) const override {
-    const auto& slot = w.scene->object(world::ObjectId{args[0].index()}).slot;
-    return slot ? Value::entity(BaseSort::Slot, slot->index) : Value::none();
-  }
-  std::optional<std::size_t> symbolId(const std::string& name) const override {
-    if (name == "loc") return 0;
-    return std::nullopt;
-  }
-};
-
 wp::Sort sort(BaseSort b, bool optional = false) { return wp::Sort{b, optional}; }
-wp::Term loc(wp::Term o) { return wp::app(wp::SymbolKind::State, "loc", {o}, sort(BaseSort::Slot, true)); }
-wp::Term builtin(frontend::Builtin b, std::vector<wp::Term> args, wp::Sort result) {
-  return wp::app(wp::SymbolKind::Builtin, std::string(frontend::builtinInfo(b).name), std::move(args), result,
-                 static_cast<int>(b));
-}
 wp::Term slotHole() { return wp::hole("s", sort(BaseSort::Slot)); }
 // `in(?s, region)`, the region a variable that bindRegions binds.
 wp::Term slotIn(const char* region) {
@@ -66,10 +53,6 @@ wp::Term slotIn(const char* region) {
 void bindRegions(smt::GroundQuery& q) {
   q.bindVar("shelf", Value::entity(BaseSort::Region, 1));
   q.bindVar("table", Value::entity(BaseSort::Region, 0));
-}
-wp::Term free(wp::Term s) {
-  return wp::forall({{"o", sort(BaseSort::Object)}},
-                    wp::compare(wp::Kind::Ne, loc(wp::var("o", sort(BaseSort::Object))), s));
 }
 
 }  // namespace
